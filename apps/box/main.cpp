@@ -1,0 +1,4 @@
+// mote-box: thin app over problems::box_spec() (set-up, run loop and analysis live there).
+#include "mote/problems/problems.hpp"
+
+int main(int argc, char** argv) { return mote::app::run_app(mote::problems::box_spec(), argc, argv); }

@@ -1,0 +1,72 @@
+// The shared driver of Mote's apps: scene keys common to every hydro run, the run loop (snapshots at
+// fixed output times, .ev log, progress line, non-finite stop, restart) and the helpers the thin
+// per-problem apps use to set up particles and report errors against exact solutions.
+#pragma once
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mote/config/config.hpp"
+#include "mote/core/execution_space.hpp"
+#include "mote/physics/solver.hpp"
+
+namespace mote::app {
+
+// Keys shared by every hydro scene: [run], [kernel], [hydro], [visc], [timestep], [neighbours],
+// [external]. Apps add their own [setup] keys.
+struct CommonDefaults {
+  double tmax = 0.2, dtout = 0.1;
+  double gamma = 5.0 / 3.0;
+  double alpha = 1.0, alpha_u = 1.0;
+  std::string eos = "adiabatic";
+  std::string kernel = "M4";
+};
+void add_common_keys(config::Schema& schema, const CommonDefaults& defaults);
+// Solver configuration from a validated scene (dim and the box are given by the app's set-up).
+SolverConfig solver_config_from_scene(const config::Scene& scene, int dim);
+
+struct AppSpec {
+  std::string name;         // e.g. "mote-sod"
+  std::string description;  // one line for --help
+  CommonDefaults defaults;
+  std::function<void(config::Schema&)> add_keys;
+  // Solver configuration for the scene: dimension, box and boundaries (EOS etc. from common keys).
+  std::function<SolverConfig(const config::Scene&)> configure;
+  // Fills the particle set of a fresh solver (positions, velocities, masses, h, u, itype, id).
+  std::function<void(Solver&, const config::Scene&)> setup;
+  // Compares the final state with the exact solution: writes CSV (+ PNG) in out_dir, prints norms.
+  // Returns a process exit status (0 on success).
+  std::function<int(Solver&, const config::Scene&, const std::string& out_dir)> analyse;
+};
+
+// The whole app: parse the command line, load and validate the scene, set up or restart, run to
+// run.tmax writing snapshots and the .ev log, then analyse. Returns the exit status.
+int run_app(const AppSpec& spec, int argc, const char* const* argv);
+
+// A scene run in memory, without files (tests and studies): set up, initialise, step to run.tmax.
+struct InMemoryRun {
+  config::Scene scene;
+  std::unique_ptr<Solver> solver;
+  double wall_seconds = 0;  // of the steps
+};
+config::Schema make_schema(const AppSpec& spec);
+InMemoryRun run_in_memory(const AppSpec& spec, const std::vector<std::string>& overrides,
+                          const ExecutionSpace& ex);
+
+// --- set-up helpers -------------------------------------------------------------------------
+// Cubic lattice of points with spacing dx filling [lo, hi) per dimension (cell-centred).
+std::vector<std::vector<double>> cubic_lattice(int dim, const std::vector<double>& lo,
+                                               const std::vector<double>& hi, double dx);
+// Appends particles at the given points with the given mass, h from hfact and dx, type 1 (gas).
+void add_particles(Solver& s, const std::vector<std::vector<double>>& points, double mass, double h);
+
+// --- output helpers -------------------------------------------------------------------------
+// Runs /usr/bin/python3 scripts/plot_profile.py CSV PNG; prints a note (not an error) if missing.
+void plot_profile(const std::string& csv, const std::string& png, const std::string& title);
+std::string source_dir();  // the Mote source tree (compiled in), for scripts
+// Writes a CSV: '#' comment lines, a header of column names, then rows.
+void write_csv(const std::string& path, const std::vector<std::string>& comments,
+               const std::vector<std::string>& columns, const std::vector<std::vector<double>>& rows);
+
+}  // namespace mote::app

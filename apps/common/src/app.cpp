@@ -1,0 +1,344 @@
+// The shared app driver (see app.hpp).
+#include "mote/app/app.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "mote/app/snapshot_io.hpp"
+#include "mote/io/io.hpp"
+
+#ifndef MOTE_SOURCE_DIR
+#define MOTE_SOURCE_DIR "."
+#endif
+
+namespace mote::app {
+
+using config::above;
+using config::at_least;
+using config::at_most;
+using config::below;
+
+void add_common_keys(config::Schema& s, const CommonDefaults& df) {
+  s.add_real("run.tmax", df.tmax, "code time", "time at which the run stops", at_least(0.0));
+  s.add_real("run.dtout", df.dtout, "code time", "interval between snapshots", above(0.0));
+  s.add_int("run.nmax", -1, "steps", "stop after this many steps (-1: no limit)", -1);
+  s.add_string("run.format", "hdf5", "snapshot format", {"hdf5", "phantom", "both"});
+  s.add_string("run.prefix", "snap", "snapshot file name prefix");
+  s.add_real("run.progress", 5.0, "s", "seconds between progress lines", above(0.0));
+  s.add_string("kernel.type", df.kernel, "smoothing kernel",
+               {"M4", "M5", "M6", "WendlandC2", "WendlandC4", "WendlandC6"});
+  s.add_real("hydro.hfact", 1.2, "", "h = hfact (m/rho)^(1/d)", above(0.0));
+  s.add_real("hydro.tol_h", 1e-6, "", "relative tolerance of the smoothing-length iteration", above(0.0), below(0.1));
+  s.add_string("hydro.eos", df.eos, "equation of state", {"adiabatic", "isothermal", "locally_isothermal"});
+  s.add_real("hydro.gamma", df.gamma, "", "adiabatic index (adiabatic EOS)", above(1.0));
+  s.add_real("hydro.cs", 1.0, "code velocity", "isothermal sound speed (at hydro.r0 if locally isothermal)", above(0.0));
+  s.add_real("hydro.q", 0.25, "", "locally isothermal: cs = hydro.cs (R/hydro.r0)^-q");
+  s.add_real("hydro.r0", 1.0, "code length", "locally isothermal reference radius", above(0.0));
+  s.add_real("visc.alpha", df.alpha, "", "artificial viscosity (initial value with a switch)", at_least(0.0));
+  s.add_real("visc.alpha_min", 0.1, "", "switch: minimum alpha", at_least(0.0));
+  s.add_real("visc.alpha_max", 1.0, "", "switch: maximum alpha", at_least(0.0));
+  s.add_real("visc.beta", 2.0, "", "signal-velocity beta", at_least(0.0));
+  s.add_real("visc.alpha_u", df.alpha_u, "", "artificial conductivity", at_least(0.0));
+  s.add_string("visc.switch", "none", "viscosity switch", {"none", "morris_monaghan", "cullen_dehnen"});
+  s.add_real("visc.sigma_decay", 0.1, "", "switch decay constant", above(0.0));
+  s.add_real("timestep.c_cour", 0.3, "", "Courant factor", above(0.0), at_most(1.0));
+  s.add_real("timestep.c_force", 0.25, "", "force time-step factor", above(0.0), at_most(1.0));
+  s.add_real("neighbours.skin", 0.1, "", "neighbour-list skin (fraction of the search radius)", at_least(0.0), at_most(1.0));
+  s.add_bool("neighbours.cache", true, "reuse neighbour lists across steps while the skin allows");
+  s.add_real_list("external.gravity", {0.0, 0.0, 0.0}, "code acceleration", "uniform gravity vector", 3, 3);
+  s.add_real("external.point_mass", 0.0, "G M (code units)", "point mass at external.centre (0: none)", at_least(0.0));
+  s.add_real("external.softening", 0.0, "code length", "point-mass softening", at_least(0.0));
+  s.add_real_list("external.centre", {0.0, 0.0, 0.0}, "code length", "point-mass position", 3, 3);
+}
+
+SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
+  SolverConfig c;
+  HydroParams& p = c.hydro;
+  p.dim = dim;
+  p.kernel = parse_kernel(sc.get_string("kernel.type"));
+  p.hfact = sc.get_real("hydro.hfact");
+  p.tol_h = sc.get_real("hydro.tol_h");
+  const std::string eos = sc.get_string("hydro.eos");
+  p.eos = eos == "adiabatic" ? Eos::Adiabatic : (eos == "isothermal" ? Eos::Isothermal : Eos::LocallyIsothermal);
+  p.gamma = sc.get_real("hydro.gamma");
+  p.cs0 = sc.get_real("hydro.cs");
+  p.q_cs = sc.get_real("hydro.q");
+  p.r0 = sc.get_real("hydro.r0");
+  p.alpha = sc.get_real("visc.alpha");
+  p.alpha_min = sc.get_real("visc.alpha_min");
+  p.alpha_max = sc.get_real("visc.alpha_max");
+  p.beta = sc.get_real("visc.beta");
+  p.alpha_u = sc.get_real("visc.alpha_u");
+  const std::string sw = sc.get_string("visc.switch");
+  p.visc_switch = sw == "none" ? ViscositySwitch::None
+                               : (sw == "morris_monaghan" ? ViscositySwitch::MorrisMonaghan : ViscositySwitch::CullenDehnen);
+  p.sigma_decay = sc.get_real("visc.sigma_decay");
+  p.c_cour = sc.get_real("timestep.c_cour");
+  p.c_force = sc.get_real("timestep.c_force");
+  p.skin = sc.get_real("neighbours.skin");
+  p.cache_neighbours = sc.get_bool("neighbours.cache");
+  if (p.visc_switch != ViscositySwitch::None && p.alpha_min > p.alpha_max)
+    throw config::ConfigError(sc.source() + ": key 'visc.alpha_min' must be <= visc.alpha_max");
+  const auto g = sc.get_real_list("external.gravity");
+  for (int d = 0; d < 3; ++d) c.external.g[d] = static_cast<Real>(g[d]);
+  c.external.uniform = g[0] != 0 || g[1] != 0 || g[2] != 0;
+  c.external.gm = sc.get_real("external.point_mass");
+  c.external.point_mass = c.external.gm > 0;
+  c.external.softening = sc.get_real("external.softening");
+  const auto ctr = sc.get_real_list("external.centre");
+  for (int d = 0; d < 3; ++d) c.external.centre[d] = static_cast<Real>(ctr[d]);
+  return c;
+}
+
+std::vector<std::vector<double>> cubic_lattice(int dim, const std::vector<double>& lo,
+                                               const std::vector<double>& hi, double dx) {
+  int n[3] = {1, 1, 1};
+  for (int d = 0; d < dim; ++d) n[d] = std::max(1, static_cast<int>(std::lround((hi[d] - lo[d]) / dx)));
+  std::vector<std::vector<double>> pts;
+  pts.reserve(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        std::vector<double> p(dim);
+        const int idx[3] = {i, j, k};
+        for (int d = 0; d < dim; ++d) p[d] = lo[d] + (idx[d] + 0.5) * (hi[d] - lo[d]) / n[d];
+        pts.push_back(std::move(p));
+      }
+  return pts;
+}
+
+void add_particles(Solver& s, const std::vector<std::vector<double>>& points, double mass, double h) {
+  ParticleSet& ps = s.particles();
+  const HydroFields& f = s.fields();
+  const std::size_t n0 = ps.size();
+  ps.resize(n0 + points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const std::size_t i = n0 + k;
+    for (int d = 0; d < s.dim(); ++d) ps.data(f.x, d)[i] = static_cast<Real>(points[k][d]);
+    ps.data(f.m)[i] = static_cast<Real>(mass);
+    ps.data(f.h)[i] = static_cast<Real>(h);
+    ps.itype[i] = 1;
+    ps.id[i] = static_cast<std::int64_t>(i);
+  }
+}
+
+std::string source_dir() { return MOTE_SOURCE_DIR; }
+
+void plot_profile(const std::string& csv, const std::string& png, const std::string& title) {
+  const std::string script = source_dir() + "/scripts/plot_profile.py";
+  if (!std::filesystem::exists("/usr/bin/python3") || !std::filesystem::exists(script)) {
+    std::cout << "note: /usr/bin/python3 or " << script << " missing; no PNG written\n";
+    return;
+  }
+  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + csv + "' '" + png + "' --title '" + title + "'";
+  if (std::system(cmd.c_str()) != 0) std::cout << "note: plotting failed (" << cmd << ")\n";
+  else std::cout << "wrote " << png << "\n";
+}
+
+namespace {
+
+// Phantom-style .ev log: a header of numbered labelled columns, then one line per step.
+class EvLog {
+ public:
+  EvLog(const std::string& path, bool append) : path_(path) {
+    const bool exists = std::filesystem::exists(path);
+    os_.open(path, append ? std::ios::app : std::ios::trunc);
+    if (!os_) throw std::runtime_error("cannot write log file '" + path + "'");
+    if (!append || !exists) {
+      const char* cols[] = {"time", "ekin", "etherm", "epot", "etot", "totmom", "angmom", "rhomax", "rhomean", "dt", "alphamax", "mass"};
+      os_ << "#";
+      int k = 1;
+      for (const char* c : cols) os_ << " [" << std::setw(2) << std::setfill('0') << k++ << std::setfill(' ') << " " << std::setw(11) << c << "]";
+      os_ << "\n";
+    }
+    os_ << std::scientific << std::setprecision(10);
+  }
+  void write(const Diagnostics& d) {
+    const double v[] = {d.time, d.ekin, d.etherm, d.epot, d.etot, d.totmom, d.angmom, d.rhomax, d.rhomean, d.dt, d.alphamax, d.mass};
+    for (double x : v) os_ << " " << std::setw(17) << x;
+    os_ << "\n";
+  }
+  void flush() { os_.flush(); }
+
+ private:
+  std::string path_;
+  std::ofstream os_;
+};
+
+std::string snapshot_name(const std::string& dir, const std::string& prefix, int k, const char* ext) {
+  std::ostringstream os;
+  os << dir << "/" << prefix << "_" << std::setw(5) << std::setfill('0') << k << ext;
+  return os.str();
+}
+
+}  // namespace
+
+config::Schema make_schema(const AppSpec& spec) {
+  config::Schema schema;
+  add_common_keys(schema, spec.defaults);
+  if (spec.add_keys) spec.add_keys(schema);
+  return schema;
+}
+
+InMemoryRun run_in_memory(const AppSpec& spec, const std::vector<std::string>& overrides,
+                          const ExecutionSpace& ex) {
+  InMemoryRun r;
+  const config::Schema schema = make_schema(spec);
+  r.scene = config::Scene::load(schema, "", overrides);
+  r.solver = make_solver(spec.configure(r.scene), ex);
+  spec.setup(*r.solver, r.scene);
+  r.solver->initialise();
+  const double tmax = r.scene.get_real("run.tmax");
+  const long long nmax = r.scene.get_int("run.nmax");
+  const double eps = 1e-12 * std::max(1.0, tmax);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (r.solver->time() < tmax - eps && (nmax < 0 || r.solver->nsteps() < nmax)) {
+    r.solver->step(tmax - r.solver->time());
+    r.solver->check_finite();
+  }
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+void write_csv(const std::string& path, const std::vector<std::string>& comments,
+               const std::vector<std::string>& columns, const std::vector<std::vector<double>>& rows) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream os(tmp);
+    if (!os) throw std::runtime_error("cannot write '" + path + "'");
+    for (const auto& c : comments) os << "# " << c << "\n";
+    for (std::size_t k = 0; k < columns.size(); ++k) os << (k ? "," : "") << columns[k];
+    os << "\n" << std::setprecision(12);
+    for (const auto& r : rows) {
+      for (std::size_t k = 0; k < r.size(); ++k) os << (k ? "," : "") << r[k];
+      os << "\n";
+    }
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+int run_app(const AppSpec& spec, int argc, const char* const* argv) {
+  const config::Schema schema = make_schema(spec);
+  config::CommandLine cl;
+  config::Scene scene;
+  try {
+    cl = config::parse_command_line(argc, argv);
+    if (cl.help) {
+      std::cout << spec.name << ": " << spec.description << "\n\n";
+      config::print_usage(std::cout, spec.name, schema);
+      return 0;
+    }
+    scene = config::Scene::load(schema, cl.scene_path, cl.overrides);
+  } catch (const config::ConfigError& e) {
+    std::cerr << spec.name << ": error: " << e.what() << "\n";
+    return 2;
+  }
+
+  try {
+    const Backend backend = parse_backend(cl.backend);
+    ExecutionSpace ex = ExecutionSpace::create(backend, cl.threads);
+    SolverConfig cfg = spec.configure(scene);
+    std::unique_ptr<Solver> solver = make_solver(cfg, ex);
+    std::ostringstream scene_toml;
+    scene.write_toml(scene_toml);
+
+    std::filesystem::create_directories(cl.out_dir);
+    const std::string prefix = scene.get_string("run.prefix");
+    const std::string format = scene.get_string("run.format");
+    const double tmax = scene.get_real("run.tmax"), dtout = scene.get_real("run.dtout");
+    const long long nmax = scene.get_int("run.nmax");
+    const double progress_every = scene.get_real("run.progress");
+    {
+      std::ofstream rec(cl.out_dir + "/scene_used.toml");
+      rec << "# scene of " << spec.name << " (" << scene.source() << " + command line)\n" << scene_toml.str();
+    }
+
+    int isnap = 0;
+    if (!cl.restart_from.empty()) {
+      io::Snapshot snap = io::read_hdf5(cl.restart_from);
+      restore_snapshot(*solver, snap, cl.restart_from);
+      isnap = static_cast<int>(std::floor(solver->time() / dtout + 0.5)) + 1;
+      std::cout << spec.name << ": restarted from " << cl.restart_from << " at t = " << solver->time() << "\n";
+    } else {
+      spec.setup(*solver, scene);
+      solver->initialise();
+    }
+    const std::size_t n = solver->particles().size();
+    std::cout << spec.name << ": " << n << " particles, " << solver->dim() << "D, kernel "
+              << kernel_name(solver->params().kernel) << ", eos " << eos_name(solver->params().eos)
+              << ", backend " << ex.describe() << ", output to " << cl.out_dir << "\n";
+
+    double last_snap_time = -1;
+    auto write_snap = [&](int k) {
+      last_snap_time = solver->time();
+      io::Snapshot snap = make_snapshot(*solver, scene_toml.str());
+      if (format == "hdf5" || format == "both") io::write_hdf5(snapshot_name(cl.out_dir, prefix, k, ".h5"), snap);
+      if (format == "phantom" || format == "both") io::write_phantom_native(snapshot_name(cl.out_dir, prefix, k, ""), snap);
+      solver->force_rebuild();
+    };
+    EvLog ev(cl.out_dir + "/" + prefix + ".ev", !cl.restart_from.empty());
+    if (cl.restart_from.empty()) {
+      write_snap(isnap++);
+      ev.write(solver->diagnostics());
+    }
+
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    auto last_progress = t0;
+    const double tstart = solver->time();
+    const long long step0 = solver->nsteps();
+    double tnext = isnap * dtout;
+    const double eps = 1e-12 * std::max(1.0, tmax);
+    while (solver->time() < tmax - eps && (nmax < 0 || solver->nsteps() - step0 < nmax)) {
+      const double tstop = std::min(tnext, tmax);
+      solver->step(tstop - solver->time());
+      solver->check_finite();
+      ev.write(solver->diagnostics());
+      if (solver->time() >= tstop - eps) {
+        if (solver->time() >= tnext - eps) {
+          write_snap(isnap++);
+          tnext = isnap * dtout;
+        }
+      }
+      const auto now = clock::now();
+      if (std::chrono::duration<double>(now - last_progress).count() > progress_every) {
+        last_progress = now;
+        const double el = std::chrono::duration<double>(now - t0).count();
+        const double frac = (solver->time() - tstart) / std::max(tmax - tstart, 1e-300);
+        std::cout << "step " << solver->nsteps() << "  t = " << std::setprecision(6) << solver->time()
+                  << "  dt = " << solver->dt() << "  " << std::setprecision(3) << 100 * frac << " %  ETA "
+                  << std::setprecision(3) << (frac > 0 ? el * (1 - frac) / frac : 0.0) << " s\n"
+                  << std::flush;
+      }
+    }
+    ev.flush();
+    const double wall = std::chrono::duration<double>(clock::now() - t0).count();
+    const long long nst = solver->nsteps() - step0;
+    std::cout << spec.name << ": " << nst << " steps to t = " << solver->time() << " in " << wall
+              << " s (" << (wall > 0 ? double(n) * nst / wall : 0.0) << " particle updates/s)\n";
+    if (std::fabs(solver->time() - last_snap_time) > eps) write_snap(isnap++);  // final state
+    ex.profiler()->print(std::cout);
+    return spec.analyse ? spec.analyse(*solver, scene, cl.out_dir) : 0;
+  } catch (const NonFiniteError& e) {
+    std::cerr << spec.name << ": stopped: " << e.what() << "; the last good snapshot is kept in " << cl.out_dir << "\n";
+    return 3;
+  } catch (const io::IoError& e) {
+    std::cerr << spec.name << ": error: " << e.what() << "\n";
+    return 2;
+  } catch (const config::ConfigError& e) {
+    std::cerr << spec.name << ": error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << spec.name << ": error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace mote::app

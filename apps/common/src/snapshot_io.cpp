@@ -1,0 +1,131 @@
+// Solver <-> io::Snapshot (see snapshot_io.hpp).
+#include "mote/app/snapshot_io.hpp"
+
+#include <map>
+#include <sstream>
+
+namespace mote::app {
+
+namespace {
+constexpr int ntypes = 8;  // Phantom's maxtypes in a standard build is larger; 8 covers gas..dust
+}
+
+io::Snapshot make_snapshot(const Solver& solver, const std::string& scene_toml) {
+  Solver& s = const_cast<Solver&>(solver);
+  const ParticleSet& ps = s.particles();
+  const HydroFields& f = solver.fields();
+  const HydroParams& p = solver.params();
+  const std::size_t n = ps.size();
+  const int D = solver.dim();
+  io::Snapshot snap;
+  snap.header_string["fileident"] = "FT:Phantom Mote SPH snapshot";
+  snap.header_string["mote_scene"] = scene_toml;
+  snap.header_real["time"] = solver.time();
+  snap.header_real["dtnext"] = solver.dt();
+  snap.header_real["gamma"] = p.eos == Eos::Adiabatic ? p.gamma : 1.0;
+  snap.header_real["hfact"] = p.hfact;
+  snap.header_real["polyk"] = p.eos == Eos::Adiabatic ? 0.0 : p.cs0 * p.cs0;
+  snap.header_real["udist"] = 1.0;
+  snap.header_real["umass"] = 1.0;
+  snap.header_real["utime"] = 1.0;
+  snap.header_real["umagfd"] = 1.0;
+  snap.header_int["nparttot"] = static_cast<long long>(n);
+  snap.header_int["ntypes"] = ntypes;
+  snap.header_int["ndim"] = D;
+  snap.header_int["nstep"] = solver.nsteps();
+  snap.header_int["isink"] = 0;
+  snap.header_int["ieos"] = p.eos == Eos::Adiabatic ? 2 : (p.eos == Eos::Isothermal ? 1 : 3);
+  {
+    std::vector<double> lo = solver.box_lo(), hi = solver.box_hi();
+    std::vector<bool> per = solver.box_periodic();
+    const char* names[3] = {"x", "y", "z"};
+    for (int d = 0; d < D; ++d) {
+      snap.header_real[std::string(names[d]) + "min"] = lo[d];
+      snap.header_real[std::string(names[d]) + "max"] = hi[d];
+      snap.header_int[std::string("periodic_") + names[d]] = per[d] ? 1 : 0;
+    }
+  }
+  // massoftype / npartoftype: masses must be uniform within a type (Phantom's convention).
+  std::vector<double> massoftype(ntypes, 0.0);
+  std::vector<long long> npartoftype(ntypes, 0);
+  const Real* m = ps.data(f.m);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int t = ps.itype[i] - 1;
+    if (t < 0 || t >= ntypes) throw io::IoError("snapshot: particle type out of range");
+    if (npartoftype[t] == 0) massoftype[t] = m[i];
+    else if (massoftype[t] != m[i])
+      throw io::IoError("snapshot: particles of one type must share one mass (Phantom massoftype)");
+    ++npartoftype[t];
+  }
+  snap.header_real_array["massoftype"] = massoftype;
+  snap.header_int_array["npartoftype"] = npartoftype;
+
+  for (std::size_t k = 0; k < ps.nfields(); ++k) {
+    const FieldRef h = ps.handle(static_cast<int>(k));
+    const FieldInfo& info = ps.info(h);
+    if (!info.output && !info.restart) continue;
+    io::Snapshot::RealArray arr;
+    arr.name = info.name;
+    const bool vec3 = h.ncomp == D && D < 3 && (info.name == "xyz" || info.name == "vxyz" || info.name == "fxyz");
+    arr.ncomp = vec3 ? 3 : h.ncomp;
+    arr.data.assign(n * arr.ncomp, 0.0);
+    for (int c = 0; c < h.ncomp; ++c) {
+      const Real* a = ps.data(h, c);
+      for (std::size_t i = 0; i < n; ++i) arr.data[i * arr.ncomp + c] = a[i];
+    }
+    snap.particle_real.push_back(std::move(arr));
+  }
+  snap.particle_int8.emplace_back("itype", ps.itype);
+  snap.particle_int64.emplace_back("iorig", ps.id);
+  return snap;
+}
+
+void restore_snapshot(Solver& solver, const io::Snapshot& snap, const std::string& path) {
+  ParticleSet& ps = solver.particles();
+  const HydroFields& f = solver.fields();
+  const std::size_t n = snap.npart();
+  if (n == 0) throw io::IoError(path + ": snapshot holds no particles");
+  auto header_int = [&](const char* key) {
+    auto it = snap.header_int.find(key);
+    if (it == snap.header_int.end()) throw io::IoError(path + ": header lacks '" + key + "'");
+    return it->second;
+  };
+  auto header_real = [&](const char* key) {
+    auto it = snap.header_real.find(key);
+    if (it == snap.header_real.end()) throw io::IoError(path + ": header lacks '" + key + "'");
+    return it->second;
+  };
+  if (header_int("ndim") != solver.dim()) {
+    std::ostringstream os;
+    os << path << ": snapshot is " << header_int("ndim") << "D but the scene is " << solver.dim() << "D";
+    throw io::IoError(os.str());
+  }
+  ps.resize(n);
+  const auto* itype = snap.find_int8("itype");
+  const auto* iorig = snap.find_int64("iorig");
+  if (!itype || !iorig) throw io::IoError(path + ": snapshot lacks 'itype' or 'iorig' (not a Mote restart file)");
+  ps.itype = *itype;
+  ps.id = *iorig;
+  for (std::size_t k = 0; k < ps.nfields(); ++k) {
+    const FieldRef h = ps.handle(static_cast<int>(k));
+    const FieldInfo& info = ps.info(h);
+    if (!info.restart) continue;
+    const io::Snapshot::RealArray* arr = snap.find_real(info.name);
+    if (!arr) throw io::IoError(path + ": snapshot lacks particle array '" + info.name + "' needed to restart");
+    if (arr->ncomp < h.ncomp) throw io::IoError(path + ": array '" + info.name + "' has too few components");
+    for (int c = 0; c < h.ncomp; ++c) {
+      Real* a = ps.data(h, c);
+      for (std::size_t i = 0; i < n; ++i) a[i] = static_cast<Real>(arr->data[i * arr->ncomp + c]);
+    }
+  }
+  const auto mt = snap.header_real_array.find("massoftype");
+  if (mt == snap.header_real_array.end()) throw io::IoError(path + ": header lacks 'massoftype'");
+  Real* m = ps.data(f.m);
+  for (std::size_t i = 0; i < n; ++i) m[i] = static_cast<Real>(mt->second.at(ps.itype[i] - 1));
+  solver.set_time(header_real("time"));
+  solver.set_dt(header_real("dtnext"));
+  solver.set_nsteps(header_int("nstep"));
+  solver.force_rebuild();
+}
+
+}  // namespace mote::app

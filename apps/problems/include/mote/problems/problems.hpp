@@ -1,0 +1,34 @@
+// The hydrodynamics test problems: scene keys, set-up, and comparison with the exact solution.
+// Each app is a thin main() over one AppSpec; tests and studies use the same specs in memory.
+#pragma once
+#include <string>
+
+#include "mote/app/app.hpp"
+
+namespace mote::problems {
+
+struct Norms {
+  double l1_rho = 0, l1_v = 0, l1_P = 0;   // volume-weighted L1 errors
+  double l2_rho = 0, l2_v = 0;             // L2 errors
+  std::size_t npart = 0;
+};
+
+// Sod shock tube (Sod 1978), 1D or 3D, periodic in x on [-1, 1] with the discontinuity at x = 0;
+// errors over |x| <= 0.5 against the exact Riemann solution.
+app::AppSpec sod_spec();
+Norms sod_errors(const Solver& s, const config::Scene& sc, const std::string& csv_path = "");
+
+// Linear sound wave (amplitude setup.amplitude, relative) travelling in +x through a periodic box,
+// 1D-3D; errors after run.tmax relative to the wave's velocity amplitude c A.
+app::AppSpec soundwave_spec();
+Norms soundwave_errors(const Solver& s, const config::Scene& sc, const std::string& csv_path = "");
+
+// Sedov-Taylor blast wave in 3D: energy setup.energy spread over the central particles with the
+// kernel; errors in rho, v_r, P against the similarity solution inside the shock.
+app::AppSpec sedov_spec();
+Norms sedov_errors(const Solver& s, const config::Scene& sc, const std::string& csv_path = "");
+
+// Uniform periodic box (the benchmark's scene): lattice with small random velocities.
+app::AppSpec box_spec();
+
+}  // namespace mote::problems

@@ -1,0 +1,4 @@
+// mote-sedov: thin app over problems::sedov_spec() (set-up, run loop and analysis live there).
+#include "mote/problems/problems.hpp"
+
+int main(int argc, char** argv) { return mote::app::run_app(mote::problems::sedov_spec(), argc, argv); }

@@ -1,0 +1,32 @@
+# backends/: the Serial, Threads (std::thread pool) and OpenMP runners behind the parallel patterns,
+# selected at build time by MOTE_ENABLE_* and at run time by --backend; a CUDA compile-only check.
+set(MOTE_HAVE_OPENMP ${MOTE_ENABLE_OPENMP})
+set(MOTE_HAVE_THREADS ${MOTE_ENABLE_THREADS})
+set(MOTE_HAVE_SIMD ${MOTE_ENABLE_SIMD})
+configure_file(include/mote/backends/build_config.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/include/mote/backends/build_config.hpp)
+target_include_directories(mote_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
+target_sources(mote_core PRIVATE src/thread_pool.cpp)
+if(MOTE_ENABLE_OPENMP)
+  target_link_libraries(mote_core PUBLIC OpenMP::OpenMP_CXX)
+endif()
+
+if(MOTE_ENABLE_CUDA_CHECK)
+  # Compiles the density loop body for the device with nvcc: proof that loop bodies are
+  # device-clean (no virtual calls, allocation or exceptions). Nothing runs on a GPU here.
+  set(_cu_obj ${CMAKE_CURRENT_BINARY_DIR}/density_check.o)
+  add_custom_command(
+    OUTPUT ${_cu_obj}
+    COMMAND ${MOTE_CUDA_COMPILER} -std=c++17 -arch=sm_90 -c
+            ${CMAKE_CURRENT_SOURCE_DIR}/cuda/density_check.cu -o ${_cu_obj}
+            -I${CMAKE_SOURCE_DIR}/core/include -I${CMAKE_SOURCE_DIR}/physics/include
+            -I${CMAKE_CURRENT_SOURCE_DIR}/include -I${CMAKE_CURRENT_BINARY_DIR}/include
+            $<$<BOOL:${MOTE_USE_FLOAT}>:-DMOTE_USE_FLOAT>
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cuda/density_check.cu
+            ${CMAKE_SOURCE_DIR}/physics/include/mote/physics/kernels.hpp
+            ${CMAKE_SOURCE_DIR}/physics/include/mote/physics/hydro/density.hpp
+    COMMENT "nvcc: compiling the density loop body for sm_90 (compile-only check)")
+  add_custom_target(mote_cuda_check ALL DEPENDS ${_cu_obj})
+endif()

@@ -1,0 +1,28 @@
+# Build options of Mote. Every option is prefixed MOTE_.
+option(MOTE_ENABLE_OPENMP  "Build the OpenMP(+SIMD) CPU backend" ON)
+option(MOTE_ENABLE_THREADS "Build the std::thread pool CPU backend" ON)
+option(MOTE_ENABLE_SIMD    "Use std::experimental::simd in CPU pair loops (scalar path otherwise)" ON)
+option(MOTE_USE_FLOAT      "Single precision particle fields (double by default)" OFF)
+option(MOTE_NATIVE         "Compile for the build machine's CPU (-march=native)" ON)
+option(MOTE_BUILD_TESTS    "Build the test suite" ON)
+option(MOTE_BUILD_APPS     "Build the apps" ON)
+option(MOTE_BUILD_BENCH    "Build mote-bench" ON)
+
+# CUDA: a compile-only target (no GPU is needed) whenever nvcc is found.
+set(MOTE_CUDA_COMPILER "/usr/local/cuda/bin/nvcc" CACHE FILEPATH "nvcc used for the CUDA compile check")
+if(EXISTS "${MOTE_CUDA_COMPILER}")
+  set(_mote_cuda_default ON)
+else()
+  set(_mote_cuda_default OFF)
+endif()
+option(MOTE_ENABLE_CUDA_CHECK "Compile the device loop bodies with nvcc (compile only)" ${_mote_cuda_default})
+
+# Warning and optimisation flags applied to Mote's own targets.
+add_library(mote_flags INTERFACE)
+add_library(mote::flags ALIAS mote_flags)
+target_compile_options(mote_flags INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -fno-math-errno>
+  $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<BOOL:${MOTE_NATIVE}>>:-march=native>)
+if(MOTE_USE_FLOAT)
+  target_compile_definitions(mote_flags INTERFACE MOTE_USE_FLOAT)
+endif()

@@ -1,0 +1,75 @@
+// Neighbour search: a cell-linked list (cells no smaller than the largest search radius, periodic
+// images by minimum image) used to build a cached compressed-sparse-row neighbour list. A pair (i, j)
+// is listed when r_ij < max(rad_i, rad_j), so the list serves both gather loops over h_i (density)
+// and symmetric loops over max(h_i, h_j) (forces). Lists are built in parallel in two passes (count,
+// scan, fill); each particle's neighbours come in a fixed order, so every backend sees the same list.
+#pragma once
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "mote/core/box.hpp"
+#include "mote/core/execution_space.hpp"
+#include "mote/core/types.hpp"
+
+namespace mote {
+
+template <int D>
+struct CellGrid {
+  Real lo[D] = {};
+  Real cell[D] = {};   // cell edge per dimension
+  int ncell[D] = {};
+  bool periodic[D] = {};
+  std::size_t ncells() const {
+    std::size_t c = 1;
+    for (int d = 0; d < D; ++d) c *= static_cast<std::size_t>(ncell[d]);
+    return c;
+  }
+  MOTE_INLINE int coord(int d, Real x) const {
+    int c = static_cast<int>((x - lo[d]) / cell[d]);
+    return c < 0 ? 0 : (c >= ncell[d] ? ncell[d] - 1 : c);
+  }
+};
+
+template <int D>
+class NeighbourList {
+ public:
+  // Builds the grid from positions and search radii: cells >= max radius. Throws
+  // std::runtime_error when a radius reaches half a periodic box length.
+  static CellGrid<D> make_grid(const ExecutionSpace& ex, const Real* const x[D], const Real* rad,
+                               std::size_t n, const Box<D>& box);
+  // Order of particles along a Morton (Z-order) curve through the cells: new index k holds old
+  // index order[k]. Ties keep their current order.
+  static std::vector<LocalIndex> morton_order(const ExecutionSpace& ex, const Real* const x[D],
+                                              std::size_t n, const CellGrid<D>& grid);
+
+  // Builds the CSR list of every j != i with r_ij < max(rad_i, rad_j).
+  void build(const ExecutionSpace& ex, const Real* const x[D], const Real* rad, std::size_t n,
+             const Box<D>& box);
+
+  std::size_t size() const { return offset_.empty() ? 0 : offset_.size() - 1; }
+  std::size_t total() const { return offset_.empty() ? 0 : static_cast<std::size_t>(offset_.back()); }
+  const std::uint64_t* offsets() const { return offset_.data(); }
+  const LocalIndex* indices() const { return index_.data(); }
+  std::size_t count(std::size_t i) const { return static_cast<std::size_t>(offset_[i + 1] - offset_[i]); }
+  const CellGrid<D>& grid() const { return grid_; }
+  std::size_t bytes() const {
+    return offset_.capacity() * sizeof(std::uint64_t) + index_.capacity() * sizeof(LocalIndex) +
+           (cell_start_.capacity() + cell_parts_.capacity()) * sizeof(LocalIndex);
+  }
+
+ private:
+  CellGrid<D> grid_;
+  std::vector<LocalIndex> cell_start_;   // ncells + 1
+  std::vector<LocalIndex> cell_parts_;   // particles binned by cell
+  std::vector<std::uint64_t> offset_;    // n + 1
+  std::vector<LocalIndex> index_;
+  std::vector<LocalIndex> counts_;
+};
+
+extern template class NeighbourList<1>;
+extern template class NeighbourList<2>;
+extern template class NeighbourList<3>;
+
+}  // namespace mote

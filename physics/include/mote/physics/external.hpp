@@ -1,0 +1,44 @@
+// External forces: uniform gravity and a softened point mass at a fixed position.
+#pragma once
+#include <cmath>
+
+#include "mote/core/types.hpp"
+
+namespace mote {
+
+struct ExternalForces {
+  bool uniform = false;
+  Real g[3] = {0, 0, 0};          // uniform acceleration
+  bool point_mass = false;
+  Real gm = 1;                    // G M of the point mass
+  Real softening = 0;             // Plummer softening length
+  Real centre[3] = {0, 0, 0};
+  bool any() const { return uniform || point_mass; }
+};
+
+// Adds the external acceleration at position x (D components) to acc and returns the potential.
+template <int D>
+MOTE_INLINE Real external_accel(const ExternalForces& ext, const Real* x, Real* acc) {
+  Real phi = 0;
+  if (ext.uniform) {
+    for (int d = 0; d < D; ++d) {
+      acc[d] += ext.g[d];
+      phi -= ext.g[d] * x[d];
+    }
+  }
+  if (ext.point_mass) {
+    Real r2 = ext.softening * ext.softening;
+    Real dx[D];
+    for (int d = 0; d < D; ++d) {
+      dx[d] = x[d] - ext.centre[d];
+      r2 += dx[d] * dx[d];
+    }
+    const Real rinv = 1 / std::sqrt(r2);
+    const Real f = -ext.gm * rinv * rinv * rinv;
+    for (int d = 0; d < D; ++d) acc[d] += f * dx[d];
+    phi -= ext.gm * rinv;
+  }
+  return phi;
+}
+
+}  // namespace mote

@@ -1,0 +1,136 @@
+// Density summation with the smoothing length found per particle by Newton-Raphson on
+// g(h) = sum_b m_b W_ab(h) - m_a (hfact/h)^d = 0 with a bisection fallback, and the grad-h term
+// Omega_a = 1 + h_a/(d rho_a) sum_b m_b dW_ab/dh (Springel & Hernquist 2002; Price 2012 sec. 2.7).
+// Gather form: particle a writes only its own h, rho, Omega, div v.
+#pragma once
+#include <cmath>
+#include <cstdint>
+
+#include "mote/core/box.hpp"
+#include "mote/core/types.hpp"
+#include "mote/physics/kernels.hpp"
+
+namespace mote {
+
+template <int D, class K>
+struct DensityFunctor {
+  using Kern = KernelND<K, D>;
+  const Real* x[D];
+  const Real* m;
+  const Real* rlist;          // radius up to which the cached list of a is complete
+  const std::uint64_t* off;
+  const LocalIndex* nbr;
+  Box<D> box;
+  Real hfact, tol;
+  int maxit;
+  Real* h;
+  Real* rho;
+  Real* omega;
+  std::uint8_t* status;       // 0 converged, 1 list too short (rebuild), 2 no convergence
+
+  MOTE_INLINE void sums(std::size_t a, Real ha, Real& rsum, Real& dsum) const {
+    const Real hinv = 1 / ha;
+    const Real rmax2 = (Kern::radius * ha) * (Kern::radius * ha);
+    rsum = m[a] * Kern::w(0, hinv);
+    dsum = m[a] * Kern::dwdh(0, hinv);
+    for (std::uint64_t k = off[a]; k < off[a + 1]; ++k) {
+      const LocalIndex b = nbr[k];
+      Real r2 = 0;
+      for (int d = 0; d < D; ++d) {
+        const Real dx = box.wrap_dx(d, x[d][a] - x[d][b]);
+        r2 += dx * dx;
+      }
+      if (r2 >= rmax2) continue;
+      const Real r = std::sqrt(r2);
+      rsum += m[b] * Kern::w(r, hinv);
+      dsum += m[b] * Kern::dwdh(r, hinv);
+    }
+  }
+
+  MOTE_INLINE void operator()(std::size_t a) const {
+    Real ha = h[a];
+    Real lo = 0, hi = 0;  // bisection bracket (hi == 0: none yet)
+    std::uint8_t st = 2;
+    Real rsum = 0, dsum = 0;
+    for (int it = 0; it < maxit; ++it) {
+      if (Kern::radius * ha > rlist[a]) {
+        st = 1;
+        break;
+      }
+      sums(a, ha, rsum, dsum);
+      Real hd = hfact / ha;
+      Real rho_h = m[a];
+      for (int d = 0; d < D; ++d) rho_h *= hd;
+      const Real g = rsum - rho_h;
+      const Real gp = dsum + D * rho_h / ha;
+      if (g > 0) hi = ha;  // too much mass inside: h too large
+      else lo = ha;
+      Real hnew = gp > 0 ? ha - g / gp : Real(-1);
+      const bool bracketed = hi > 0 && lo > 0;
+      if (!(hnew > lo && (hi == 0 || hnew < hi))) {
+        // Newton left the bracket: bisect, or expand/shrink until bracketed
+        hnew = bracketed ? Real(0.5) * (lo + hi) : (hi == 0 ? ha * Real(1.25) : ha * Real(0.8));
+      }
+      if (std::fabs(hnew - ha) < tol * ha) {
+        st = 0;
+        break;
+      }
+      ha = hnew;
+    }
+    status[a] = st;
+    h[a] = ha;
+    if (st == 0) {
+      rho[a] = rsum;
+      omega[a] = 1 + ha * dsum / (D * rsum);
+    }
+  }
+};
+
+// Velocity divergence (and curl magnitude for D > 1) at the converged h:
+// (div v)_a = -1/(Omega_a rho_a) sum_b m_b v_ab . grad_a W_ab(h_a).
+template <int D, class K>
+struct VelocityDerivsFunctor {
+  using Kern = KernelND<K, D>;
+  const Real* x[D];
+  const Real* v[D];
+  const Real* m;
+  const Real* h;
+  const Real* rho;
+  const Real* omega;
+  const std::uint64_t* off;
+  const LocalIndex* nbr;
+  Box<D> box;
+  Real* divv;
+  Real* curlv;   // may be null
+
+  MOTE_INLINE void operator()(std::size_t a) const {
+    const Real ha = h[a], hinv = 1 / ha;
+    const Real rmax2 = (Kern::radius * ha) * (Kern::radius * ha);
+    Real div = 0, c[3] = {0, 0, 0};
+    for (std::uint64_t k = off[a]; k < off[a + 1]; ++k) {
+      const LocalIndex b = nbr[k];
+      Real dx[D], r2 = 0;
+      for (int d = 0; d < D; ++d) {
+        dx[d] = box.wrap_dx(d, x[d][a] - x[d][b]);
+        r2 += dx[d] * dx[d];
+      }
+      if (r2 >= rmax2 || r2 <= 0) continue;
+      const Real r = std::sqrt(r2);
+      const Real fr = m[b] * Kern::grad(r, hinv) / r;  // grad W = dx * fr / m_b
+      Real dv[D];
+      for (int d = 0; d < D; ++d) dv[d] = v[d][a] - v[d][b];
+      for (int d = 0; d < D; ++d) div += dv[d] * dx[d] * fr;
+      if constexpr (D == 2) c[2] += (dv[1] * dx[0] - dv[0] * dx[1]) * fr;
+      if constexpr (D == 3) {
+        c[0] += (dv[2] * dx[1] - dv[1] * dx[2]) * fr;
+        c[1] += (dv[0] * dx[2] - dv[2] * dx[0]) * fr;
+        c[2] += (dv[1] * dx[0] - dv[0] * dx[1]) * fr;
+      }
+    }
+    const Real f = -1 / (omega[a] * rho[a]);
+    divv[a] = f * div;
+    if (curlv) curlv[a] = std::fabs(f) * std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+  }
+};
+
+}  // namespace mote

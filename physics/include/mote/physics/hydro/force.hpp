@@ -1,0 +1,100 @@
+// The SPH hydrodynamic force and energy equation with grad-h terms (Price 2012, eqs. 30-37),
+// artificial viscosity in the signal-velocity form (Monaghan 1997) applied to approaching pairs,
+// artificial conductivity with v_sig = sqrt(|P_a - P_b|/rho_ab) (Price 2008), and the maximum
+// signal speed for the Courant condition. Gather form: particle a writes only its own sums.
+#pragma once
+#include <cmath>
+#include <cstdint>
+
+#include "mote/core/box.hpp"
+#include "mote/core/types.hpp"
+#include "mote/physics/kernels.hpp"
+
+namespace mote {
+
+namespace hydro {
+// Signal speed of an approaching pair, v_sig = 1/2 (c_a + c_b - beta v_ab.r_ab) (PHYSICS.md 1.3).
+MOTE_INLINE Real signal_speed(Real ca, Real cb, Real beta, Real vdotr) {
+  return Real(0.5) * (ca + cb - beta * vdotr);
+}
+}  // namespace hydro
+
+template <int D, class K>
+struct HydroForceFunctor {
+  using Kern = KernelND<K, D>;
+  const Real* x[D];
+  const Real* v[D];
+  const Real* m;
+  const Real* h;
+  const Real* rho;
+  const Real* omega;
+  const Real* P;
+  const Real* cs;
+  const Real* u;       // null when u is not evolved (no conductivity then)
+  const Real* alpha;   // per-particle viscosity parameter, null: constant alpha_const
+  Real alpha_const;
+  Real beta, alpha_u;
+  const std::uint64_t* off;
+  const LocalIndex* nbr;
+  Box<D> box;
+  Real* acc[D];
+  Real* dudt;          // null when u is not evolved
+  Real* vsigmax;
+
+  MOTE_INLINE void operator()(std::size_t a) const {
+    const Real ha = h[a], hainv = 1 / ha;
+    const Real pa = P[a] / (omega[a] * rho[a] * rho[a]);
+    const Real ca = cs[a];
+    const Real alpha_a = alpha ? alpha[a] : alpha_const;
+    Real fa[D];
+    for (int d = 0; d < D; ++d) fa[d] = 0;
+    Real du_p = 0, du_diss = 0, vsig_a = ca;
+    for (std::uint64_t k = off[a]; k < off[a + 1]; ++k) {
+      const LocalIndex b = nbr[k];
+      const Real hb = h[b];
+      Real dx[D], r2 = 0;
+      for (int d = 0; d < D; ++d) {
+        dx[d] = box.wrap_dx(d, x[d][a] - x[d][b]);
+        r2 += dx[d] * dx[d];
+      }
+      const Real hmax = ha > hb ? ha : hb;
+      if (r2 >= Kern::radius * Kern::radius * hmax * hmax || r2 <= 0) continue;
+      const Real r = std::sqrt(r2);
+      const Real rinv = 1 / r;
+      const Real hbinv = 1 / hb;
+      const Real Fa = r < Kern::radius * ha ? Kern::grad(r, hainv) : Real(0);
+      const Real Fb = r < Kern::radius * hb ? Kern::grad(r, hbinv) : Real(0);
+      Real vdotr = 0;
+      for (int d = 0; d < D; ++d) vdotr += (v[d][a] - v[d][b]) * dx[d];
+      vdotr *= rinv;
+      const Real pb = P[b] / (omega[b] * rho[b] * rho[b]);
+      const Real mb = m[b];
+      // pressure: -m_b [P_a/(Omega_a rho_a^2) F_a + P_b/(Omega_b rho_b^2) F_b] r_hat
+      Real fr = -mb * (pa * Fa + pb * Fb);
+      du_p += mb * vdotr * Fa;
+      const Real cb = cs[b];
+      const Real vs_dt = Real(0.5) * (ca + cb + beta * std::fabs(vdotr));
+      vsig_a = vs_dt > vsig_a ? vs_dt : vsig_a;
+      const Real Fbar = Real(0.5) * (Fa + Fb);
+      const Real rhobar = Real(0.5) * (rho[a] + rho[b]);
+      if (vdotr < 0) {
+        const Real alpha_ab = Real(0.5) * (alpha_a + (alpha ? alpha[b] : alpha_const));
+        const Real vsig = hydro::signal_speed(ca, cb, beta, vdotr);
+        const Real visc = mb * alpha_ab * vsig * vdotr * Fbar / rhobar;
+        fr += visc;
+        du_diss -= Real(0.5) * visc * vdotr;
+      }
+      if (u && alpha_u > 0) {
+        const Real vsigu = std::sqrt(std::fabs(P[a] - P[b]) / rhobar);
+        du_diss += mb * alpha_u * vsigu * (u[a] - u[b]) * Fbar / rhobar;
+      }
+      fr *= rinv;
+      for (int d = 0; d < D; ++d) fa[d] += fr * dx[d];
+    }
+    for (int d = 0; d < D; ++d) acc[d][a] = fa[d];
+    if (dudt) dudt[a] = pa * du_p + du_diss;
+    vsigmax[a] = vsig_a;
+  }
+};
+
+}  // namespace mote

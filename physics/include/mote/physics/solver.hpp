@@ -1,0 +1,93 @@
+// The hydrodynamics solver: particles, the neighbour list, and one global leapfrog (kick-drift-kick)
+// step with Courant and force limits (PHYSICS.md 1.3). The integrator is a thin sequence of module
+// launches: rebuild list if needed -> density/h -> velocity derivatives -> viscosity switch -> EOS ->
+// hydro force -> external forces. Solver is the dimension-free interface; HydroSolver<D> implements
+// it for D = 1, 2, 3 with the kernel chosen at run time and fixed at compile time inside each launch.
+#pragma once
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "mote/core/box.hpp"
+#include "mote/core/execution_space.hpp"
+#include "mote/core/fields.hpp"
+#include "mote/core/neighbours.hpp"
+#include "mote/physics/external.hpp"
+#include "mote/physics/hydro/params.hpp"
+
+namespace mote {
+
+// Thrown when a field becomes NaN or infinite; names the particle, field and time.
+struct NonFiniteError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Diagnostics {
+  double time = 0, dt = 0;
+  double ekin = 0, etherm = 0, epot = 0, etot = 0;
+  double mom[3] = {0, 0, 0};
+  double totmom = 0;      // |sum m v|
+  double mom_scale = 0;   // sum m |v| (scale for relative momentum conservation)
+  double angmom = 0;
+  double rhomax = 0, rhomean = 0;
+  double alphamax = 0;
+  double mass = 0;
+};
+
+// Field handles of the hydro module (Phantom names where they are written).
+struct HydroFields {
+  FieldRef x, v, a, h, m, rho, omega, u, dudt, alpha, divv, curlv, P, cs, vsig, vpred, upred, rlist,
+      xbuild;
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  virtual int dim() const = 0;
+  virtual ParticleSet& particles() = 0;
+  virtual const HydroFields& fields() const = 0;
+  virtual const HydroParams& params() const = 0;
+  virtual const ExecutionSpace& exec() const = 0;
+  virtual std::vector<double> box_lo() const = 0;
+  virtual std::vector<double> box_hi() const = 0;
+  virtual std::vector<bool> box_periodic() const = 0;
+
+  // Computes the derivatives and the first time step at the current state (call once after set-up).
+  virtual void initialise() = 0;
+  // Advances the state by dt() (or by at most dt_max when given).
+  virtual void step(double dt_max = 0) = 0;
+  // The next neighbour search starts afresh (after a snapshot, so a restart continues identically).
+  virtual void force_rebuild() = 0;
+  virtual Diagnostics diagnostics() const = 0;
+  // Throws NonFiniteError when any particle field holds a NaN or infinity.
+  virtual void check_finite() const = 0;
+
+  double time() const { return time_; }
+  double dt() const { return dt_next_; }
+  long long nsteps() const { return nsteps_; }
+  long long nrebuilds() const { return nrebuilds_; }
+  void set_time(double t) { time_ = t; }
+  void set_dt(double dt) { dt_next_ = dt; }
+  void set_nsteps(long long n) { nsteps_ = n; }
+  std::size_t neighbour_pairs() const { return npairs_; }
+
+ protected:
+  double time_ = 0, dt_next_ = 0;
+  long long nsteps_ = 0, nrebuilds_ = 0;
+  std::size_t npairs_ = 0;
+};
+
+struct SolverConfig {
+  HydroParams hydro;
+  ExternalForces external;
+  std::vector<double> box_lo, box_hi;
+  std::vector<bool> periodic;
+  bool fixed_particles = false;  // particles held fixed (diffusion tests)
+};
+
+// Creates the solver for config.hydro.dim with an empty particle set; the caller fills positions,
+// velocities, masses, h and u via particles()/fields() and then calls initialise().
+std::unique_ptr<Solver> make_solver(const SolverConfig& config, const ExecutionSpace& ex);
+
+}  // namespace mote

@@ -1,0 +1,503 @@
+// HydroSolver<D>: fields, neighbour-list upkeep and the kick-drift-kick step (see solver.hpp).
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "mote/core/parallel.hpp"
+#include "mote/physics/hydro/density.hpp"
+#include "mote/physics/hydro/eos.hpp"
+#include "mote/physics/hydro/force.hpp"
+#include "mote/physics/solver.hpp"
+
+namespace mote {
+
+namespace {
+
+template <int D>
+class HydroSolver final : public Solver {
+ public:
+  HydroSolver(const SolverConfig& cfg, const ExecutionSpace& ex)
+      : p_(cfg.hydro), ext_(cfg.external), ex_(ex), fixed_(cfg.fixed_particles) {
+    for (int d = 0; d < D; ++d) {
+      box_.lo[d] = static_cast<Real>(cfg.box_lo.at(d));
+      box_.hi[d] = static_cast<Real>(cfg.box_hi.at(d));
+      box_.periodic[d] = cfg.periodic.at(d);
+    }
+    // Output fields first, in Phantom's order.
+    f_.x = ps_.add_field({"xyz", D, true, true});
+    f_.v = ps_.add_field({"vxyz", D, true, true});
+    f_.h = ps_.add_field({"h", 1, true, true});
+    if (p_.evolve_u()) f_.u = ps_.add_field({"u", 1, true, true});
+    f_.rho = ps_.add_field({"rho", 1, true, false});
+    f_.a = ps_.add_field({"fxyz", D, false, true});
+    if (p_.evolve_u()) f_.dudt = ps_.add_field({"dudt", 1, false, true});
+    if (p_.visc_switch != ViscositySwitch::None) f_.alpha = ps_.add_field({"alpha", 1, true, true});
+    f_.divv = ps_.add_field({"divv", 1, true, true});
+    if (p_.visc_switch == ViscositySwitch::CullenDehnen && D > 1)
+      f_.curlv = ps_.add_field({"curlv", 1, false, false});
+    f_.m = ps_.add_field({"mass", 1, false, false});
+    f_.omega = ps_.add_field({"omega", 1, false, false});
+    f_.P = ps_.add_field({"pressure", 1, false, false});
+    f_.cs = ps_.add_field({"cs", 1, false, false});
+    f_.vsig = ps_.add_field({"vsigmax", 1, false, false});
+    f_.vpred = ps_.add_field({"vpred", D, false, false});
+    if (p_.evolve_u()) f_.upred = ps_.add_field({"upred", 1, false, false});
+    f_.rlist = ps_.add_field({"rlist", 1, false, false});
+    f_.xbuild = ps_.add_field({"xbuild", D, false, false});
+  }
+
+  int dim() const override { return D; }
+  ParticleSet& particles() override { return ps_; }
+  const HydroFields& fields() const override { return f_; }
+  const HydroParams& params() const override { return p_; }
+  const ExecutionSpace& exec() const override { return ex_; }
+  std::vector<double> box_lo() const override { return std::vector<double>(box_.lo, box_.lo + D); }
+  std::vector<double> box_hi() const override { return std::vector<double>(box_.hi, box_.hi + D); }
+  std::vector<bool> box_periodic() const override { return std::vector<bool>(box_.periodic, box_.periodic + D); }
+  void force_rebuild() override { rebuild_next_ = true; }
+
+  void initialise() override {
+    const std::size_t n = ps_.size();
+    if (n == 0) throw std::runtime_error("solver has no particles");
+    if (f_.alpha.valid()) {
+      Real* al = ps_.data(f_.alpha);
+      for (std::size_t i = 0; i < n; ++i) al[i] = p_.alpha;
+    }
+    copy_predictor(0);
+    rebuild_next_ = true;
+    derivs(0);
+    dt_next_ = timestep();
+  }
+
+  void step(double dt_max) override {
+    double dt = dt_next_;
+    if (dt_max > 0 && dt > dt_max) dt = dt_max;
+    const Real hdt = Real(0.5 * dt);
+    const std::size_t n = ps_.size();
+    kick(hdt);
+    if (!fixed_) {
+      // drift, with the smoothing length predicted from dh/dt = h div v / d
+      Real* x[D];
+      const Real* v[D];
+      for (int d = 0; d < D; ++d) {
+        x[d] = ps_.data(f_.x, d);
+        v[d] = ps_.data(f_.v, d);
+      }
+      Real* h = ps_.data(f_.h);
+      const Real* divv = ps_.data(f_.divv);
+      const Box<D> box = box_;
+      const Real rdt = Real(dt);
+      parallel_for(ex_, "step::drift", n, [=](std::size_t i) {
+        for (int d = 0; d < D; ++d) x[d][i] = box.wrap_x(d, x[d][i] + rdt * v[d][i]);
+        Real fac = 1 + rdt * divv[i] / D;
+        fac = std::clamp(fac, Real(0.8), Real(1.25));
+        h[i] *= fac;
+      });
+    }
+    copy_predictor(hdt);
+    derivs(dt);
+    kick(hdt);
+    time_ += dt;
+    ++nsteps_;
+    dt_next_ = timestep();
+  }
+
+  Diagnostics diagnostics() const override {
+    Diagnostics dg;
+    const std::size_t n = ps_.size();
+    const Real* m = ps_.data(f_.m);
+    const Real* rho = ps_.data(f_.rho);
+    const Real* x[D];
+    const Real* v[D];
+    for (int d = 0; d < D; ++d) {
+      x[d] = ps_.data(f_.x, d);
+      v[d] = ps_.data(f_.v, d);
+    }
+    const Real* u = f_.u.valid() ? ps_.data(f_.u) : nullptr;
+    const ExternalForces ext = ext_;
+    // Sums in double whatever the working precision, in fixed blocks (reproducible).
+    auto sum = [&](const char* label, auto&& term) {
+      return parallel_reduce<Sum<double>>(ex_, label, n,
+                                          [&](std::size_t i, double& s) { s += term(i); });
+    };
+    dg.time = time_;
+    dg.dt = dt_next_;
+    dg.mass = sum("diag::sums", [&](std::size_t i) { return double(m[i]); });
+    dg.ekin = sum("diag::sums", [&](std::size_t i) {
+      double v2 = 0;
+      for (int d = 0; d < D; ++d) v2 += double(v[d][i]) * v[d][i];
+      return 0.5 * m[i] * v2;
+    });
+    if (u) dg.etherm = sum("diag::sums", [&](std::size_t i) { return double(m[i]) * u[i]; });
+    if (ext.any())
+      dg.epot = sum("diag::sums", [&](std::size_t i) {
+        Real xi[D], acc[D];
+        for (int d = 0; d < D; ++d) {
+          xi[d] = x[d][i];
+          acc[d] = 0;
+        }
+        return double(m[i]) * external_accel<D>(ext, xi, acc);
+      });
+    dg.etot = dg.ekin + dg.etherm + dg.epot;
+    for (int d = 0; d < D; ++d)
+      dg.mom[d] = sum("diag::sums", [&](std::size_t i) { return double(m[i]) * v[d][i]; });
+    dg.totmom = std::sqrt(dg.mom[0] * dg.mom[0] + dg.mom[1] * dg.mom[1] + dg.mom[2] * dg.mom[2]);
+    dg.mom_scale = sum("diag::sums", [&](std::size_t i) {
+      double v2 = 0;
+      for (int d = 0; d < D; ++d) v2 += double(v[d][i]) * v[d][i];
+      return m[i] * std::sqrt(v2);
+    });
+    if constexpr (D >= 2) {
+      dg.angmom = sum("diag::sums", [&](std::size_t i) {
+        return double(m[i]) * (double(x[0][i]) * v[1][i] - double(x[1][i]) * v[0][i]);
+      });
+    }
+    dg.rhomax = parallel_reduce<Max<double>>(ex_, "diag::sums", n,
+                                             [&](std::size_t i, double& s) { s = std::max(s, double(rho[i])); });
+    dg.rhomean = sum("diag::sums", [&](std::size_t i) { return double(rho[i]); }) / double(n);
+    if (f_.alpha.valid()) {
+      const Real* al = ps_.data(f_.alpha);
+      dg.alphamax = parallel_reduce<Max<double>>(ex_, "diag::sums", n,
+                                                 [&](std::size_t i, double& s) { s = std::max(s, double(al[i])); });
+    } else {
+      dg.alphamax = p_.alpha;
+    }
+    return dg;
+  }
+
+  void check_finite() const override {
+    const std::size_t n = ps_.size();
+    for (std::size_t k = 0; k < ps_.nfields(); ++k) {
+      const FieldRef f = ps_.handle(static_cast<int>(k));
+      const FieldInfo& info = ps_.info(f);
+      if (!info.output && !info.restart) continue;
+      for (int c = 0; c < f.ncomp; ++c) {
+        const Real* a = ps_.data(f, c);
+        const std::size_t bad = parallel_reduce<Min<std::size_t>>(
+            ex_, "step::check_finite", n,
+            [=](std::size_t i, std::size_t& s) { if (!std::isfinite(a[i]) && i < s) s = i; });
+        if (bad < n) {
+          std::ostringstream os;
+          os.precision(10);
+          os << "non-finite value " << a[bad] << " in field '" << info.name << "' (component " << c
+             << ") of particle " << ps_.id[bad] << " at t = " << time_ << " (step " << nsteps_ << ")";
+          throw NonFiniteError(os.str());
+        }
+      }
+    }
+  }
+
+ private:
+  void kick(Real hdt) {
+    const std::size_t n = ps_.size();
+    if (!fixed_) {
+      Real* v[D];
+      const Real* a[D];
+      for (int d = 0; d < D; ++d) {
+        v[d] = ps_.data(f_.v, d);
+        a[d] = ps_.data(f_.a, d);
+      }
+      parallel_for(ex_, "step::kick", n, [=](std::size_t i) {
+        for (int d = 0; d < D; ++d) v[d][i] += hdt * a[d][i];
+      });
+    }
+    if (f_.u.valid()) {
+      Real* u = ps_.data(f_.u);
+      const Real* du = ps_.data(f_.dudt);
+      parallel_for(ex_, "step::kick", n, [=](std::size_t i) { u[i] += hdt * du[i]; });
+    }
+  }
+
+  // Predicted velocity and energy at the end of the step, used in velocity-dependent terms.
+  void copy_predictor(Real hdt) {
+    const std::size_t n = ps_.size();
+    Real* vp[D];
+    const Real* v[D];
+    const Real* a[D];
+    for (int d = 0; d < D; ++d) {
+      vp[d] = ps_.data(f_.vpred, d);
+      v[d] = ps_.data(f_.v, d);
+      a[d] = ps_.data(f_.a, d);
+    }
+    const bool fixed = fixed_;
+    parallel_for(ex_, "step::predict", n, [=](std::size_t i) {
+      for (int d = 0; d < D; ++d) vp[d][i] = fixed ? v[d][i] : v[d][i] + hdt * a[d][i];
+    });
+    if (f_.u.valid()) {
+      Real* up = ps_.data(f_.upred);
+      const Real* u = ps_.data(f_.u);
+      const Real* du = ps_.data(f_.dudt);
+      parallel_for(ex_, "step::predict", n, [=](std::size_t i) { up[i] = u[i] + hdt * du[i]; });
+    }
+  }
+
+  bool list_valid() {
+    if (rebuild_next_ || !p_.cache_neighbours) return false;
+    const std::size_t n = ps_.size();
+    const Real* x[D];
+    const Real* xb[D];
+    for (int d = 0; d < D; ++d) {
+      x[d] = ps_.data(f_.x, d);
+      xb[d] = ps_.data(f_.xbuild, d);
+    }
+    const Box<D> box = box_;
+    const Real maxdisp = parallel_reduce<Max<Real>>(ex_, "neigh::check", n, [=](std::size_t i, Real& s) {
+      Real r2 = 0;
+      for (int d = 0; d < D; ++d) {
+        const Real dx = box.wrap_dx(d, x[d][i] - xb[d][i]);
+        r2 += dx * dx;
+      }
+      s = std::max(s, std::sqrt(r2));
+    });
+    const Real* h = ps_.data(f_.h);
+    const Real* rl = ps_.data(f_.rlist);
+    const Real R = kernel_radius(p_.kernel);
+    const Real worst = parallel_reduce<Max<Real>>(ex_, "neigh::check", n, [=](std::size_t i, Real& s) {
+      s = std::max(s, R * h[i] + 2 * maxdisp - rl[i]);
+    });
+    return worst <= 0;
+  }
+
+  void rebuild() {
+    const std::size_t n = ps_.size();
+    const Real R = kernel_radius(p_.kernel);
+    const Real fac = R * (1 + (p_.cache_neighbours ? p_.skin : Real(0)));
+    auto positions = [&](const Real* x[D]) {
+      for (int d = 0; d < D; ++d) x[d] = ps_.data(f_.x, d);
+    };
+    {
+      Real* rl = ps_.data(f_.rlist);
+      const Real* h = ps_.data(f_.h);
+      parallel_for(ex_, "neigh::radius", n, [=](std::size_t i) { rl[i] = fac * h[i]; });
+    }
+    const Real* x[D];
+    positions(x);
+    const CellGrid<D> grid = NeighbourList<D>::make_grid(ex_, x, ps_.data(f_.rlist), n, box_);
+    const std::vector<LocalIndex> order = NeighbourList<D>::morton_order(ex_, x, n, grid);
+    {
+      ScopedTimer t(ex_.profiler(), "neigh::reorder");
+      ps_.permute(order);
+    }
+    positions(x);
+    list_.build(ex_, x, ps_.data(f_.rlist), n, box_);
+    for (int d = 0; d < D; ++d) {
+      Real* xb = ps_.data(f_.xbuild, d);
+      const Real* xd = x[d];
+      parallel_for(ex_, "neigh::radius", n, [=](std::size_t i) { xb[i] = xd[i]; });
+    }
+    npairs_ = list_.total();
+    ++nrebuilds_;
+    rebuild_next_ = false;
+  }
+
+  void density() {
+    const std::size_t n = ps_.size();
+    std::vector<std::uint8_t> status(n);
+    for (int attempt = 0;; ++attempt) {
+      const bool ok = visit_kernel(p_.kernel, [&](auto kern) {
+        using K = decltype(kern);
+        DensityFunctor<D, K> fn;
+        for (int d = 0; d < D; ++d) fn.x[d] = ps_.data(f_.x, d);
+        fn.m = ps_.data(f_.m);
+        fn.rlist = ps_.data(f_.rlist);
+        fn.off = list_.offsets();
+        fn.nbr = list_.indices();
+        fn.box = box_;
+        fn.hfact = p_.hfact;
+        fn.tol = p_.tol_h;
+        fn.maxit = p_.max_h_iterations;
+        fn.h = ps_.data(f_.h);
+        fn.rho = ps_.data(f_.rho);
+        fn.omega = ps_.data(f_.omega);
+        fn.status = status.data();
+        parallel_for(ex_, "hydro::density", n, fn);
+        const std::uint8_t* st = status.data();
+        const std::uint8_t worst = parallel_reduce<Max<std::uint8_t>>(
+            ex_, "hydro::density", n, [=](std::size_t i, std::uint8_t& s) { s = std::max(s, st[i]); });
+        if (worst == 2) {
+          std::size_t i = 0;
+          while (status[i] != 2) ++i;
+          std::ostringstream os;
+          os << "smoothing length of particle " << ps_.id[i] << " did not converge in "
+             << p_.max_h_iterations << " iterations at t = " << time_ << " (h = " << ps_.data(f_.h)[i]
+             << ")";
+          throw NonFiniteError(os.str());
+        }
+        return worst == 0;
+      });
+      if (ok) return;
+      if (attempt > 20) throw std::runtime_error("neighbour list rebuilt 20 times within one density pass");
+      rebuild();  // some h outgrew the cached list: rebuild with the new h and iterate again
+    }
+  }
+
+  void velocity_derivs() {
+    const std::size_t n = ps_.size();
+    visit_kernel(p_.kernel, [&](auto kern) {
+      VelocityDerivsFunctor<D, decltype(kern)> fn;
+      for (int d = 0; d < D; ++d) {
+        fn.x[d] = ps_.data(f_.x, d);
+        fn.v[d] = ps_.data(f_.vpred, d);
+      }
+      fn.m = ps_.data(f_.m);
+      fn.h = ps_.data(f_.h);
+      fn.rho = ps_.data(f_.rho);
+      fn.omega = ps_.data(f_.omega);
+      fn.off = list_.offsets();
+      fn.nbr = list_.indices();
+      fn.box = box_;
+      fn.divv = divv_new_.data();
+      fn.curlv = f_.curlv.valid() ? ps_.data(f_.curlv) : nullptr;
+      parallel_for(ex_, "hydro::divv", n, fn);
+    });
+  }
+
+  // Viscosity switches (PHYSICS.md 1.3): Morris & Monaghan (1997) integrated implicitly over dt;
+  // Cullen & Dehnen (2010) in the Phantom form, alpha_loc from -d(div v)/dt by time differencing.
+  void update_switch(double dt) {
+    const std::size_t n = ps_.size();
+    Real* divv = ps_.data(f_.divv);
+    const Real* dnew = divv_new_.data();
+    if (f_.alpha.valid()) {
+      Real* al = ps_.data(f_.alpha);
+      const Real* h = ps_.data(f_.h);
+      const Real* cs = ps_.data(f_.cs);
+      const Real* curl = f_.curlv.valid() ? ps_.data(f_.curlv) : nullptr;
+      const HydroParams p = p_;
+      const Real rdt = Real(dt);
+      parallel_for(ex_, "hydro::switch", n, [=](std::size_t i) {
+        const Real tau = h[i] / (p.sigma_decay * cs[i]);
+        if (p.visc_switch == ViscositySwitch::MorrisMonaghan) {
+          const Real S = std::max(-dnew[i], Real(0));
+          Real a = (al[i] + rdt * (p.alpha_min / tau + S * p.alpha_max)) / (1 + rdt * (1 / tau + S));
+          al[i] = std::clamp(a, p.alpha_min, p.alpha_max);
+        } else {
+          const Real ddivdt = rdt > 0 ? (dnew[i] - divv[i]) / rdt : Real(0);
+          Real xi = 1;
+          if (curl) {
+            const Real d2 = dnew[i] * dnew[i], c2 = curl[i] * curl[i];
+            xi = d2 + c2 > 0 ? d2 / (d2 + c2) : Real(1);
+          }
+          const Real A = xi * std::max(-ddivdt, Real(0));
+          Real aloc = std::min(10 * h[i] * h[i] * A / (cs[i] * cs[i]), p.alpha_max);
+          aloc = std::max(aloc, p.alpha_min);
+          al[i] = aloc > al[i] ? aloc : aloc + (al[i] - aloc) * std::exp(-rdt / tau);
+        }
+      });
+    }
+    parallel_for(ex_, "hydro::divv", n, [=](std::size_t i) { divv[i] = dnew[i]; });
+  }
+
+  void eos() {
+    EosFunctor fn{p_.eos, p_.gamma, p_.cs0, p_.q_cs, p_.r0, D,
+                  ps_.data(f_.rho), f_.upred.valid() ? ps_.data(f_.upred) : nullptr,
+                  ps_.data(f_.x, 0), D > 1 ? ps_.data(f_.x, 1) : nullptr,
+                  ps_.data(f_.P), ps_.data(f_.cs)};
+    parallel_for(ex_, "hydro::eos", ps_.size(), fn);
+  }
+
+  void force() {
+    const std::size_t n = ps_.size();
+    visit_kernel(p_.kernel, [&](auto kern) {
+      HydroForceFunctor<D, decltype(kern)> fn;
+      for (int d = 0; d < D; ++d) {
+        fn.x[d] = ps_.data(f_.x, d);
+        fn.v[d] = ps_.data(f_.vpred, d);
+        fn.acc[d] = ps_.data(f_.a, d);
+      }
+      fn.m = ps_.data(f_.m);
+      fn.h = ps_.data(f_.h);
+      fn.rho = ps_.data(f_.rho);
+      fn.omega = ps_.data(f_.omega);
+      fn.P = ps_.data(f_.P);
+      fn.cs = ps_.data(f_.cs);
+      fn.u = f_.upred.valid() ? ps_.data(f_.upred) : nullptr;
+      fn.alpha = f_.alpha.valid() ? ps_.data(f_.alpha) : nullptr;
+      fn.alpha_const = p_.alpha;
+      fn.beta = p_.beta;
+      fn.alpha_u = f_.u.valid() ? p_.alpha_u : Real(0);
+      fn.off = list_.offsets();
+      fn.nbr = list_.indices();
+      fn.box = box_;
+      fn.dudt = f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr;
+      fn.vsigmax = ps_.data(f_.vsig);
+      parallel_for(ex_, "hydro::force", n, fn);
+    });
+    if (ext_.any()) {
+      Real* a[D];
+      const Real* x[D];
+      for (int d = 0; d < D; ++d) {
+        a[d] = ps_.data(f_.a, d);
+        x[d] = ps_.data(f_.x, d);
+      }
+      const ExternalForces ext = ext_;
+      parallel_for(ex_, "external::force", n, [=](std::size_t i) {
+        Real xi[D], ai[D];
+        for (int d = 0; d < D; ++d) {
+          xi[d] = x[d][i];
+          ai[d] = a[d][i];
+        }
+        external_accel<D>(ext, xi, ai);
+        for (int d = 0; d < D; ++d) a[d][i] = ai[d];
+      });
+    }
+  }
+
+  void derivs(double dt) {
+    divv_new_.resize(ps_.size());
+    if (!list_valid()) rebuild();
+    density();
+    velocity_derivs();
+    eos();  // sound speed is needed by the switch
+    update_switch(dt);
+    force();
+  }
+
+  // dt = min_a min(C_cour h_a / vsig_a, C_force sqrt(h_a/|a_a|)).
+  double timestep() const {
+    const std::size_t n = ps_.size();
+    const Real* h = ps_.data(f_.h);
+    const Real* vs = ps_.data(f_.vsig);
+    const Real* a[D];
+    for (int d = 0; d < D; ++d) a[d] = ps_.data(f_.a, d);
+    const Real cc = p_.c_cour, cf = p_.c_force;
+    const bool fixed = fixed_;
+    return parallel_reduce<Min<double>>(ex_, "step::timestep", n, [=](std::size_t i, double& s) {
+      double dt = cc * h[i] / vs[i];
+      if (!fixed) {
+        double a2 = 0;
+        for (int d = 0; d < D; ++d) a2 += double(a[d][i]) * a[d][i];
+        if (a2 > 0) dt = std::min(dt, cf * std::sqrt(h[i] / std::sqrt(a2)));
+      }
+      s = std::min(s, dt);
+    });
+  }
+
+  HydroParams p_;
+  ExternalForces ext_;
+  ExecutionSpace ex_;
+  bool fixed_;
+  Box<D> box_;
+  ParticleSet ps_;
+  HydroFields f_;
+  NeighbourList<D> list_;
+  aligned_vector<Real> divv_new_;
+  bool rebuild_next_ = true;
+};
+
+}  // namespace
+
+std::unique_ptr<Solver> make_solver(const SolverConfig& config, const ExecutionSpace& ex) {
+  const int d = config.hydro.dim;
+  if (static_cast<int>(config.box_lo.size()) < d || static_cast<int>(config.box_hi.size()) < d ||
+      static_cast<int>(config.periodic.size()) < d)
+    throw std::invalid_argument("make_solver: box needs one entry per dimension");
+  switch (d) {
+    case 1: return std::make_unique<HydroSolver<1>>(config, ex);
+    case 2: return std::make_unique<HydroSolver<2>>(config, ex);
+    case 3: return std::make_unique<HydroSolver<3>>(config, ex);
+  }
+  throw std::invalid_argument("dimension must be 1, 2 or 3");
+}
+
+}  // namespace mote

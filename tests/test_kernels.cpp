@@ -1,0 +1,220 @@
+// Unit tests of the smoothing kernels (physics/kernels.hpp, PHYSICS.md 1.1) for every kernel and
+// d = 1, 2, 3: normalisation by radial Simpson quadrature, dW/dr and dW/dh against central finite
+// differences of W, continuity at the piece boundaries, and compact support. Kernels are pure
+// functions (no execution space), so these are typed tests over the kernels, not over backends.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "mote/physics/kernels.hpp"
+
+namespace mote {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Piece boundaries of f(q) inside the support (excluding 0 and the support radius).
+template <class K>
+std::vector<double> breaks() {
+  if constexpr (std::is_same_v<K, M4Kernel>) return {1.0};
+  else if constexpr (std::is_same_v<K, M5Kernel>) return {0.5, 1.5};
+  else if constexpr (std::is_same_v<K, M6Kernel>) return {1.0, 2.0};
+  else return {};
+}
+
+// Geometric factor of the radial measure: dV = geom(r) dr.
+template <int D>
+double geom(double r) {
+  if constexpr (D == 1) return 2.0;
+  else if constexpr (D == 2) return 2.0 * kPi * r;
+  else return 4.0 * kPi * r * r;
+}
+
+// int W dV over the support by composite Simpson with nodes on every piece boundary
+// (6000 intervals: the breaks at 1/5, 1/3, 1/2, 3/5, 2/3 of R fall on even nodes).
+template <class K, int D>
+double integral(double h) {
+  using KN = KernelND<K, D>;
+  const int n = 6000;
+  const double R = K::radius * h, dr = R / n, hinv = 1 / h;
+  double s = 0;
+  for (int k = 0; k <= n; ++k) {
+    const double r = k * dr;
+    const double wgt = (k == 0 || k == n) ? 1 : (k % 2 ? 4 : 2);
+    s += wgt * geom<D>(r) * KN::w(Real(r), Real(hinv));
+  }
+  return s * dr / 3;
+}
+
+// Sample radii (in units of h) strictly inside the support, including points next to the breaks.
+template <class K>
+std::vector<double> sample_q() {
+  std::vector<double> q;
+  const int n = 400;
+  for (int k = 1; k < n; ++k) q.push_back(K::radius * (k + 0.123) / n);
+  for (double b : breaks<K>()) {
+    q.push_back(b - 1e-3);
+    q.push_back(b);
+    q.push_back(b + 1e-3);
+  }
+  return q;
+}
+
+template <class K>
+class KernelTest : public ::testing::Test {};
+
+using AllKernels =
+    ::testing::Types<M4Kernel, M5Kernel, M6Kernel, WendlandC2Kernel, WendlandC4Kernel, WendlandC6Kernel>;
+struct KernelNames {
+  template <class K>
+  static std::string GetName(int) {
+    return K::name;
+  }
+};
+TYPED_TEST_SUITE(KernelTest, AllKernels, KernelNames);
+
+template <class K, int D>
+void check_normalisation() {
+  SCOPED_TRACE(std::string(K::name) + " d=" + std::to_string(D));
+  for (double h : {1.0, 0.37, 2.5}) {
+    const double I = integral<K, D>(h);
+    EXPECT_NEAR(I, 1.0, 1e-6) << "h = " << h;
+  }
+}
+
+TYPED_TEST(KernelTest, IntegratesToOne) {
+  check_normalisation<TypeParam, 1>();
+  check_normalisation<TypeParam, 2>();
+  check_normalisation<TypeParam, 3>();
+}
+
+template <class K, int D>
+void check_gradient() {
+  SCOPED_TRACE(std::string(K::name) + " d=" + std::to_string(D));
+  using KN = KernelND<K, D>;
+  for (double h : {1.0, 0.6}) {
+    const double hinv = 1 / h, eps = 1e-5 * h;
+    double gmax = 0;
+    for (double q : sample_q<K>()) gmax = std::max(gmax, std::fabs(double(KN::grad(Real(q * h), Real(hinv)))));
+    ASSERT_GT(gmax, 0);
+    for (double q : sample_q<K>()) {
+      const double r = q * h;
+      const double fd = (double(KN::w(Real(r + eps), Real(hinv))) - double(KN::w(Real(r - eps), Real(hinv)))) / (2 * eps);
+      const double g = KN::grad(Real(r), Real(hinv));
+      EXPECT_NEAR(g, fd, 1e-6 * gmax) << "q = " << q << " h = " << h;
+      EXPECT_LE(g, 1e-14 * gmax) << "F = dW/dr must be <= 0, q = " << q;
+    }
+    EXPECT_NEAR(double(KN::grad(0, Real(hinv))), 0.0, 1e-14 * gmax) << "dW/dr(0) = 0";
+  }
+}
+
+TYPED_TEST(KernelTest, RadialDerivativeMatchesFiniteDifferences) {
+  check_gradient<TypeParam, 1>();
+  check_gradient<TypeParam, 2>();
+  check_gradient<TypeParam, 3>();
+}
+
+template <class K, int D>
+void check_dwdh() {
+  SCOPED_TRACE(std::string(K::name) + " d=" + std::to_string(D));
+  using KN = KernelND<K, D>;
+  for (double h : {1.0, 0.6}) {
+    const double eps = 1e-5 * h;
+    std::vector<double> qs = sample_q<K>();
+    qs.push_back(0.0);
+    double dmax = 0;
+    for (double q : qs) dmax = std::max(dmax, std::fabs(double(KN::dwdh(Real(q * h), Real(1 / h)))));
+    ASSERT_GT(dmax, 0);
+    for (double q : qs) {
+      const double r = q * h;
+      const double fd =
+          (double(KN::w(Real(r), Real(1 / (h + eps)))) - double(KN::w(Real(r), Real(1 / (h - eps))))) / (2 * eps);
+      EXPECT_NEAR(double(KN::dwdh(Real(r), Real(1 / h))), fd, 1e-6 * dmax) << "q = " << q << " h = " << h;
+    }
+  }
+}
+
+TYPED_TEST(KernelTest, SmoothingLengthDerivativeMatchesFiniteDifferences) {
+  check_dwdh<TypeParam, 1>();
+  check_dwdh<TypeParam, 2>();
+  check_dwdh<TypeParam, 3>();
+}
+
+template <class K, int D>
+void check_continuity() {
+  SCOPED_TRACE(std::string(K::name) + " d=" + std::to_string(D));
+  using KN = KernelND<K, D>;
+  const double h = 0.8, hinv = 1 / h, delta = 1e-10;
+  const double w0 = KN::w(0, Real(hinv));
+  ASSERT_GT(w0, 0);
+  double gmax = 0;
+  for (double q : sample_q<K>()) gmax = std::max(gmax, std::fabs(double(KN::grad(Real(q * h), Real(hinv)))));
+  std::vector<double> bs = breaks<K>();
+  bs.push_back(K::radius);
+  for (double b : bs) {
+    const double r = b * h;
+    const double wl = KN::w(Real(r - delta), Real(hinv)), wr = KN::w(Real(r + delta), Real(hinv));
+    EXPECT_NEAR(wl, wr, 1e-8 * w0) << "W jumps at q = " << b;
+    const double gl = KN::grad(Real(r - delta), Real(hinv)), gr = KN::grad(Real(r + delta), Real(hinv));
+    EXPECT_NEAR(gl, gr, 1e-8 * gmax) << "dW/dr jumps at q = " << b;
+    const double dl = KN::dwdh(Real(r - delta), Real(hinv)), dr = KN::dwdh(Real(r + delta), Real(hinv));
+    EXPECT_NEAR(dl, dr, 1e-8 * std::fabs(double(KN::dwdh(0, Real(hinv))))) << "dW/dh jumps at q = " << b;
+  }
+  // W is positive and non-increasing inside the support
+  double prev = w0;
+  for (int k = 1; k < 1000; ++k) {
+    const double w = KN::w(Real(K::radius * h * k / 1000.0), Real(hinv));
+    EXPECT_GT(w, 0) << "k = " << k;
+    EXPECT_LE(w, prev * (1 + 1e-14)) << "k = " << k;
+    prev = w;
+  }
+}
+
+TYPED_TEST(KernelTest, ContinuousAtPieceBoundaries) {
+  check_continuity<TypeParam, 1>();
+  check_continuity<TypeParam, 2>();
+  check_continuity<TypeParam, 3>();
+}
+
+template <class K, int D>
+void check_support() {
+  SCOPED_TRACE(std::string(K::name) + " d=" + std::to_string(D));
+  using KN = KernelND<K, D>;
+  for (double h : {1.0, 0.3}) {
+    const double hinv = 1 / h;
+    for (double q : {double(K::radius), K::radius * (1 + 1e-12), K::radius + 0.25, K::radius * 2, 1e3}) {
+      EXPECT_EQ(double(KN::w(Real(q * h), Real(hinv))), 0.0) << "q = " << q;
+      EXPECT_EQ(double(KN::grad(Real(q * h), Real(hinv))), 0.0) << "q = " << q;
+      EXPECT_EQ(double(KN::dwdh(Real(q * h), Real(hinv))), 0.0) << "q = " << q;
+    }
+  }
+  EXPECT_EQ(double(KN::radius), double(K::radius));
+  EXPECT_EQ(double(KN::norm), double(K::sigma(D)));
+}
+
+TYPED_TEST(KernelTest, ZeroBeyondSupport) {
+  check_support<TypeParam, 1>();
+  check_support<TypeParam, 2>();
+  check_support<TypeParam, 3>();
+}
+
+TEST(KernelChoice, NamesParseAndVisit) {
+  const KernelType all[] = {KernelType::M4,         KernelType::M5,         KernelType::M6,
+                            KernelType::WendlandC2, KernelType::WendlandC4, KernelType::WendlandC6};
+  for (KernelType k : all) {
+    EXPECT_EQ(parse_kernel(kernel_name(k)), k);
+    const std::string visited = visit_kernel(k, [](auto kern) { return std::string(decltype(kern)::name); });
+    EXPECT_EQ(visited, kernel_name(k));
+  }
+  EXPECT_EQ(double(kernel_radius(KernelType::M4)), 2.0);
+  EXPECT_EQ(double(kernel_radius(KernelType::M5)), 2.5);
+  EXPECT_EQ(double(kernel_radius(KernelType::M6)), 3.0);
+  EXPECT_EQ(double(kernel_radius(KernelType::WendlandC4)), 2.0);
+  EXPECT_THROW(parse_kernel("gaussian"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mote

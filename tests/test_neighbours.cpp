@@ -1,0 +1,262 @@
+// Unit tests of the cell-list neighbour search (core/neighbours.hpp) on every execution space:
+// NeighbourList::build against a brute-force O(N^2) search in 1D/2D/3D, periodic, open and mixed
+// boxes with varied per-particle radii, including boxes with only two cells per periodic dimension
+// (periodic image de-duplication) and sparse open domains; the list is identical (same order) on
+// every space; morton_order is a permutation.
+#include <algorithm>
+#include <cstring>
+#include <set>
+#include <vector>
+
+#include "harness.hpp"
+#include "mote/core/neighbours.hpp"
+
+namespace mote {
+namespace {
+
+class NeighbourTest : public test::EverySpace {
+ protected:
+  // Builds the list on `ex` and checks it against brute force and against the serial space's list.
+  template <int D>
+  void check(const test::Positions<D>& p, const std::vector<Real>& rad, const Box<D>& box) {
+    const std::size_t n = p.size();
+    const auto xp = p.ptrs();
+    NeighbourList<D> list;
+    list.build(ex, xp.data(), rad.data(), n, box);
+    ASSERT_EQ(list.size(), n);
+
+    // (1) as sets per particle: equal to the brute-force search; no self, no duplicates
+    const auto ref = test::brute_force_neighbours<D>(p, rad.data(), box);
+    std::size_t total = 0, mismatched = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::vector<LocalIndex> got(list.indices() + list.offsets()[i], list.indices() + list.offsets()[i + 1]);
+      ASSERT_EQ(got.size(), list.count(i));
+      for (LocalIndex j : got) {
+        ASSERT_LT(j, n) << "particle " << i;
+        EXPECT_NE(std::size_t(j), i) << "self listed as its own neighbour, particle " << i;
+      }
+      std::vector<LocalIndex> sorted = got;
+      std::sort(sorted.begin(), sorted.end());
+      EXPECT_TRUE(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end())
+          << "duplicate neighbour of particle " << i;
+      if (sorted != ref[i]) {
+        ++mismatched;
+        if (mismatched <= 3) {
+          ADD_FAILURE() << "particle " << i << ": " << got.size() << " neighbours listed, "
+                        << ref[i].size() << " by brute force";
+        }
+      }
+      total += ref[i].size();
+    }
+    EXPECT_EQ(mismatched, 0u);
+    EXPECT_EQ(list.total(), total);
+    EXPECT_GT(total, 0u) << "degenerate test: no pairs at all";
+
+    // (2) identical, in the same order, to the list built on the serial space
+    NeighbourList<D> ser;
+    ser.build(reference(), xp.data(), rad.data(), n, box);
+    ASSERT_EQ(ser.total(), list.total());
+    EXPECT_EQ(std::memcmp(ser.offsets(), list.offsets(), (n + 1) * sizeof(std::uint64_t)), 0);
+    EXPECT_EQ(std::memcmp(ser.indices(), list.indices(), list.total() * sizeof(LocalIndex)), 0);
+
+    // (3) the grid's cells are no smaller than the largest radius in periodic dimensions
+    const Real rmax = *std::max_element(rad.begin(), rad.end());
+    const CellGrid<D>& g = list.grid();
+    for (int d = 0; d < D; ++d) {
+      EXPECT_GE(g.ncell[d], 1);
+      EXPECT_GE(g.cell[d], rmax) << "dimension " << d;
+    }
+  }
+
+  // Radii uniform in [lo, hi] x L from a fixed seed.
+  static std::vector<Real> radii(std::size_t n, double lo, double hi, double L, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::vector<Real> r(n);
+    for (auto& v : r) v = test::uniform(rng, lo * L, hi * L);
+    return r;
+  }
+};
+
+TEST_P(NeighbourTest, Random1D) {
+  for (bool periodic : {true, false}) {
+    SCOPED_TRACE(periodic ? "periodic" : "open");
+    const Box<1> box = test::make_box<1>({-0.3}, {0.7}, {periodic});
+    const auto p = test::random_positions<1>(300, box, 11);
+    check<1>(p, radii(300, 0.05, 0.15, 1.0, 12), box);
+  }
+}
+
+TEST_P(NeighbourTest, Random2D) {
+  for (bool periodic : {true, false}) {
+    SCOPED_TRACE(periodic ? "periodic" : "open");
+    const Box<2> box = test::make_box<2>({0.0, -1.0}, {1.0, 0.5}, {periodic, periodic});
+    const auto p = test::random_positions<2>(300, box, 21);
+    check<2>(p, radii(300, 0.05, 0.15, 1.0, 22), box);
+  }
+}
+
+TEST_P(NeighbourTest, Random3D) {
+  for (bool periodic : {true, false}) {
+    SCOPED_TRACE(periodic ? "periodic" : "open");
+    const Box<3> box = test::make_box<3>({0.0, 0.0, 0.0}, {1.0, 1.2, 0.9}, {periodic, periodic, periodic});
+    const auto p = test::random_positions<3>(300, box, 31);
+    check<3>(p, radii(300, 0.05, 0.15, 1.0, 32), box);
+  }
+}
+
+TEST_P(NeighbourTest, MixedPeriodicity) {
+  {
+    const Box<2> box = test::make_box<2>({0.0, 0.0}, {1.0, 1.0}, {true, false});
+    check<2>(test::random_positions<2>(300, box, 41), radii(300, 0.05, 0.15, 1.0, 42), box);
+  }
+  {
+    const Box<3> box = test::make_box<3>({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, {false, true, true});
+    check<3>(test::random_positions<3>(300, box, 43), radii(300, 0.05, 0.15, 1.0, 44), box);
+  }
+}
+
+// Box only slightly larger than 2 x the largest radius: two cells per periodic dimension, so the
+// 3 x 3 x 3 stencil would visit the same cell twice without de-duplication.
+TEST_P(NeighbourTest, FewCellsPerPeriodicDimension) {
+  {
+    const Box<1> box = test::cube_box<1>(1.0, true);
+    const auto p = test::random_positions<1>(60, box, 51);
+    check<1>(p, radii(60, 0.30, 0.48, 1.0, 52), box);
+  }
+  {
+    const Box<2> box = test::cube_box<2>(1.0, true);
+    const auto p = test::random_positions<2>(120, box, 53);
+    check<2>(p, radii(120, 0.30, 0.48, 1.0, 54), box);
+  }
+  {
+    const Box<3> box = test::cube_box<3>(1.0, true);
+    const auto p = test::random_positions<3>(150, box, 55);
+    auto rad = radii(150, 0.30, 0.45, 1.0, 56);
+    rad[17] = Real(0.499);  // just below half the box
+    check<3>(p, rad, box);
+  }
+  {
+    // two cells in x and y, many in z
+    const Box<3> box = test::make_box<3>({0.0, 0.0, 0.0}, {1.0, 1.0, 4.0}, {true, true, true});
+    const auto p = test::random_positions<3>(200, box, 57);
+    check<3>(p, radii(200, 0.2, 0.45, 1.0, 58), box);
+  }
+}
+
+// Uniform radius on a lattice: each particle sees exactly the lattice points within the radius.
+TEST_P(NeighbourTest, LatticeWithExactCounts) {
+  const Box<3> box = test::cube_box<3>(1.0, true);
+  const auto p = test::lattice<3>(8, box);
+  // radius between the second (sqrt 2) and third (sqrt 3) shells, in units of the spacing 1/8
+  const std::vector<Real> rad(p.size(), Real(1.6 / 8));
+  check<3>(p, rad, box);
+  NeighbourList<3> list;
+  const auto xp = p.ptrs();
+  list.build(ex, xp.data(), rad.data(), p.size(), box);
+  for (std::size_t i = 0; i < p.size(); ++i) ASSERT_EQ(list.count(i), 18u) << i;  // 6 + 12
+}
+
+// Sparse open domain (two distant clusters): the grid is coarsened to keep cells ~ n.
+TEST_P(NeighbourTest, SparseOpenDomain) {
+  const Box<3> box = test::cube_box<3>(1.0, false);
+  auto p = test::random_positions<3>(300, box, 61);
+  for (std::size_t i = 150; i < 300; ++i)
+    for (int d = 0; d < 3; ++d) p.x[d][i] += Real(100);
+  const auto rad = radii(300, 0.05, 0.15, 1.0, 62);
+  check<3>(p, rad, box);
+  NeighbourList<3> list;
+  const auto xp = p.ptrs();
+  list.build(ex, xp.data(), rad.data(), p.size(), box);
+  EXPECT_LE(list.grid().ncells(), 4 * p.size() + 64);
+}
+
+TEST_P(NeighbourTest, VariedRadiiUseTheLargerOfThePair) {
+  // a big particle sees small ones that do not reach it, and is listed by them too
+  const Box<2> box = test::cube_box<2>(1.0, false);
+  auto p = test::random_positions<2>(200, box, 71);
+  std::vector<Real> rad(200, Real(0.02));
+  rad[5] = Real(0.3);
+  check<2>(p, rad, box);
+  NeighbourList<2> list;
+  const auto xp = p.ptrs();
+  list.build(ex, xp.data(), rad.data(), p.size(), box);
+  // symmetry: j lists i iff i lists j
+  std::set<std::pair<LocalIndex, LocalIndex>> pairs;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (auto k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k)
+      pairs.insert({LocalIndex(i), list.indices()[k]});
+  for (const auto& ij : pairs) EXPECT_TRUE(pairs.count({ij.second, ij.first})) << ij.first << "," << ij.second;
+}
+
+TEST_P(NeighbourTest, RejectsRadiusOfHalfThePeriodicBox) {
+  const Box<2> box = test::cube_box<2>(1.0, true);
+  const auto p = test::random_positions<2>(50, box, 81);
+  std::vector<Real> rad(50, Real(0.1));
+  rad[3] = Real(0.5);
+  NeighbourList<2> list;
+  const auto xp = p.ptrs();
+  EXPECT_THROW(list.build(ex, xp.data(), rad.data(), p.size(), box), std::runtime_error);
+}
+
+template <int D>
+void check_morton(const ExecutionSpace& ex, const Box<D>& box, std::size_t n, std::uint64_t seed) {
+  const auto p = test::random_positions<D>(n, box, seed);
+  const std::vector<Real> rad(n, Real(0.07));
+  const auto xp = p.ptrs();
+  const CellGrid<D> g = NeighbourList<D>::make_grid(ex, xp.data(), rad.data(), n, box);
+  const auto order = NeighbourList<D>::morton_order(ex, xp.data(), n, g);
+  ASSERT_EQ(order.size(), n);
+  std::vector<int> seen(n, 0);
+  for (LocalIndex k : order) {
+    ASSERT_LT(k, n);
+    ++seen[k];
+  }
+  for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(seen[i], 1) << i;
+  const ExecutionSpace ser = ExecutionSpace::serial();
+  const CellGrid<D> gs = NeighbourList<D>::make_grid(ser, xp.data(), rad.data(), n, box);
+  EXPECT_EQ(NeighbourList<D>::morton_order(ser, xp.data(), n, gs), order);
+  // particles of one cell are contiguous in the order
+  std::vector<std::size_t> cell(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::size_t lin = 0;
+    for (int d = D - 1; d >= 0; --d) lin = lin * g.ncell[d] + g.coord(d, p.x[d][order[k]]);
+    cell[k] = lin;
+  }
+  std::set<std::size_t> closed;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k > 0 && cell[k] != cell[k - 1]) closed.insert(cell[k - 1]);
+    EXPECT_FALSE(closed.count(cell[k])) << "cell " << cell[k] << " split in the Morton order";
+  }
+}
+
+TEST_P(NeighbourTest, MortonOrderIsAPermutation) {
+  check_morton<1>(ex, test::cube_box<1>(1.0, true), 300, 91);
+  check_morton<2>(ex, test::cube_box<2>(1.0, false), 300, 92);
+  check_morton<3>(ex, test::cube_box<3>(1.0, true), 300, 93);
+  check_morton<3>(ex, test::cube_box<3>(1.0, true), 0, 94);
+  check_morton<3>(ex, test::cube_box<3>(1.0, true), 1, 95);
+}
+
+TEST_P(NeighbourTest, TinySets) {
+  const Box<3> box = test::cube_box<3>(1.0, true);
+  for (std::size_t n : {std::size_t(1), std::size_t(2)}) {
+    auto p = test::random_positions<3>(n, box, 100 + n);
+    if (n == 2) {
+      p.x[0][1] = p.x[0][0] + Real(0.05);
+      if (p.x[0][1] >= 1) p.x[0][1] -= 1;
+      p.x[1][1] = p.x[1][0];
+      p.x[2][1] = p.x[2][0];
+    }
+    const std::vector<Real> rad(n, Real(0.1));
+    NeighbourList<3> list;
+    const auto xp = p.ptrs();
+    list.build(ex, xp.data(), rad.data(), n, box);
+    ASSERT_EQ(list.size(), n);
+    EXPECT_EQ(list.total(), n == 1 ? 0u : 2u);
+  }
+}
+
+MOTE_INSTANTIATE_EVERY_SPACE(NeighbourTest);
+
+}  // namespace
+}  // namespace mote
