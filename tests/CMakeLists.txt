@@ -1,1 +1,28 @@
+# tests/: GoogleTest suites registered with ctest. Labels: unit (seconds), validation (exact
+# solutions, under a minute each), app (the binaries and their error handling), install (the CMake
+# package), long (resolution studies; excluded from the default run).
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+include(unit.cmake)
+
+function(mote_gtest name label)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main mote_flags)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+endfunction()
+
+mote_gtest(test_config unit test_config.cpp)
+target_link_libraries(test_config PRIVATE mote::config)
+mote_gtest(test_io unit test_io.cpp)
+target_link_libraries(test_io PRIVATE mote::io)
+mote_gtest(test_exact unit test_exact.cpp)
+target_link_libraries(test_exact PRIVATE mote::exact)
+
+if(MOTE_BUILD_APPS)
+  mote_gtest(test_problems validation test_problems.cpp)
+  target_link_libraries(test_problems PRIVATE mote_problems)
+endif()
+
+include(consumer.cmake)

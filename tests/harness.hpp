@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -26,6 +27,9 @@ struct SpaceSpec {
   ExecutionSpace make() const { return ExecutionSpace::create(backend, threads); }
   std::string name() const { return std::string(backend_name(backend)) + "_x" + std::to_string(threads); }
 };
+
+// How gtest prints a parameter in failure messages ("threads_x2", not the bytes).
+inline void PrintTo(const SpaceSpec& s, std::ostream* os) { *os << s.name(); }
 
 // Every space of this build: serial x1, threads x1/x2/x4, openmp x1/x2/x4 (absent backends dropped).
 inline std::vector<SpaceSpec> all_spaces() {

@@ -199,7 +199,9 @@ TEST(ExecutionSpaceTest, BackendNamesRoundTrip) {
     EXPECT_EQ(parse_backend(backend_name(b)), b);
   EXPECT_THROW(parse_backend("opencl"), std::invalid_argument);
   for (Backend b : {Backend::Threads, Backend::OpenMP, Backend::Cuda})
-    if (!backend_enabled(b)) EXPECT_THROW(ExecutionSpace::create(b, 1), std::invalid_argument);
+    if (!backend_enabled(b)) {
+      EXPECT_THROW(ExecutionSpace::create(b, 1), std::invalid_argument);
+    }
   EXPECT_FALSE(test::all_spaces().empty());
   EXPECT_EQ(ExecutionSpace::serial().concurrency(), 1);
   EXPECT_EQ(ExecutionSpace::create(Backend::Serial, 8).concurrency(), 1);

@@ -231,6 +231,10 @@ class HydroSolver final : public Solver {
     }
   }
 
+  // The cached list stays complete while every particle satisfies
+  // The cached list stays complete while every particle satisfies
+  // R h_a + |dx_a| + max_b |dx_b| <= rlist_a (dx: displacement since the build): a pair within
+  // R max(h_a, h_b) now was then within rlist of the particle with the larger h.
   bool list_valid() {
     if (rebuild_next_ || !p_.cache_neighbours) return false;
     const std::size_t n = ps_.size();
@@ -241,19 +245,21 @@ class HydroSolver final : public Solver {
       xb[d] = ps_.data(f_.xbuild, d);
     }
     const Box<D> box = box_;
-    const Real maxdisp = parallel_reduce<Max<Real>>(ex_, "neigh::check", n, [=](std::size_t i, Real& s) {
+    auto disp = [=](std::size_t i) {
       Real r2 = 0;
       for (int d = 0; d < D; ++d) {
         const Real dx = box.wrap_dx(d, x[d][i] - xb[d][i]);
         r2 += dx * dx;
       }
-      s = std::max(s, std::sqrt(r2));
-    });
+      return std::sqrt(r2);
+    };
+    const Real maxdisp = parallel_reduce<Max<Real>>(ex_, "neigh::check", n,
+                                                    [=](std::size_t i, Real& s) { s = std::max(s, disp(i)); });
     const Real* h = ps_.data(f_.h);
     const Real* rl = ps_.data(f_.rlist);
     const Real R = kernel_radius(p_.kernel);
     const Real worst = parallel_reduce<Max<Real>>(ex_, "neigh::check", n, [=](std::size_t i, Real& s) {
-      s = std::max(s, R * h[i] + 2 * maxdisp - rl[i]);
+      s = std::max(s, R * h[i] + disp(i) + maxdisp - rl[i]);
     });
     return worst <= 0;
   }
@@ -326,7 +332,15 @@ class HydroSolver final : public Solver {
         return worst == 0;
       });
       if (ok) return;
-      if (attempt > 20) throw std::runtime_error("neighbour list rebuilt 20 times within one density pass");
+      if (attempt > 20) {
+        std::size_t i = 0;
+        while (status[i] != 1) ++i;
+        std::ostringstream os;
+        os << "neighbour list rebuilt 20 times within one density pass at t = " << time_
+           << ": smoothing length of particle " << ps_.id[i] << " keeps growing (h = " << ps_.data(f_.h)[i]
+           << ", list radius " << ps_.data(f_.rlist)[i] << ")";
+        throw NonFiniteError(os.str());
+      }
       rebuild();  // some h outgrew the cached list: rebuild with the new h and iterate again
     }
   }

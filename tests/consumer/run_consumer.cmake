@@ -43,7 +43,7 @@ endif()
 message(STATUS "consumer: installed ${_config_files}")
 
 # 2. Configure the consumer against that prefix only.
-set(_cfg_args -S "${CONSUMER_SOURCE_DIR}" -B "${_build}"
+set(_cfg_args -S "${CONSUMER_SOURCE_DIR}" -B "${_build}" --no-warn-unused-cli
   "-DCMAKE_PREFIX_PATH=${_prefix}"
   "-DCMAKE_BUILD_TYPE=${CONFIG}"
   -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF

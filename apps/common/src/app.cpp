@@ -35,7 +35,7 @@ void add_common_keys(config::Schema& s, const CommonDefaults& df) {
   s.add_string("kernel.type", df.kernel, "smoothing kernel",
                {"M4", "M5", "M6", "WendlandC2", "WendlandC4", "WendlandC6"});
   s.add_real("hydro.hfact", 1.2, "", "h = hfact (m/rho)^(1/d)", above(0.0));
-  s.add_real("hydro.tol_h", 1e-6, "", "relative tolerance of the smoothing-length iteration", above(0.0), below(0.1));
+  s.add_real("hydro.tol_h", df.tol_h, "", "relative tolerance of the smoothing-length iteration", above(0.0), below(0.1));
   s.add_string("hydro.eos", df.eos, "equation of state", {"adiabatic", "isothermal", "locally_isothermal"});
   s.add_real("hydro.gamma", df.gamma, "", "adiabatic index (adiabatic EOS)", above(1.0));
   s.add_real("hydro.cs", 1.0, "code velocity", "isothermal sound speed (at hydro.r0 if locally isothermal)", above(0.0));

@@ -31,6 +31,7 @@ app::AppSpec soundwave_spec() {
   spec.defaults.dtout = 0.5;
   spec.defaults.alpha = 0.0;
   spec.defaults.alpha_u = 0.0;
+  spec.defaults.tol_h = 1e-10;  // h errors act as force noise of order (dh/h) P/h: keep them far below A
   spec.add_keys = [](config::Schema& s) {
     s.add_int("setup.dim", 1, "", "dimension", 1, 3);
     s.add_int("setup.nx", 64, "particles per wavelength", "resolution along the wave", 8);
@@ -86,10 +87,15 @@ Norms soundwave_errors(const Solver& solver, const config::Scene& sc, const std:
   const double gam = s.params().gamma, t = s.time(), A = w.amplitude;
   Norms n;
   std::vector<std::vector<double>> rows;
+  // The density is compared about its measured mean: summation on a lattice carries a uniform
+  // offset (about 2e-3 for M4, hfact 1.2 in 1D) that is larger than the wave amplitude.
+  double rho_mean = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) rho_mean += ps.data(f.rho)[i];
+  rho_mean /= static_cast<double>(ps.size());
   for (std::size_t i = 0; i < ps.size(); ++i) {
     const double x = ps.data(f.x, 0)[i];
     const exact::WaveState ex = adiabatic ? exact::sound_wave_adiabatic(w, gam, x, t) : exact::sound_wave_isothermal(w, x, t);
-    const double rho = ps.data(f.rho)[i], v = ps.data(f.v, 0)[i];
+    const double rho = ps.data(f.rho)[i] - rho_mean + w.rho0, v = ps.data(f.v, 0)[i];
     n.l2_v += (v - ex.v) * (v - ex.v);
     n.l2_rho += (rho - ex.rho) * (rho - ex.rho);
     n.l1_v += std::fabs(v - ex.v);

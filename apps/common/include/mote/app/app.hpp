@@ -21,6 +21,7 @@ struct CommonDefaults {
   double alpha = 1.0, alpha_u = 1.0;
   std::string eos = "adiabatic";
   std::string kernel = "M4";
+  double tol_h = 1e-6;
 };
 void add_common_keys(config::Schema& schema, const CommonDefaults& defaults);
 // Solver configuration from a validated scene (dim and the box are given by the app's set-up).

@@ -63,13 +63,16 @@ struct DensityFunctor {
       for (int d = 0; d < D; ++d) rho_h *= hd;
       const Real g = rsum - rho_h;
       const Real gp = dsum + D * rho_h / ha;
+      if (g == 0) {
+        st = 0;
+        break;
+      }
       if (g > 0) hi = ha;  // too much mass inside: h too large
       else lo = ha;
       Real hnew = gp > 0 ? ha - g / gp : Real(-1);
-      const bool bracketed = hi > 0 && lo > 0;
-      if (!(hnew > lo && (hi == 0 || hnew < hi))) {
+      if (!(hnew > 0 && hnew >= lo && (hi == 0 || hnew <= hi))) {
         // Newton left the bracket: bisect, or expand/shrink until bracketed
-        hnew = bracketed ? Real(0.5) * (lo + hi) : (hi == 0 ? ha * Real(1.25) : ha * Real(0.8));
+        hnew = (hi > 0 && lo > 0) ? Real(0.5) * (lo + hi) : (hi == 0 ? ha * Real(1.25) : ha * Real(0.8));
       }
       if (std::fabs(hnew - ha) < tol * ha) {
         st = 0;
