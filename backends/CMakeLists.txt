@@ -27,6 +27,8 @@ if(MOTE_ENABLE_CUDA_CHECK)
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cuda/density_check.cu
             ${CMAKE_SOURCE_DIR}/physics/include/mote/physics/kernels.hpp
             ${CMAKE_SOURCE_DIR}/physics/include/mote/physics/hydro/density.hpp
+            ${CMAKE_SOURCE_DIR}/physics/include/mote/physics/hydro/force.hpp
+            ${CMAKE_SOURCE_DIR}/core/include/mote/core/box.hpp
     COMMENT "nvcc: compiling the density loop body for sm_90 (compile-only check)")
   add_custom_target(mote_cuda_check ALL DEPENDS ${_cu_obj})
 endif()

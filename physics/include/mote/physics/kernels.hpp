@@ -1,36 +1,49 @@
 // SPH smoothing kernels W(r,h) = sigma_d h^-d f(q), q = r/h, with compact support q < radius:
 // the B-spline family M4, M5, M6 (Schoenberg 1946; Price 2012, JCP 231, 759, sec. 2) and the
 // Wendland C2, C4, C6 functions in their 3D form (Wendland 1995; Dehnen & Aly 2012), used in every
-// dimension with the normalisations of PHYSICS.md table 1.1. Pure functions, callable on device.
+// dimension with the normalisations of PHYSICS.md table 1.1. Each f is written branch-free with
+// max(x, 0), so one template serves scalars (host and device) and SIMD vectors (CPU pair loops).
 #pragma once
 #include <stdexcept>
 #include <string>
 
+#include "mote/backends/build_config.hpp"
 #include "mote/core/types.hpp"
+#if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
+#include "mote/core/simd.hpp"
+#endif
 
 namespace mote {
 
 namespace detail {
 MOTE_INLINE constexpr Real pi() { return Real(3.14159265358979323846); }
-MOTE_INLINE Real pow2(Real a) { return a * a; }
-MOTE_INLINE Real pow3(Real a) { return a * a * a; }
-MOTE_INLINE Real pow4(Real a) { return pow2(pow2(a)); }
-MOTE_INLINE Real pow5(Real a) { return pow4(a) * a; }
+MOTE_INLINE Real pos0(Real x) { return x > Real(0) ? x : Real(0); }
+template <class T>
+MOTE_INLINE T pow2(const T& a) { return a * a; }
+template <class T>
+MOTE_INLINE T pow3(const T& a) { return a * a * a; }
+template <class T>
+MOTE_INLINE T pow4(const T& a) { return pow2(pow2(a)); }
+template <class T>
+MOTE_INLINE T pow5(const T& a) { return pow4(a) * a; }
 }  // namespace detail
 
 // Each kernel: support radius (in h), f(q), f'(q) and sigma for d = 1, 2, 3.
 struct M4Kernel {
   static constexpr const char* name = "M4";
   static constexpr Real radius = 2;
-  MOTE_INLINE static Real f(Real q) {
-    if (q < 1) return 1 - Real(1.5) * q * q + Real(0.75) * q * q * q;
-    if (q < 2) return Real(0.25) * detail::pow3(2 - q);
-    return 0;
+  // f = (2-q)^3/4 - (1-q)^3, each bracket only while positive
+  template <class T>
+  MOTE_INLINE static T f(const T& q) {
+    using detail::pos0;
+    using detail::pow3;
+    return Real(0.25) * pow3(pos0(Real(2) - q)) - pow3(pos0(Real(1) - q));
   }
-  MOTE_INLINE static Real df(Real q) {
-    if (q < 1) return q * (Real(-3) + Real(2.25) * q);
-    if (q < 2) return Real(-0.75) * detail::pow2(2 - q);
-    return 0;
+  template <class T>
+  MOTE_INLINE static T df(const T& q) {
+    using detail::pos0;
+    using detail::pow2;
+    return Real(-0.75) * pow2(pos0(Real(2) - q)) + Real(3) * pow2(pos0(Real(1) - q));
   }
   MOTE_INLINE static constexpr Real sigma(int d) {
     return d == 1 ? Real(2) / 3 : (d == 2 ? Real(10) / (7 * detail::pi()) : Real(1) / detail::pi());
@@ -40,21 +53,19 @@ struct M4Kernel {
 struct M5Kernel {
   static constexpr const char* name = "M5";
   static constexpr Real radius = Real(2.5);
-  MOTE_INLINE static Real f(Real q) {
+  template <class T>
+  MOTE_INLINE static T f(const T& q) {
+    using detail::pos0;
     using detail::pow4;
-    Real w = 0;
-    if (q < Real(2.5)) w += pow4(Real(2.5) - q);
-    if (q < Real(1.5)) w -= 5 * pow4(Real(1.5) - q);
-    if (q < Real(0.5)) w += 10 * pow4(Real(0.5) - q);
-    return w;
+    return pow4(pos0(Real(2.5) - q)) - Real(5) * pow4(pos0(Real(1.5) - q)) +
+           Real(10) * pow4(pos0(Real(0.5) - q));
   }
-  MOTE_INLINE static Real df(Real q) {
+  template <class T>
+  MOTE_INLINE static T df(const T& q) {
+    using detail::pos0;
     using detail::pow3;
-    Real w = 0;
-    if (q < Real(2.5)) w -= 4 * pow3(Real(2.5) - q);
-    if (q < Real(1.5)) w += 20 * pow3(Real(1.5) - q);
-    if (q < Real(0.5)) w -= 40 * pow3(Real(0.5) - q);
-    return w;
+    return Real(-4) * pow3(pos0(Real(2.5) - q)) + Real(20) * pow3(pos0(Real(1.5) - q)) -
+           Real(40) * pow3(pos0(Real(0.5) - q));
   }
   MOTE_INLINE static constexpr Real sigma(int d) {
     return d == 1 ? Real(1) / 24
@@ -65,21 +76,18 @@ struct M5Kernel {
 struct M6Kernel {
   static constexpr const char* name = "M6";
   static constexpr Real radius = 3;
-  MOTE_INLINE static Real f(Real q) {
+  template <class T>
+  MOTE_INLINE static T f(const T& q) {
+    using detail::pos0;
     using detail::pow5;
-    Real w = 0;
-    if (q < 3) w += pow5(3 - q);
-    if (q < 2) w -= 6 * pow5(2 - q);
-    if (q < 1) w += 15 * pow5(1 - q);
-    return w;
+    return pow5(pos0(Real(3) - q)) - Real(6) * pow5(pos0(Real(2) - q)) + Real(15) * pow5(pos0(Real(1) - q));
   }
-  MOTE_INLINE static Real df(Real q) {
+  template <class T>
+  MOTE_INLINE static T df(const T& q) {
+    using detail::pos0;
     using detail::pow4;
-    Real w = 0;
-    if (q < 3) w -= 5 * pow4(3 - q);
-    if (q < 2) w += 30 * pow4(2 - q);
-    if (q < 1) w -= 75 * pow4(1 - q);
-    return w;
+    return Real(-5) * pow4(pos0(Real(3) - q)) + Real(30) * pow4(pos0(Real(2) - q)) -
+           Real(75) * pow4(pos0(Real(1) - q));
   }
   MOTE_INLINE static constexpr Real sigma(int d) {
     return d == 1 ? Real(1) / 120
@@ -90,14 +98,14 @@ struct M6Kernel {
 struct WendlandC2Kernel {
   static constexpr const char* name = "WendlandC2";
   static constexpr Real radius = 2;
-  MOTE_INLINE static Real f(Real q) {
-    if (q >= 2) return 0;
-    const Real t = 1 - Real(0.5) * q;
-    return detail::pow4(t) * (2 * q + 1);
+  template <class T>
+  MOTE_INLINE static T f(const T& q) {
+    const T t = detail::pos0(Real(1) - Real(0.5) * q);
+    return detail::pow4(t) * (Real(2) * q + Real(1));
   }
-  MOTE_INLINE static Real df(Real q) {
-    if (q >= 2) return 0;
-    const Real t = 1 - Real(0.5) * q;
+  template <class T>
+  MOTE_INLINE static T df(const T& q) {
+    const T t = detail::pos0(Real(1) - Real(0.5) * q);
     return Real(-5) * q * detail::pow3(t);
   }
   MOTE_INLINE static constexpr Real sigma(int d) {
@@ -109,16 +117,15 @@ struct WendlandC2Kernel {
 struct WendlandC4Kernel {
   static constexpr const char* name = "WendlandC4";
   static constexpr Real radius = 2;
-  MOTE_INLINE static Real f(Real q) {
-    if (q >= 2) return 0;
-    const Real t = 1 - Real(0.5) * q;
-    const Real t2 = t * t;
-    return t2 * t2 * t2 * (Real(35) / 12 * q * q + 3 * q + 1);
+  template <class T>
+  MOTE_INLINE static T f(const T& q) {
+    const T t2 = detail::pow2(detail::pos0(Real(1) - Real(0.5) * q));
+    return t2 * t2 * t2 * (Real(35) / Real(12) * q * q + Real(3) * q + Real(1));
   }
-  MOTE_INLINE static Real df(Real q) {
-    if (q >= 2) return 0;
-    const Real t = 1 - Real(0.5) * q;
-    return Real(-14) / 3 * q * (1 + Real(2.5) * q) * detail::pow5(t);
+  template <class T>
+  MOTE_INLINE static T df(const T& q) {
+    const T t = detail::pos0(Real(1) - Real(0.5) * q);
+    return Real(-14) / Real(3) * q * (Real(1) + Real(2.5) * q) * detail::pow5(t);
   }
   MOTE_INLINE static constexpr Real sigma(int d) {
     return d == 1 ? Real(27) / 32
@@ -129,16 +136,16 @@ struct WendlandC4Kernel {
 struct WendlandC6Kernel {
   static constexpr const char* name = "WendlandC6";
   static constexpr Real radius = 2;
-  MOTE_INLINE static Real f(Real q) {
-    if (q >= 2) return 0;
-    const Real t = 1 - Real(0.5) * q;
-    return detail::pow4(detail::pow2(t)) * (4 * q * q * q + Real(6.25) * q * q + 4 * q + 1);
+  template <class T>
+  MOTE_INLINE static T f(const T& q) {
+    const T t = detail::pos0(Real(1) - Real(0.5) * q);
+    return detail::pow4(detail::pow2(t)) * (Real(4) * q * q * q + Real(6.25) * q * q + Real(4) * q + Real(1));
   }
-  MOTE_INLINE static Real df(Real q) {
-    if (q >= 2) return 0;
-    const Real t = 1 - Real(0.5) * q;
-    const Real t7 = detail::pow4(t) * detail::pow3(t);
-    return Real(-2.75) * q * (8 * q * q + 7 * q + 2) * t7;
+  template <class T>
+  MOTE_INLINE static T df(const T& q) {
+    const T t = detail::pos0(Real(1) - Real(0.5) * q);
+    const T t7 = detail::pow4(t) * detail::pow3(t);
+    return Real(-2.75) * q * (Real(8) * q * q + Real(7) * q + Real(2)) * t7;
   }
   MOTE_INLINE static constexpr Real sigma(int d) {
     return d == 1 ? Real(15) / 16
@@ -146,7 +153,7 @@ struct WendlandC6Kernel {
   }
 };
 
-// W, dW/dr and dW/dh in D dimensions for kernel K, given r and 1/h.
+// W, dW/dr and dW/dh in D dimensions for kernel K, given r (scalar or SIMD) and 1/h.
 template <class K, int D>
 struct KernelND {
   static constexpr Real norm = K::sigma(D);
@@ -156,15 +163,23 @@ struct KernelND {
     else if constexpr (D == 2) return hinv * hinv;
     else return hinv * hinv * hinv;
   }
-  MOTE_INLINE static Real w(Real r, Real hinv) { return norm * hinv_d(hinv) * K::f(r * hinv); }
+  MOTE_INLINE static Real w(Real r, Real hinv) { return wv(r, hinv); }
   // F = dW/dr (<= 0)
-  MOTE_INLINE static Real grad(Real r, Real hinv) {
-    return norm * hinv_d(hinv) * hinv * K::df(r * hinv);
-  }
+  MOTE_INLINE static Real grad(Real r, Real hinv) { return gradv(r, hinv); }
   // dW/dh = -sigma h^-(d+1) [d f(q) + q f'(q)]
-  MOTE_INLINE static Real dwdh(Real r, Real hinv) {
-    const Real q = r * hinv;
-    return -norm * hinv_d(hinv) * hinv * (D * K::f(q) + q * K::df(q));
+  MOTE_INLINE static Real dwdh(Real r, Real hinv) { return dwdhv(r, hinv); }
+
+  // The same for a SIMD vector of separations (or any type with Real arithmetic).
+  template <class T>
+  MOTE_INLINE static T wv(const T& r, Real hinv) { return (norm * hinv_d(hinv)) * K::f(T(r * hinv)); }
+  template <class T>
+  MOTE_INLINE static T gradv(const T& r, Real hinv) {
+    return (norm * hinv_d(hinv) * hinv) * K::df(T(r * hinv));
+  }
+  template <class T>
+  MOTE_INLINE static T dwdhv(const T& r, Real hinv) {
+    const T q = r * hinv;
+    return (-norm * hinv_d(hinv) * hinv) * (Real(D) * K::f(q) + q * K::df(q));
   }
 };
 

@@ -28,11 +28,50 @@ struct DensityFunctor {
   Real* omega;
   std::uint8_t* status;       // 0 converged, 1 list too short (rebuild), 2 no convergence
 
+  // rho_a(h) = sum_b m_b W_ab(h) (self term included) and its h-derivative.
   MOTE_INLINE void sums(std::size_t a, Real ha, Real& rsum, Real& dsum) const {
     const Real hinv = 1 / ha;
-    const Real rmax2 = (Kern::radius * ha) * (Kern::radius * ha);
     rsum = m[a] * Kern::w(0, hinv);
     dsum = m[a] * Kern::dwdh(0, hinv);
+#if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
+    // SIMD path: separations gathered into a short aligned buffer, kernels evaluated across
+    // neighbours (pairs beyond the support give W = 0 by construction). Lanes are summed in a
+    // fixed order, so every CPU backend gets the same bits.
+    constexpr int chunk = 64;
+    alignas(64) Real r2buf[chunk];
+    alignas(64) Real mbuf[chunk];
+    RealV racc(Real(0)), dacc(Real(0));
+    const Real rmax2 = (Kern::radius * ha) * (Kern::radius * ha);
+    for (std::uint64_t k0 = off[a]; k0 < off[a + 1]; k0 += chunk) {
+      const int nk = static_cast<int>(off[a + 1] - k0 < chunk ? off[a + 1] - k0 : chunk);
+      for (int k = 0; k < nk; ++k) {
+        const LocalIndex b = nbr[k0 + k];
+        Real r2 = 0;
+        for (int d = 0; d < D; ++d) {
+          const Real dx = box.wrap_dx(d, x[d][a] - x[d][b]);
+          r2 += dx * dx;
+        }
+        r2buf[k] = r2 < rmax2 ? r2 : rmax2;
+        mbuf[k] = m[b];
+      }
+      const int npad = (nk + simd_width - 1) / simd_width * simd_width;
+      for (int k = nk; k < npad; ++k) {
+        r2buf[k] = rmax2;
+        mbuf[k] = 0;
+      }
+      for (int k = 0; k < npad; k += simd_width) {
+        const RealV r = stdx::sqrt(load_aligned(r2buf + k));
+        const RealV mb = load_aligned(mbuf + k);
+        racc += mb * Kern::wv(r, hinv);
+        dacc += mb * Kern::dwdhv(r, hinv);
+      }
+    }
+    for (int l = 0; l < simd_width; ++l) {
+      rsum += racc[l];
+      dsum += dacc[l];
+    }
+#else
+    const Real rmax2 = (Kern::radius * ha) * (Kern::radius * ha);
     for (std::uint64_t k = off[a]; k < off[a + 1]; ++k) {
       const LocalIndex b = nbr[k];
       Real r2 = 0;
@@ -45,6 +84,7 @@ struct DensityFunctor {
       rsum += m[b] * Kern::w(r, hinv);
       dsum += m[b] * Kern::dwdh(r, hinv);
     }
+#endif
   }
 
   MOTE_INLINE void operator()(std::size_t a) const {

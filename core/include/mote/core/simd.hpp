@@ -1,0 +1,28 @@
+// SIMD types of the CPU pair loops: std::experimental::simd (GCC 12) at the native width of the
+// build machine for Real, and the few helpers the physics formulas need so that one templated
+// formula serves both the scalar path and the SIMD path. Host only: never included under nvcc.
+#pragma once
+#if defined(__CUDACC__) || defined(__HIPCC__)
+#error "mote/core/simd.hpp is a CPU header"
+#endif
+#include <experimental/simd>
+
+#include "mote/core/types.hpp"
+
+namespace mote {
+namespace stdx = std::experimental;
+
+using RealV = stdx::native_simd<Real>;
+inline constexpr int simd_width = static_cast<int>(RealV::size());
+
+namespace detail {
+// max(x, 0), lane by lane.
+template <class T, class Abi>
+inline stdx::simd<T, Abi> pos0(const stdx::simd<T, Abi>& x) {
+  return stdx::max(x, stdx::simd<T, Abi>(T(0)));
+}
+}  // namespace detail
+
+inline RealV load_aligned(const Real* p) { return RealV(p, stdx::vector_aligned); }
+
+}  // namespace mote
