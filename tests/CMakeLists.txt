@@ -23,6 +23,8 @@ target_link_libraries(test_exact PRIVATE mote::exact)
 if(MOTE_BUILD_APPS)
   mote_gtest(test_problems validation test_problems.cpp)
   target_link_libraries(test_problems PRIVATE mote_problems)
+  mote_gtest(test_modules validation test_modules.cpp)
+  target_link_libraries(test_modules PRIVATE mote_problems)
 endif()
 
 include(consumer.cmake)

@@ -59,12 +59,14 @@ class NeighbourTest : public test::EverySpace {
     EXPECT_EQ(std::memcmp(ser.offsets(), list.offsets(), (n + 1) * sizeof(std::uint64_t)), 0);
     EXPECT_EQ(std::memcmp(ser.indices(), list.indices(), list.total() * sizeof(LocalIndex)), 0);
 
-    // (3) the grid's cells are no smaller than the largest radius in periodic dimensions
+    // (3) cells are sized by the smallest radius but never below a quarter of the largest
+    // (each particle searches ceil(rad/cell) cells each way)
     const Real rmax = *std::max_element(rad.begin(), rad.end());
+    const Real rmin = *std::min_element(rad.begin(), rad.end());
     const CellGrid<D>& g = list.grid();
     for (int d = 0; d < D; ++d) {
       EXPECT_GE(g.ncell[d], 1);
-      EXPECT_GE(g.cell[d], rmax) << "dimension " << d;
+      EXPECT_GE(g.cell[d], std::max(rmin, Real(0.25) * rmax) * (1 - 1e-12)) << "dimension " << d;
     }
   }
 

@@ -46,6 +46,12 @@ CellGrid<D> NeighbourList<D>::make_grid(const ExecutionSpace& ex, const Real* co
   CellGrid<D> g;
   const Real rmax = parallel_reduce<Max<Real>>(
       ex, "neigh::rmax", n, [&](std::size_t i, Real& m) { m = rad[i] > m ? rad[i] : m; });
+  const Real rmin = parallel_reduce<Min<Real>>(
+      ex, "neigh::rmax", n, [&](std::size_t i, Real& m) { m = rad[i] < m ? rad[i] : m; });
+  // Cells sized by the smallest radius, but no smaller than a quarter of the largest: each
+  // particle then searches ceil(rad/cell) cells each way, so dense regions are not swamped by
+  // candidates from cells sized for the sparse ones.
+  const Real target = std::max(rmin, Real(0.25) * rmax);
   for (int d = 0; d < D; ++d) {
     g.periodic[d] = box.periodic[d];
     Real lo, hi;
@@ -67,11 +73,11 @@ CellGrid<D> NeighbourList<D>::make_grid(const ExecutionSpace& ex, const Real* co
                                       [&](std::size_t i, Real& m) { m = xd[i] > m ? xd[i] : m; });
     }
     const Real len = std::max(hi - lo, Real(1e-30));
-    int nc = rmax > 0 ? static_cast<int>(std::floor(len / rmax)) : 1;
+    int nc = target > 0 ? static_cast<int>(std::floor(len / target)) : 1;
     nc = std::clamp(nc, 1, 1 << 20);
     g.lo[d] = lo;
     g.ncell[d] = nc;
-    g.cell[d] = box.periodic[d] ? len / nc : std::max(len / nc, rmax);
+    g.cell[d] = box.periodic[d] ? len / nc : std::max(len / nc, target);
   }
   // Keep the number of cells proportional to n (sparse open domains).
   while (g.ncells() > 4 * n + 64) {
@@ -130,59 +136,106 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
 
   const LocalIndex* cstart = cell_start_.data();
   const LocalIndex* cparts = cell_parts_.data();
-  // Visits every candidate j of particle i once (neighbour cells deduplicated when a periodic
-  // dimension has fewer than three cells) and calls visit(j, r2) for those within max radius.
-  auto for_candidates = [=](std::size_t i, auto&& visit) {
-    int ci[D];
-    for (int d = 0; d < D; ++d) ci[d] = g.coord(d, x[d][i]);
-    int range_lo[D], range_hi[D];
+  // Gather candidates: calls visit(j) for every j != i with r_ij < rad_i, searching
+  // ceil(rad_i / cell) cells each way (the whole dimension, once, when that wraps a periodic box).
+  auto for_gather = [=](std::size_t i, auto&& visit) {
+    const Real ri = rad[i];
+    int range_lo[3] = {0, 0, 0}, range_hi[3] = {0, 0, 0};
+    bool whole[3] = {false, false, false};
     for (int d = 0; d < D; ++d) {
-      if (g.periodic[d] && g.ncell[d] < 3) {
+      const int ci = g.coord(d, x[d][i]);
+      const int k = static_cast<int>(std::ceil(ri / g.cell[d]));
+      if (g.periodic[d] && 2 * k + 1 >= g.ncell[d]) {
+        whole[d] = true;
         range_lo[d] = 0;
         range_hi[d] = g.ncell[d] - 1;
       } else {
-        range_lo[d] = ci[d] - 1;
-        range_hi[d] = ci[d] + 1;
+        range_lo[d] = ci - k;
+        range_hi[d] = ci + k;
+        if (!g.periodic[d]) {
+          range_lo[d] = std::max(range_lo[d], 0);
+          range_hi[d] = std::min(range_hi[d], g.ncell[d] - 1);
+        }
       }
     }
-    int off[3] = {0, 0, 0};
-    for (off[2] = (D > 2 ? range_lo[2] : 0); off[2] <= (D > 2 ? range_hi[2] : 0); ++off[2])
-      for (off[1] = (D > 1 ? range_lo[1] : 0); off[1] <= (D > 1 ? range_hi[1] : 0); ++off[1])
-        for (off[0] = range_lo[0]; off[0] <= range_hi[0]; ++off[0]) {
+    const Real r2max = ri * ri;
+    int c[3] = {0, 0, 0};
+    for (c[2] = range_lo[2]; c[2] <= range_hi[2]; ++c[2])
+      for (c[1] = range_lo[1]; c[1] <= range_hi[1]; ++c[1])
+        for (c[0] = range_lo[0]; c[0] <= range_hi[0]; ++c[0]) {
           std::size_t lin = 0;
-          bool inside = true;
           for (int d = D - 1; d >= 0; --d) {
-            int c = off[d];
-            if (g.periodic[d] && g.ncell[d] >= 3) {
-              if (c < 0) c += g.ncell[d];
-              else if (c >= g.ncell[d]) c -= g.ncell[d];
-            } else if (c < 0 || c >= g.ncell[d]) {
-              inside = false;
-              break;
-            }
-            lin = lin * g.ncell[d] + c;
+            int cd = c[d];
+            if (g.periodic[d] && !whole[d]) cd = ((cd % g.ncell[d]) + g.ncell[d]) % g.ncell[d];
+            lin = lin * g.ncell[d] + cd;
           }
-          if (!inside) continue;
-          const Real ri = rad[i];
-          for (LocalIndex k = cstart[lin]; k < cstart[lin + 1]; ++k) {
-            const LocalIndex j = cparts[k];
+          for (LocalIndex kk = cstart[lin]; kk < cstart[lin + 1]; ++kk) {
+            const LocalIndex j = cparts[kk];
             if (j == i) continue;
             Real r2 = 0;
             for (int d = 0; d < D; ++d) {
               const Real dx = box.wrap_dx(d, x[d][i] - x[d][j]);
               r2 += dx * dx;
             }
-            const Real rr = ri > rad[j] ? ri : rad[j];
-            if (r2 < rr * rr) visit(j);
+            if (r2 < r2max) visit(j);
           }
         }
   };
 
+  // 1. Gather lists G_i = {j : r_ij < rad_i}, each sorted by index.
   counts_.resize(n);
   LocalIndex* counts = counts_.data();
   parallel_for(ex, "neigh::count", n, [&](std::size_t i) {
     LocalIndex c = 0;
-    for_candidates(i, [&](LocalIndex) { ++c; });
+    for_gather(i, [&](LocalIndex) { ++c; });
+    counts[i] = c;
+  });
+  std::vector<std::uint64_t> goff(n + 1);
+  std::uint64_t* go = goff.data();
+  const std::uint64_t gtotal = parallel_scan<std::uint64_t>(
+      ex, "neigh::scan", n, [&](std::size_t i, std::uint64_t& partial, bool final) {
+        if (final) go[i] = partial;
+        partial += counts[i];
+      });
+  go[n] = gtotal;
+  std::vector<LocalIndex> gidx(gtotal);
+  LocalIndex* gi = gidx.data();
+  parallel_for(ex, "neigh::fill", n, [&](std::size_t i) {
+    std::uint64_t p = go[i];
+    for_gather(i, [&](LocalIndex j) { gi[p++] = j; });
+    std::sort(gi + go[i], gi + go[i + 1]);
+  });
+
+  // 2. Transpose T_j = {i : j in G_i} (sorted by i, built in index order).
+  std::vector<std::uint64_t> toff(n + 1, 0);
+  std::vector<LocalIndex> tidx(gtotal);
+  {
+    ScopedTimer t(ex.profiler(), "neigh::transpose");
+    for (std::uint64_t k = 0; k < gtotal; ++k) ++toff[gi[k] + 1];
+    for (std::size_t i = 0; i < n; ++i) toff[i + 1] += toff[i];
+    std::vector<std::uint64_t> fill(toff.begin(), toff.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint64_t k = go[i]; k < go[i + 1]; ++k) tidx[fill[gi[k]]++] = static_cast<LocalIndex>(i);
+  }
+  const std::uint64_t* to = toff.data();
+  const LocalIndex* ti = tidx.data();
+
+  // 3. Symmetric list L_i = G_i U T_i: every j with r_ij < max(rad_i, rad_j), sorted by index.
+  auto merge = [=](std::size_t i, auto&& out) {
+    std::uint64_t a = go[i], ae = go[i + 1], b = to[i], be = to[i + 1];
+    while (a < ae || b < be) {
+      if (b == be || (a < ae && gi[a] < ti[b])) out(gi[a++]);
+      else if (a == ae || ti[b] < gi[a]) out(ti[b++]);
+      else {
+        out(gi[a]);
+        ++a;
+        ++b;
+      }
+    }
+  };
+  parallel_for(ex, "neigh::merge", n, [&](std::size_t i) {
+    LocalIndex c = 0;
+    merge(i, [&](LocalIndex) { ++c; });
     counts[i] = c;
   });
   offset_.resize(n + 1);
@@ -195,9 +248,9 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
   off[n] = total;
   index_.resize(total);
   LocalIndex* idx = index_.data();
-  parallel_for(ex, "neigh::fill", n, [&](std::size_t i) {
+  parallel_for(ex, "neigh::merge", n, [&](std::size_t i) {
     std::uint64_t p = off[i];
-    for_candidates(i, [&](LocalIndex j) { idx[p++] = j; });
+    merge(i, [&](LocalIndex j) { idx[p++] = j; });
   });
 }
 

@@ -1,0 +1,502 @@
+// The app binaries end to end: bad input (malformed or unknown scene keys, out-of-range values,
+// missing files) exits non-zero with a message naming the problem and leaves the output directory
+// as it was; a short Sod run writes snapshots, the .ev log, the CSV (and PNG); Phantom native dumps
+// convert with splash; a run that goes non-finite stops with exit 3 and keeps earlier snapshots.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mote/app/app.hpp"
+#include "mote/io/io.hpp"
+#include "mote/problems/problems.hpp"
+
+#ifndef MOTE_SOD_BIN
+#error "MOTE_SOD_BIN (path of mote-sod) must be defined by the build"
+#endif
+#ifndef MOTE_BOX_BIN
+#error "MOTE_BOX_BIN (path of mote-box) must be defined by the build"
+#endif
+#ifndef MOTE_TEST_SCENES
+#error "MOTE_TEST_SCENES (tests/scenes) must be defined by the build"
+#endif
+
+namespace mote {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream is(p, std::ios::binary);
+  std::ostringstream os;
+  os << is.rdbuf();
+  return os.str();
+}
+
+bool contains(const std::string& hay, const std::string& needle) { return hay.find(needle) != std::string::npos; }
+
+#define EXPECT_HAS(haystack, needle) \
+  EXPECT_TRUE(contains((haystack), (needle))) << "missing \"" << (needle) << "\" in:\n" << (haystack)
+
+struct Result {
+  int status = -1;     // exit status, or -1 if the process did not exit normally
+  std::string output;  // stdout and stderr together
+};
+
+// Fixture: a fresh directory per test (removed afterwards), and a runner for the binaries.
+class AppTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("mote_test_apps_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+    else std::cout << "kept " << dir_ << " for inspection\n";
+  }
+
+  // Runs `bin args...` with the working directory dir_; output captured in a log file.
+  Result run(const std::string& bin, const std::vector<std::string>& args, const std::string& tag = "run") {
+    const fs::path log = dir_ / (tag + ".log");
+    std::string cmd = "cd " + quote(dir_.string()) + " && " + quote(bin);
+    for (const auto& a : args) cmd += " " + quote(a);
+    cmd += " > " + quote(log.string()) + " 2>&1";
+    const int ws = std::system(cmd.c_str());
+    Result r;
+    r.status = (ws != -1 && WIFEXITED(ws)) ? WEXITSTATUS(ws) : -1;
+    r.output = read_text(log);
+    fs::remove(log);
+    return r;
+  }
+
+  // An output directory that already holds a previous run's files (fake contents).
+  fs::path populated_out_dir(const std::string& name = "out") {
+    const fs::path out = dir_ / name;
+    fs::create_directories(out);
+    for (const auto& [file, text] : sentinels_) std::ofstream(out / file) << text;
+    return out;
+  }
+  // Every sentinel file is unchanged (and nothing else was added) except those in `allowed`.
+  void expect_untouched(const fs::path& out, const std::vector<std::string>& allowed = {}) {
+    auto is_allowed = [&](const std::string& f) {
+      for (const auto& a : allowed)
+        if (a == f) return true;
+      return false;
+    };
+    for (const auto& [file, text] : sentinels_) {
+      if (is_allowed(file)) continue;
+      EXPECT_EQ(read_text(out / file), text) << (out / file) << " was changed";
+    }
+    for (const auto& e : fs::directory_iterator(out)) {
+      const std::string f = e.path().filename().string();
+      EXPECT_TRUE(sentinels_.count(f) || is_allowed(f)) << "new file " << e.path() << " written on bad input";
+    }
+  }
+
+  fs::path dir_;
+  const std::map<std::string, std::string> sentinels_ = {
+      {"keep.txt", "a file of the user's\n"},
+      {"scene_used.toml", "# the previous run's scene\n"},
+      {"snap.ev", "# the previous run's log\n"},
+      {"snap_00000.h5", "not really HDF5: the previous run's snapshot\n"},
+  };
+};
+
+const std::string sod = MOTE_SOD_BIN;
+const std::string box = MOTE_BOX_BIN;
+const std::string scenes = MOTE_TEST_SCENES;
+
+// Checks that `msg` contains `path:LINE:COL: TOML parse error` for the given line.
+void expect_parse_error_at(const std::string& msg, const std::string& path, int line) {
+  const std::string head = path + ":" + std::to_string(line) + ":";
+  const std::size_t p = msg.find(head);
+  ASSERT_NE(p, std::string::npos) << "no \"" << head << "\" in:\n" << msg;
+  std::size_t q = p + head.size();
+  const std::size_t digits = q;
+  while (q < msg.size() && std::isdigit(static_cast<unsigned char>(msg[q]))) ++q;
+  EXPECT_GT(q, digits) << "no column after \"" << head << "\" in:\n" << msg;
+  EXPECT_EQ(msg.compare(q, 20, ": TOML parse error: "), 0) << msg;
+}
+
+// ---- bad input -------------------------------------------------------------------------------
+
+TEST_F(AppTest, MalformedSceneFile) {
+  const fs::path out = populated_out_dir();
+  const std::string scene = scenes + "/malformed.toml";
+  const Result r = run(sod, {scene, "--out", out.string(), "--backend", "serial"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  expect_parse_error_at(r.output, scene, 5);
+  expect_untouched(out);
+}
+
+TEST_F(AppTest, UnknownKeyInFileSuggestsNearest) {
+  const fs::path out = populated_out_dir();
+  const std::string scene = scenes + "/unknown_key.toml";
+  const Result r = run(sod, {scene, "--out", out.string(), "--backend", "serial"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, scene + ": unknown key 'hydro.gama' (did you mean 'hydro.gamma'?)");
+  expect_untouched(out);
+}
+
+TEST_F(AppTest, UnknownKeyOnCommandLineSuggestsNearest) {
+  const fs::path out = populated_out_dir();
+  const Result r = run(sod, {"hydro.gama=1.4", "--out", out.string(), "--backend", "serial"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "command line: unknown key 'hydro.gama' (did you mean 'hydro.gamma'?)");
+  expect_untouched(out);
+}
+
+TEST_F(AppTest, ParticleNumberMustBePositive) {
+  const fs::path out = populated_out_dir();
+  for (const char* nx : {"setup.nx=0", "setup.nx=-5"}) {
+    const Result r = run(sod, {nx, "--out", out.string(), "--backend", "serial"});
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_HAS(r.output, "key 'setup.nx' must be >= 8, got ");  // mote-sod's lower bound
+  }
+  const Result r = run(box, {"setup.nx=0", "--out", out.string(), "--backend", "serial"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "command line: key 'setup.nx' must be >= 4, got 0");
+  expect_untouched(out);
+}
+
+TEST_F(AppTest, GammaMustExceedOne) {
+  const fs::path out = populated_out_dir();
+  for (const std::string g : {"1", "0.5"}) {
+    const Result r = run(sod, {"hydro.gamma=" + g, "--out", out.string(), "--backend", "serial"});
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_HAS(r.output, "command line: key 'hydro.gamma' must be > 1, got " + g);
+  }
+  expect_untouched(out);
+}
+
+TEST_F(AppTest, MissingSceneFile) {
+  const fs::path out = populated_out_dir();
+  const std::string scene = (dir_ / "no_such_scene.toml").string();
+  const Result r = run(sod, {scene, "--out", out.string(), "--backend", "serial"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "cannot open scene file '" + scene + "'");
+  expect_untouched(out);
+}
+
+TEST_F(AppTest, WrongValueType) {
+  const fs::path out = populated_out_dir();
+  const Result r = run(sod, {"hydro.gamma=abc", "--out", out.string(), "--backend", "serial"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "command line: key 'hydro.gamma' expects a real number, got string \"abc\"");
+  expect_untouched(out);
+}
+
+// The run records its scene in scene_used.toml before it reads the restart file, so a missing
+// restart file replaces the previous run's scene_used.toml (see DISABLED_ test below); every other
+// file is kept and no snapshot is written.
+TEST_F(AppTest, MissingRestartFile) {
+  const fs::path out = populated_out_dir();
+  const std::string snap = (dir_ / "no_such_snap.h5").string();
+  const Result r = run(sod, {"--restart", snap, "--out", out.string(), "--backend", "serial"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, snap);
+  EXPECT_HAS(r.output, "no such file");
+  expect_untouched(out, {"scene_used.toml"});
+}
+
+// Enable once run_app reads the restart snapshot before writing anything (reported to the lead).
+TEST_F(AppTest, DISABLED_MissingRestartFileLeavesOutputDirUntouched) {
+  const fs::path out = populated_out_dir();
+  const Result r = run(sod, {"--restart", (dir_ / "no_such_snap.h5").string(), "--out", out.string(),
+                             "--backend", "serial"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  expect_untouched(out);
+}
+
+TEST_F(AppTest, HelpListsKeysWithDefaultsAndUnits) {
+  const fs::path out = populated_out_dir();
+  const Result r = run(sod, {"--help", "--out", out.string()});
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "usage: mote-sod");
+  EXPECT_HAS(r.output, "--backend");
+  EXPECT_HAS(r.output, "--restart");
+  EXPECT_HAS(r.output, "hydro.gamma : real number = 1.4");  // Sod's default gamma
+  EXPECT_HAS(r.output, "setup.nx : integer = 400 [particles per unit length]");
+  EXPECT_HAS(r.output, "run.tmax : real number = 0.2 [code time]");
+  EXPECT_HAS(r.output, "(> 1)");  // the bound of hydro.gamma
+  expect_untouched(out);
+  const Result b = run(box, {"-h"});
+  EXPECT_EQ(b.status, 0) << b.output;
+  EXPECT_HAS(b.output, "setup.vrandom");
+}
+
+// ---- a successful run ------------------------------------------------------------------------
+
+// Splits on whitespace.
+std::vector<std::string> words(const std::string& line) {
+  std::istringstream is(line);
+  std::vector<std::string> w;
+  for (std::string s; is >> s;) w.push_back(s);
+  return w;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream is(text);
+  for (std::string l; std::getline(is, l);) out.push_back(l);
+  return out;
+}
+
+bool have_matplotlib() {
+  return fs::exists("/usr/bin/python3") && std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0;
+}
+
+TEST_F(AppTest, ShortSodRunWritesSnapshotsLogAndProfile) {
+  const fs::path out = dir_ / "sod";
+  const Result r = run(sod, {"setup.nx=100", "run.tmax=0.05", "--out", out.string(), "--backend", "serial"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "sod: L1 errors");
+
+  // Snapshots at t = 0 and t = dtout = 0.05 (the Sod default), same particles.
+  const io::Snapshot s0 = io::read_hdf5((out / "snap_00000.h5").string());
+  const io::Snapshot s1 = io::read_hdf5((out / "snap_00001.h5").string());
+  EXPECT_FALSE(fs::exists(out / "snap_00002.h5"));
+  EXPECT_EQ(s0.header_real.at("time"), 0.0);
+  EXPECT_NEAR(s1.header_real.at("time"), 0.05, 1e-12);
+  EXPECT_EQ(s0.npart(), s1.npart());
+  EXPECT_EQ(s0.npart(), 113u);  // 100 left + 13 right (density ratio 8 in 1D)
+  EXPECT_EQ(s1.header_int.at("ndim"), 1);
+  for (const char* a : {"xyz", "vxyz", "h", "u"}) EXPECT_NE(s1.find_real(a), nullptr) << a;
+
+  // The scene record loads again with the overrides in it.
+  const std::string used = read_text(out / "scene_used.toml");
+  EXPECT_HAS(used, "nx = 100");
+  EXPECT_HAS(used, "tmax = 0.05");
+
+  // snap.ev: one header line of numbered, labelled columns [01 time] [02 ekin] ..., then one row
+  // per step (the initial state included), each with as many numbers as columns.
+  const std::vector<std::string> ev = lines_of(read_text(out / "snap.ev"));
+  ASSERT_GE(ev.size(), 3u);
+  const std::string& hdr = ev[0];
+  ASSERT_EQ(hdr.substr(0, 1), "#");
+  int ncol = 0;
+  for (std::size_t p = hdr.find('['); p != std::string::npos; p = hdr.find('[', p + 1)) {
+    ++ncol;
+    std::ostringstream num;
+    num << std::setw(2) << std::setfill('0') << ncol;
+    EXPECT_EQ(hdr.substr(p + 1, 2), num.str()) << hdr;
+  }
+  EXPECT_GE(ncol, 5);
+  EXPECT_HAS(hdr, "[01");
+  for (const char* c : {"time]", "ekin]", "etherm]", "etot]", "dt]"}) EXPECT_HAS(hdr, c);
+  double tlast = -1;
+  for (std::size_t k = 1; k < ev.size(); ++k) {
+    const auto w = words(ev[k]);
+    ASSERT_EQ(static_cast<int>(w.size()), ncol) << "row " << k << ": " << ev[k];
+    const double t = std::stod(w[0]);
+    EXPECT_GT(t, tlast) << "row " << k;
+    tlast = t;
+  }
+  EXPECT_NEAR(tlast, 0.05, 1e-9);
+
+  // sod.csv: '#' comment lines (one with the L1 norms), a header of names, rows of numbers.
+  const std::vector<std::string> csv = lines_of(read_text(out / "sod.csv"));
+  std::size_t k = 0;
+  bool l1 = false;
+  while (k < csv.size() && !csv[k].empty() && csv[k][0] == '#') l1 = l1 || contains(csv[k++], "L1");
+  EXPECT_GE(k, 1u) << "no comment lines";
+  EXPECT_TRUE(l1) << "no comment line with the L1 norms";
+  ASSERT_LT(k, csv.size());
+  const std::string header = csv[k++];
+  EXPECT_EQ(header.substr(0, 6), "x,rho,") << header;
+  const auto ncsv = std::count(header.begin(), header.end(), ',');
+  std::size_t rows = 0;
+  for (; k < csv.size(); ++k, ++rows) {
+    EXPECT_EQ(std::count(csv[k].begin(), csv[k].end(), ','), ncsv) << csv[k];
+    EXPECT_NO_THROW(std::stod(csv[k]));
+  }
+  EXPECT_GT(rows, 10u);
+
+  if (have_matplotlib()) {
+    const std::string png = read_text(out / "sod.png");
+    ASSERT_GE(png.size(), 8u) << "no PNG written";
+    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  }
+}
+
+// Phantom native dumps: format=phantom writes snap_00000 (no extension) and no HDF5; format=both
+// writes both, and `splash to ascii` reads the dump back: one row per particle, x matching the
+// HDF5 snapshot's xyz to float precision.
+TEST_F(AppTest, PhantomDumpReadsInSplash) {
+  const std::string scene = scenes + "/sod_short.toml";
+  const fs::path ph = dir_ / "phantom";
+  Result r = run(sod, {scene, "run.format=phantom", "--out", ph.string(), "--backend", "serial"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::is_regular_file(ph / "snap_00000"));
+  EXPECT_TRUE(fs::is_regular_file(ph / "snap_00001"));
+  EXPECT_FALSE(fs::exists(ph / "snap_00000.h5"));
+
+  const fs::path both = dir_ / "both";
+  r = run(sod, {scene, "run.format=both", "--out", both.string(), "--backend", "serial"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_TRUE(fs::is_regular_file(both / "snap_00001"));
+  const io::Snapshot snap = io::read_hdf5((both / "snap_00001.h5").string());
+  const io::Snapshot::RealArray* xyz = snap.find_real("xyz");
+  ASSERT_NE(xyz, nullptr);
+  ASSERT_EQ(xyz->ncomp, 3);
+
+  if (std::system("command -v splash > /dev/null 2>&1") != 0) GTEST_SKIP() << "splash is not on PATH";
+  const std::string cmd = "cd " + quote(both.string()) + " && splash to ascii --codeunits snap_00001 > splash.log 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text(both / "splash.log");
+  const std::string ascii = read_text(both / "snap_00001.ascii");
+  ASSERT_FALSE(ascii.empty()) << read_text(both / "splash.log");
+  std::vector<double> x;
+  for (const auto& line : lines_of(ascii)) {
+    const auto w = words(line);
+    if (w.empty() || w[0][0] == '#') continue;
+    x.push_back(std::stod(w[0]));
+  }
+  ASSERT_EQ(x.size(), snap.npart());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double ref = xyz->data[i * 3 + 0];
+    EXPECT_NEAR(x[i], ref, 1e-6 * std::max(1.0, std::fabs(ref))) << "particle " << i;
+  }
+}
+
+// ---- non-finite stop -------------------------------------------------------------------------
+
+// A box with no random velocities keeps every particle on its lattice point bit for bit (the
+// residual lattice forces move them by far less than an ulp). Restarting it with a point mass of
+// zero softening exactly on the lattice point of particle 291 (i, j, k = 3, 2, 1 of 16^3, at
+// ((i + 1/2)/16, ...), exact in binary) makes that particle's acceleration 0 * inf = NaN in the
+// first step; the run must stop with exit 3 naming the field, particle and time, and the earlier
+// snapshots must stay readable.
+TEST_F(AppTest, NonFiniteStopNamesFieldParticleAndTime) {
+  const fs::path out = dir_ / "box";
+  const std::vector<std::string> base = {"setup.nx=16", "setup.vrandom=0", "run.dtout=0.05",
+                                         "--out", out.string(), "--backend", "serial"};
+  std::vector<std::string> args = base;
+  args.push_back("run.tmax=0.05");
+  Result r = run(box, args, "first");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const io::Snapshot s1 = io::read_hdf5((out / "snap_00001.h5").string());
+  const auto* xyz = s1.find_real("xyz");
+  const auto* id = s1.find_int64("iorig");
+  ASSERT_TRUE(xyz && id);
+  std::size_t k = 0;
+  while (k < id->size() && (*id)[k] != 291) ++k;
+  ASSERT_LT(k, id->size());
+  ASSERT_EQ(xyz->data[3 * k + 0], 3.5 / 16);
+  ASSERT_EQ(xyz->data[3 * k + 1], 2.5 / 16);
+  ASSERT_EQ(xyz->data[3 * k + 2], 1.5 / 16);
+
+  args = base;
+  for (const char* a : {"run.tmax=0.2", "external.point_mass=1", "external.softening=0",
+                        "external.centre=0.21875,0.15625,0.09375", "--restart"})
+    args.push_back(a);
+  args.push_back((out / "snap_00001.h5").string());
+  r = run(box, args, "restart");
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_HAS(r.output, "non-finite value");
+  EXPECT_HAS(r.output, "field 'vxyz'");
+  EXPECT_HAS(r.output, "of particle 291 at t = ");
+  EXPECT_HAS(r.output, "last good snapshot is kept in " + out.string());
+  const std::size_t p = r.output.find("at t = ");
+  ASSERT_NE(p, std::string::npos);
+  const double t = std::stod(r.output.substr(p + 7));
+  EXPECT_GT(t, 0.05);
+  EXPECT_LT(t, 0.2);
+
+  EXPECT_FALSE(fs::exists(out / "snap_00002.h5")) << "a snapshot was written after the stop";
+  for (const char* f : {"snap_00000.h5", "snap_00001.h5"}) {
+    const io::Snapshot s = io::read_hdf5((out / f).string());
+    EXPECT_EQ(s.npart(), 4096u);
+    for (const auto& a : s.particle_real)
+      for (double v : a.data) ASSERT_TRUE(std::isfinite(v)) << f << ": " << a.name;
+  }
+}
+
+// The same in a fresh run: the point mass on a lattice point makes the acceleration NaN already in
+// initialise(), which nothing checks, so the NaN reaches the positions and the neighbour search,
+// and the run fails with exit 1 and "search radius ... reaches half the periodic box length".
+// Enable once run_app checks the state after initialise() (reported to the lead).
+TEST_F(AppTest, DISABLED_NonFiniteAtStartStopsWithExit3) {
+  const fs::path out = dir_ / "box";
+  const Result r = run(box, {"setup.nx=16", "external.point_mass=1", "external.centre=0.21875,0.15625,0.09375",
+                             "--out", out.string(), "--backend", "serial"});
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_HAS(r.output, "of particle 291 at t = 0");
+}
+
+// In memory: check_finite() names the field, the particle id and the time of a NaN velocity.
+TEST(NonFinite, CheckFiniteNamesFieldParticleAndTime) {
+  const app::AppSpec spec = problems::sod_spec();
+  const config::Schema schema = app::make_schema(spec);
+  const config::Scene scene = config::Scene::load(schema, "", {"setup.nx=50", "run.tmax=0.01"});
+  auto solver = make_solver(spec.configure(scene), ExecutionSpace::serial());
+  spec.setup(*solver, scene);
+  solver->initialise();
+  solver->step();
+  solver->step();
+  EXPECT_NO_THROW(solver->check_finite());
+  ParticleSet& ps = solver->particles();
+  std::size_t k = 0;
+  while (ps.id[k] != 17) ++k;
+  ps.data(solver->fields().v, 0)[k] = std::nan("");
+  std::ostringstream t;
+  t.precision(10);
+  t << solver->time();
+  try {
+    solver->check_finite();
+    FAIL() << "no NonFiniteError";
+  } catch (const NonFiniteError& e) {
+    const std::string m = e.what();
+    EXPECT_HAS(m, "field 'vxyz'");
+    EXPECT_HAS(m, "particle 17 ");
+    EXPECT_HAS(m, "t = " + t.str());
+  }
+}
+
+// In memory: a NaN velocity set between steps is reported by the next step as a NonFiniteError
+// naming 'vxyz' and the particle (not as a neighbour-search failure).
+TEST(NonFinite, StepWithNanVelocityThrowsNonFinite) {
+  const app::AppSpec spec = problems::sod_spec();
+  const config::Schema schema = app::make_schema(spec);
+  const config::Scene scene = config::Scene::load(schema, "", {"setup.nx=50", "run.tmax=0.01"});
+  auto solver = make_solver(spec.configure(scene), ExecutionSpace::serial());
+  spec.setup(*solver, scene);
+  solver->initialise();
+  solver->step();
+  ParticleSet& ps = solver->particles();
+  std::size_t k = 0;
+  while (ps.id[k] != 17) ++k;
+  ps.data(solver->fields().v, 0)[k] = std::nan("");
+  try {
+    solver->step();
+    solver->check_finite();
+    FAIL() << "no NonFiniteError";
+  } catch (const NonFiniteError& e) {
+    const std::string m = e.what();
+    EXPECT_HAS(m, "particle 17 ");
+    EXPECT_HAS(m, "field 'vxyz'");
+  } catch (const std::exception& e) {
+    FAIL() << "not a NonFiniteError: " << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mote

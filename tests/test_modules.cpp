@@ -1,0 +1,142 @@
+// Tests of the optional hydro modules on every execution space: external forces (uniform gravity,
+// point mass), the isothermal and locally isothermal equations of state, the viscosity switches
+// (Morris & Monaghan; Cullen & Dehnen), and the 3D Sod tube and 2D/3D sound waves.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "harness.hpp"
+#include "mote/physics/external.hpp"
+#include "mote/physics/hydro/eos.hpp"
+#include "mote/problems/problems.hpp"
+
+namespace mote {
+namespace {
+
+using test::EverySpace;
+
+class ModulesTest : public EverySpace {};
+
+// On a uniform periodic lattice the pressure forces cancel, so every particle accelerates at g.
+TEST_P(ModulesTest, UniformGravityOnLatticeGivesG) {
+  auto spec = problems::box_spec();
+  auto sc = config::Scene::load(app::make_schema(spec), "",
+                                {"setup.nx=10", "setup.vrandom=0", "external.gravity=0.1,-0.2,-1.0"});
+  auto s = make_solver(spec.configure(sc), ex);
+  spec.setup(*s, sc);
+  s->initialise();
+  const ParticleSet& ps = s->particles();
+  const double g[3] = {0.1, -0.2, -1.0};
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    for (int d = 0; d < 3; ++d) ASSERT_NEAR(ps.data(s->fields().a, d)[i], g[d], 1e-12) << "particle " << i;
+  // potential energy -sum m g.x is part of etot
+  const Diagnostics dg = s->diagnostics();
+  EXPECT_NE(dg.epot, 0.0);
+}
+
+TEST(ExternalForces, PointMassIsKeplerian) {
+  ExternalForces ext;
+  ext.point_mass = true;
+  ext.gm = 2.0;
+  ext.centre[0] = 1.0;
+  const Real x[3] = {1.0, 3.0, 4.0};  // r = 5 from the centre
+  Real a[3] = {0, 0, 0};
+  const Real phi = external_accel<3>(ext, x, a);
+  EXPECT_NEAR(phi, -2.0 / 5.0, 1e-15);
+  EXPECT_NEAR(a[0], 0.0, 1e-15);
+  EXPECT_NEAR(a[1], -2.0 * 3.0 / 125.0, 1e-15);
+  EXPECT_NEAR(a[2], -2.0 * 4.0 / 125.0, 1e-15);
+  ext.softening = 1.0;
+  Real b[3] = {0, 0, 0};
+  EXPECT_NEAR(external_accel<3>(ext, x, b), -2.0 / std::sqrt(26.0), 1e-15);
+}
+
+TEST(Eos, IsothermalAndLocallyIsothermal) {
+  const Real rho[2] = {2.0, 0.5};
+  const Real x0[2] = {3.0, 0.0};
+  const Real x1[2] = {4.0, 2.0};
+  Real P[2], cs[2];
+  EosFunctor iso{Eos::Isothermal, 1.0, 0.3, 0.25, 1.0, 3, rho, nullptr, x0, x1, P, cs};
+  for (std::size_t i = 0; i < 2; ++i) iso(i);
+  EXPECT_DOUBLE_EQ(cs[0], 0.3);
+  EXPECT_NEAR(P[1], 0.09 * 0.5, 1e-15);
+  EosFunctor loc{Eos::LocallyIsothermal, 1.0, 0.3, 0.5, 1.0, 3, rho, nullptr, x0, x1, P, cs};
+  for (std::size_t i = 0; i < 2; ++i) loc(i);
+  EXPECT_NEAR(cs[0], 0.3 * std::pow(5.0, -0.5), 1e-14);  // cylindrical R = 5
+  EXPECT_NEAR(cs[1], 0.3 * std::pow(2.0, -0.5), 1e-14);
+  EXPECT_NEAR(P[0], cs[0] * cs[0] * 2.0, 1e-14);
+  const Real u[1] = {1.5};
+  EosFunctor ad{Eos::Adiabatic, 1.4, 1.0, 0.0, 1.0, 3, rho, u, x0, x1, P, cs};
+  ad(0);
+  EXPECT_NEAR(P[0], 0.4 * 2.0 * 1.5, 1e-15);
+  EXPECT_NEAR(cs[0], std::sqrt(1.4 * P[0] / 2.0), 1e-15);
+}
+
+// Isothermal sound wave (c_s = 1): converges like the adiabatic one.
+TEST_P(ModulesTest, IsothermalSoundWave) {
+  std::vector<double> err;
+  for (int nx : {32, 128}) {
+    auto run = app::run_in_memory(problems::soundwave_spec(),
+                                  {"setup.nx=" + std::to_string(nx), "hydro.eos=isothermal", "hydro.cs=1"}, ex);
+    err.push_back(problems::soundwave_errors(*run.solver, run.scene).l2_v);
+  }
+  std::printf("isothermal sound wave: L2(v) %.3e -> %.3e\n", err[0], err[1]);
+  EXPECT_GE(std::log(err[0] / err[1]) / std::log(4.0), 1.8);
+}
+
+// The wave in 2D and 3D slabs on cubic lattices at 32 per wavelength (1D gives 0.047 there;
+// measured 2D 0.114, 3D 0.068).
+TEST_P(ModulesTest, SoundWaveIn2DAnd3D) {
+  for (int dim : {2, 3}) {
+    auto run = app::run_in_memory(problems::soundwave_spec(),
+                                  {"setup.dim=" + std::to_string(dim), "setup.nx=32"}, ex);
+    const double e = problems::soundwave_errors(*run.solver, run.scene).l2_v;
+    std::printf("sound wave %dD, 32 per wavelength: L2(v) %.3e\n", dim, e);
+    EXPECT_LT(e, dim == 2 ? 0.15 : 0.09);
+  }
+}
+
+// 3D Sod tube (cubic lattices of 20 and 10 particles per unit length, 12960 particles) to
+// t = 0.2: L1 errors bounded 30 % above the measured values.
+TEST_P(ModulesTest, Sod3D) {
+  auto run = app::run_in_memory(problems::sod_spec(), {"setup.dim=3", "setup.nx=20"}, ex);
+  const problems::Norms e = problems::sod_errors(*run.solver, run.scene);
+  std::printf("sod 3D nx=20: L1 rho %.4f v %.4f P %.4f (%zu particles)\n", e.l1_rho, e.l1_v, e.l1_P,
+              run.solver->particles().size());
+  EXPECT_LT(e.l1_rho, 0.042);  // measured 0.032
+  EXPECT_LT(e.l1_v, 0.122);    // measured 0.094
+  EXPECT_LT(e.l1_P, 0.065);    // measured 0.050
+}
+
+// Viscosity switches on Sod: the shock is still captured (errors within 30 % of the alpha = 1
+// bounds of test_problems), and alpha peaks near alpha_max at the shock and stays >= alpha_min.
+TEST_P(ModulesTest, ViscositySwitchesCaptureSod) {
+  for (const char* sw : {"morris_monaghan", "cullen_dehnen"}) {
+    auto run = app::run_in_memory(problems::sod_spec(), {"setup.nx=400", std::string("visc.switch=") + sw}, ex);
+    const problems::Norms e = problems::sod_errors(*run.solver, run.scene);
+    const Diagnostics d = run.solver->diagnostics();
+    std::printf("sod with %s: L1 rho %.4f v %.4f P %.4f, alpha max %.3f\n", sw, e.l1_rho, e.l1_v, e.l1_P, d.alphamax);
+    EXPECT_LT(e.l1_rho, 0.013);
+    EXPECT_LT(e.l1_v, 0.036);
+    EXPECT_LT(e.l1_P, 0.013);
+    EXPECT_GT(d.alphamax, 0.3);
+    EXPECT_LE(d.alphamax, 1.0 + 1e-12);
+  }
+}
+
+// Without compression the switches decay alpha to alpha_min (sound wave of tiny amplitude).
+TEST_P(ModulesTest, ViscositySwitchesDecayInSmoothFlow) {
+  for (const char* sw : {"morris_monaghan", "cullen_dehnen"}) {
+    auto run = app::run_in_memory(problems::soundwave_spec(),
+                                  {"setup.nx=32", "run.tmax=3", "visc.alpha=1", "visc.alpha_min=0.05", std::string("visc.switch=") + sw}, ex);
+    const Diagnostics d = run.solver->diagnostics();
+    std::printf("sound wave with %s: alpha max after three periods %.4f\n", sw, d.alphamax);
+    EXPECT_LT(d.alphamax, 0.06);
+  }
+}
+
+MOTE_INSTANTIATE_EVERY_SPACE(ModulesTest);
+
+}  // namespace
+}  // namespace mote
