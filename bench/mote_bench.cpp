@@ -70,7 +70,7 @@ const char* usage =
     "  --kernel NAME|all    M4 M5 M6 WendlandC2 WendlandC4 WendlandC6 (default M4; lists allowed)\n"
     "  --hfact X            smoothing-length factor (default 1.2, 1.0 for M5 and M6)\n"
     "  --n N[,M...]         approximate particle count (default 32768 = 32^3)\n"
-    "  --large              3D sizes 1e4, 1e5, 48^3, 1e6, 1e7 (1e7 needs about 7 GB)\n"
+    "  --large              3D sizes 1e4, 1e5, 48^3, 1e6, 1e7 (1e7 needs 6.5 GB with M4, 15 with M6)\n"
     "  --steps S            timed steps per repeat, after one warm-up step (default 5)\n"
     "  --repeats R          repeats; the median is reported (default 3)\n"
     "  --set key=value      extra scene override (repeatable), e.g. --set neighbours.skin=0.2\n"
@@ -283,6 +283,7 @@ struct Result {
   std::size_t peak_rss_bytes = 0, rss_before_bytes = 0;
   double bytes_per_particle_process = 0;
   std::map<std::string, double> phase_seconds_per_step;  // profiler labels, natural steps
+  std::map<std::string, double> build_phase_seconds;     // neigh::* labels of one rebuild
 };
 
 double median(std::vector<double> v) {
@@ -382,7 +383,7 @@ Result run_config(const Config& c, const Options& o) {
     Profiler& prof = *ex.profiler();
 
     std::vector<double> step_s, dens_s, force_s, build_s, build_frac, neigh_frac;
-    std::map<std::string, std::vector<double>> phases;
+    std::map<std::string, std::vector<double>> phases, build_phases;
     for (int rep = 0; rep < o.repeats; ++rep) {
       // Natural steps: the list is rebuilt only when the skin is used up.
       prof.clear();
@@ -406,6 +407,8 @@ Result run_config(const Config& c, const Options& o) {
       const long long nb = std::max(1LL, s->nrebuilds() - rb1);
       const double tb = sum_labels(prof, is_build_label) / double(nb);
       build_s.push_back(tb);
+      for (const auto& [label, e] : prof.entries())
+        if (is_build_label(label)) build_phases[label].push_back(e.seconds / double(nb));
       build_frac.push_back(tb * double(nb) / wall1);
     }
     s->check_finite();
@@ -421,6 +424,10 @@ Result run_config(const Config& c, const Options& o) {
     for (auto& [label, v] : phases) {
       while (v.size() < std::size_t(o.repeats)) v.push_back(0);  // label absent in some repeats
       r.phase_seconds_per_step[label] = median(v);
+    }
+    for (auto& [label, v] : build_phases) {
+      while (v.size() < std::size_t(o.repeats)) v.push_back(0);
+      r.build_phase_seconds[label] = median(v);
     }
     const double pairs = double(s->neighbour_pairs());
     r.pairs_per_particle = pairs / N;
@@ -514,6 +521,12 @@ void write_json(std::ostream& os, const Options& o, const std::vector<Result>& r
       os << (first ? "" : ", ") << "\"" << json_escape(label) << "\": " << num(sec);
       first = false;
     }
+    os << "},\n     \"build_phase_seconds\": {";
+    first = true;
+    for (const auto& [label, sec] : r.build_phase_seconds) {
+      os << (first ? "" : ", ") << "\"" << json_escape(label) << "\": " << num(sec);
+      first = false;
+    }
     os << "}}";
   }
   os << "\n  ]\n}\n";
@@ -546,16 +559,17 @@ void print_row(std::ostream& os, const Result& r) {
      << std::llround(r.bytes_per_particle_fields) << "\n";
 }
 
-void print_phases(std::ostream& os, const Result& r) {
+void print_phases(std::ostream& os, const Result& r, const std::map<std::string, double>& phases,
+                  const char* what) {
   std::vector<std::pair<double, std::string>> v;
   double total = 0;
-  for (const auto& [label, sec] : r.phase_seconds_per_step) {
+  for (const auto& [label, sec] : phases) {
     v.emplace_back(sec, label);
     total += sec;
   }
   std::sort(v.rbegin(), v.rend());
-  os << "  phases (" << backend_name(r.cfg.backend) << " x" << r.cfg.threads << ", " << r.cfg.dim << "D "
-     << r.cfg.kernel << ", N=" << r.n << "), ms/step and share of the labelled time:";
+  os << "  " << what << " (" << backend_name(r.cfg.backend) << " x" << r.cfg.threads << ", " << r.cfg.dim << "D "
+     << r.cfg.kernel << ", N=" << r.n << "), ms and share of the labelled time:";
   int k = 0;
   for (const auto& [sec, label] : v) {
     if (k++ % 3 == 0) os << "\n   ";
@@ -580,8 +594,8 @@ int main(int argc, char** argv) {
   if (o.threads.empty()) o.threads = {hardware_threads()};
   for (long long n : o.sizes)
     if (n >= 5000000)
-      std::cerr << "mote-bench: warning: N = " << n << " needs about " << std::llround(n * 700e-9)
-                << " GB of memory (about 700 bytes per particle)\n";
+      std::cerr << "mote-bench: warning: N = " << n << " needs about " << std::llround(n * 650e-9)
+                << " GB of memory or more (about 650 bytes per particle with M4, 1500 with M6)\n";
 
   std::vector<Config> configs;
   for (Backend b : o.backends) {
@@ -623,7 +637,10 @@ int main(int argc, char** argv) {
     }
     std::cout.flush();
   }
-  for (const Result& r : results) print_phases(std::cout, r);
+  for (const Result& r : results) {
+    print_phases(std::cout, r, r.phase_seconds_per_step, "step phases");
+    print_phases(std::cout, r, r.build_phase_seconds, "one list build");
+  }
   std::cout << "columns: rb natural rebuilds in the timed steps; build% list build / a rebuilding step;\n"
                "  prs_d/s, prs_f/s neighbour-list entries per second in density and force; B/p/st modelled\n"
                "  bytes per particle per step and GB/s that figure times upd/s; B/p rss (peak RSS - RSS\n"

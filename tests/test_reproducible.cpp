@@ -87,7 +87,7 @@ const std::vector<std::string> box_overrides = {"setup.nx=12", "run.nmax=4", "ru
 const std::vector<std::string> sod_overrides = {"setup.nx=200", "run.tmax=0.05"};
 
 // The serial reference of each scene, run once per process.
-const State& reference(const std::string& which) {
+const State& serial_state(const std::string& which) {
   static std::map<std::string, State> cache;
   auto it = cache.find(which);
   if (it == cache.end()) {
@@ -102,7 +102,7 @@ const State& reference(const std::string& which) {
 class BitReproducible : public test::EverySpace {};
 
 TEST_P(BitReproducible, Box3DMatchesSerial) {
-  const State& ref = reference("box");
+  const State& ref = serial_state("box");
   ASSERT_EQ(ref.nsteps, 4);
   ASSERT_EQ(ref.id.size(), 12u * 12 * 12);
   app::InMemoryRun r = app::run_in_memory(problems::box_spec(), box_overrides, ex);
@@ -110,7 +110,7 @@ TEST_P(BitReproducible, Box3DMatchesSerial) {
 }
 
 TEST_P(BitReproducible, Sod1DMatchesSerial) {
-  const State& ref = reference("sod");
+  const State& ref = serial_state("sod");
   ASSERT_NEAR(ref.time, 0.05, 1e-12);
   app::InMemoryRun r = app::run_in_memory(problems::sod_spec(), sod_overrides, ex);
   expect_bit_identical(ref, capture(*r.solver));

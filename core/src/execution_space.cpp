@@ -75,13 +75,16 @@ void Profiler::print(std::ostream& os) const {
             [](const auto& a, const auto& b) { return a.second.seconds > b.second.seconds; });
   double total = 0.0;
   for (const auto& r : rows) total += r.second.seconds;
+  const std::ios::fmtflags flags = os.flags();
+  const std::streamsize prec = os.precision();
   os << "# timers (label, calls, seconds, share)\n";
   for (const auto& r : rows) {
     os << "#   " << std::left << std::setw(28) << r.first << std::right << std::setw(9) << r.second.calls
        << std::setw(12) << std::fixed << std::setprecision(4) << r.second.seconds << std::setw(8)
        << std::setprecision(1) << (total > 0 ? 100.0 * r.second.seconds / total : 0.0) << " %\n";
   }
-  os.unsetf(std::ios::floatfield);
+  os.flags(flags);
+  os.precision(prec);
 }
 
 }  // namespace mote

@@ -312,10 +312,11 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
         last_progress = now;
         const double el = std::chrono::duration<double>(now - t0).count();
         const double frac = (solver->time() - tstart) / std::max(tmax - tstart, 1e-300);
-        std::cout << "step " << solver->nsteps() << "  t = " << std::setprecision(6) << solver->time()
-                  << "  dt = " << solver->dt() << "  " << std::setprecision(3) << 100 * frac << " %  ETA "
-                  << std::setprecision(3) << (frac > 0 ? el * (1 - frac) / frac : 0.0) << " s\n"
-                  << std::flush;
+        std::ostringstream line;
+        line << "step " << solver->nsteps() << "  t = " << std::setprecision(6) << solver->time()
+             << "  dt = " << solver->dt() << "  " << std::setprecision(3) << 100 * frac << " %  ETA "
+             << (frac > 0 ? el * (1 - frac) / frac : 0.0) << " s\n";
+        std::cout << line.str() << std::flush;
       }
     }
     ev.flush();
