@@ -499,7 +499,8 @@ void write_json(std::ostream& os, const Options& o, const std::vector<Result>& r
     os << "\"backend\": \"" << backend_name(r.cfg.backend) << "\", \"threads\": " << r.cfg.threads
        << ", \"dim\": " << r.cfg.dim << ", \"kernel\": \"" << r.cfg.kernel << "\", \"hfact\": " << num(r.hfact)
        << ", \"n\": " << r.n << ", \"steps\": " << r.steps << ", \"repeats\": " << r.repeats
-       << ", \"rebuilds\": " << r.rebuilds << ",\n     \"seconds_per_step\": " << num(r.seconds_per_step)
+       << ", \"rebuilds\": " << r.rebuilds
+       << ", \"rebuilds_per_step\": " << num(double(r.rebuilds) / (double(r.steps) * r.repeats)) << ",\n     \"seconds_per_step\": " << num(r.seconds_per_step)
        << ", \"updates_per_s\": " << num(r.updates_per_s) << ", \"density_per_s\": " << num(r.density_per_s)
        << ", \"force_per_s\": " << num(r.force_per_s)
        << ",\n     \"neighbour_build_seconds\": " << num(r.neighbour_build_seconds)

@@ -24,5 +24,9 @@ target_include_directories(test_reproducible PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 target_link_libraries(test_reproducible PRIVATE GTest::gtest GTest::gtest_main mote_problems mote_flags)
 target_compile_definitions(test_reproducible PRIVATE ${_mote_app_bins})
 add_dependencies(test_reproducible mote-sod mote-box)
-gtest_discover_tests(test_reproducible DISCOVERY_TIMEOUT 60 PROPERTIES LABELS validation)
+# OMP_WAIT_POLICY=passive: with as many OpenMP threads as cores on a loaded machine (parallel ctest,
+# shared CI), libgomp's spinning barriers slowed the openmp_x2 cases from 25 ms to 15-20 s.
+# The results are the same bits either way.
+gtest_discover_tests(test_reproducible DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS validation ENVIRONMENT OMP_WAIT_POLICY=passive)
 unset(_mote_app_bins)

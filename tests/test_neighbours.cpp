@@ -59,14 +59,14 @@ class NeighbourTest : public test::EverySpace {
     EXPECT_EQ(std::memcmp(ser.offsets(), list.offsets(), (n + 1) * sizeof(std::uint64_t)), 0);
     EXPECT_EQ(std::memcmp(ser.indices(), list.indices(), list.total() * sizeof(LocalIndex)), 0);
 
-    // (3) cells are sized by the smallest radius but never below a quarter of the largest
+    // (3) cells are half the smallest radius but never below an eighth of the largest
     // (each particle searches ceil(rad/cell) cells each way)
     const Real rmax = *std::max_element(rad.begin(), rad.end());
     const Real rmin = *std::min_element(rad.begin(), rad.end());
     const CellGrid<D>& g = list.grid();
     for (int d = 0; d < D; ++d) {
       EXPECT_GE(g.ncell[d], 1);
-      EXPECT_GE(g.cell[d], std::max(rmin, Real(0.25) * rmax) * (1 - 1e-12)) << "dimension " << d;
+      EXPECT_GE(g.cell[d], std::max(Real(0.5) * rmin, Real(0.125) * rmax) * (1 - 1e-12)) << "dimension " << d;
     }
   }
 

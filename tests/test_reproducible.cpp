@@ -176,10 +176,15 @@ class Restart : public ::testing::Test {
     ASSERT_NE(f.find_int64("iorig"), nullptr);
     ASSERT_NE(r.find_int64("iorig"), nullptr);
     EXPECT_EQ(*f.find_int64("iorig"), *r.find_int64("iorig")) << "particle order differs";
-    for (const char* name : {"xyz", "vxyz", "u", "h"}) {
-      const auto* fa = f.find_real(name);
+    // xyz, vxyz, u, h must be there; every other array written (rho, fxyz, dudt, alpha, divv)
+    // must match too.
+    for (const char* name : {"xyz", "vxyz", "u", "h"}) ASSERT_NE(r.find_real(name), nullptr) << name;
+    ASSERT_EQ(f.particle_real.size(), r.particle_real.size());
+    for (const auto& fr : f.particle_real) {
+      const std::string& name = fr.name;
+      const auto* fa = &fr;
       const auto* ra = r.find_real(name);
-      ASSERT_TRUE(fa && ra) << name;
+      ASSERT_TRUE(ra) << name;
       ASSERT_EQ(fa->data.size(), ra->data.size()) << name;
       std::size_t ndiff = 0, first = 0;
       for (std::size_t i = 0; i < fa->data.size(); ++i)
@@ -199,6 +204,13 @@ TEST_F(Restart, Sod1DSerialBitIdentical) {
 TEST_F(Restart, Box3DThreadsBitIdentical) {
   if (!backend_enabled(Backend::Threads)) GTEST_SKIP() << "threads backend not built";
   check(MOTE_BOX_BIN, {"setup.nx=10", "run.tmax=0.2", "run.dtout=0.1"}, {"--backend", "threads", "--threads", "2"});
+}
+
+// With the Cullen & Dehnen switch the state also holds alpha and the previous div v (restart fields).
+TEST_F(Restart, Box3DCullenDehnenBitIdentical) {
+  if (!backend_enabled(Backend::Threads)) GTEST_SKIP() << "threads backend not built";
+  check(MOTE_BOX_BIN, {"setup.nx=10", "run.tmax=0.2", "run.dtout=0.1", "visc.switch=cullen_dehnen"},
+        {"--backend", "threads", "--threads", "2"});
 }
 
 }  // namespace

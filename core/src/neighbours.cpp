@@ -48,10 +48,11 @@ CellGrid<D> NeighbourList<D>::make_grid(const ExecutionSpace& ex, const Real* co
       ex, "neigh::rmax", n, [&](std::size_t i, Real& m) { m = rad[i] > m ? rad[i] : m; });
   const Real rmin = parallel_reduce<Min<Real>>(
       ex, "neigh::rmax", n, [&](std::size_t i, Real& m) { m = rad[i] < m ? rad[i] : m; });
-  // Cells sized by the smallest radius, but no smaller than a quarter of the largest: each
+  // Cells of half the smallest radius, but no smaller than an eighth of the largest: each
   // particle then searches ceil(rad/cell) cells each way, so dense regions are not swamped by
-  // candidates from cells sized for the sparse ones.
-  const Real target = std::max(rmin, Real(0.25) * rmax);
+  // candidates from cells sized for the sparse ones (candidates per neighbour: about 3.7 at two
+  // cells per radius against 6.4 at one).
+  const Real target = std::max(rmin, Real(0.125) * rmax);
   for (int d = 0; d < D; ++d) {
     g.periodic[d] = box.periodic[d];
     Real lo, hi;
@@ -136,59 +137,152 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
 
   const LocalIndex* cstart = cell_start_.data();
   const LocalIndex* cparts = cell_parts_.data();
-  // Gather candidates: calls visit(j) for every j != i with r_ij < rad_i, searching
-  // ceil(rad_i / cell) cells each way (the whole dimension, once, when that wraps a periodic box).
-  auto for_gather = [=](std::size_t i, auto&& visit) {
-    const Real ri = rad[i];
-    int range_lo[3] = {0, 0, 0}, range_hi[3] = {0, 0, 0};
-    bool whole[3] = {false, false, false};
+  // Particles whose cells hold contiguous, ascending index ranges (after Morton reordering) get
+  // their gather lists in index order by visiting neighbour cells in order of their first index;
+  // otherwise each list is sorted after the fill.
+  bool contiguous = true;
+  for (std::size_t c = 0; c < nc && contiguous; ++c)
+    for (LocalIndex k = cstart[c]; k + 1 < cstart[c + 1]; ++k)
+      if (cparts[k + 1] != cparts[k] + 1) {
+        contiguous = false;
+        break;
+      }
+
+  // Cell-ordered copies of positions and radii, so candidate cells are contiguous in memory.
+  std::vector<Real> xs[D];
+  std::vector<Real> rs(n);
+  for (int d = 0; d < D; ++d) xs[d].resize(n);
+  parallel_for(ex, "neigh::bin", n, [&](std::size_t k) {
+    for (int d = 0; d < D; ++d) xs[d][k] = x[d][cparts[k]];
+    rs[k] = rad[cparts[k]];
+  });
+
+  // Gather pass over one cell: for each particle i of cell c, calls emit(i, j) for every j != i
+  // with r_ij < rad_i. Candidates of all cells within ceil(max rad in c / cell) are copied with
+  // their periodic image shift into a contiguous buffer, so the distance loop needs no wrapping
+  // (minimum image is used only in a dimension whose search range spans the whole periodic box).
+  struct Span {
+    LocalIndex begin, end;
+    Real shift[D];
+  };
+  auto gather_cell = [&](std::size_t c, auto&& emit) {
+    const LocalIndex cb = cstart[c], ce = cstart[c + 1];
+    if (cb == ce) return;
+    thread_local std::vector<Span> spans;
+    thread_local std::vector<Real> bx[3];
+    thread_local std::vector<LocalIndex> bj;
+    Real rc = 0;
+    for (LocalIndex k = cb; k < ce; ++k) rc = rs[k] > rc ? rs[k] : rc;
+    int cc[3] = {0, 0, 0};
+    {
+      std::size_t rem = c;
+      for (int d = 0; d < D; ++d) {
+        cc[d] = static_cast<int>(rem % g.ncell[d]);
+        rem /= g.ncell[d];
+      }
+    }
+    int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    bool whole[D];
     for (int d = 0; d < D; ++d) {
-      const int ci = g.coord(d, x[d][i]);
-      const int k = static_cast<int>(std::ceil(ri / g.cell[d]));
-      if (g.periodic[d] && 2 * k + 1 >= g.ncell[d]) {
-        whole[d] = true;
-        range_lo[d] = 0;
-        range_hi[d] = g.ncell[d] - 1;
+      const int k = static_cast<int>(std::ceil(rc / g.cell[d]));
+      whole[d] = g.periodic[d] && 2 * k + 1 >= g.ncell[d];
+      if (whole[d]) {
+        lo[d] = 0;
+        hi[d] = g.ncell[d] - 1;
       } else {
-        range_lo[d] = ci - k;
-        range_hi[d] = ci + k;
+        lo[d] = cc[d] - k;
+        hi[d] = cc[d] + k;
         if (!g.periodic[d]) {
-          range_lo[d] = std::max(range_lo[d], 0);
-          range_hi[d] = std::min(range_hi[d], g.ncell[d] - 1);
+          lo[d] = std::max(lo[d], 0);
+          hi[d] = std::min(hi[d], g.ncell[d] - 1);
         }
       }
     }
-    const Real r2max = ri * ri;
-    int c[3] = {0, 0, 0};
-    for (c[2] = range_lo[2]; c[2] <= range_hi[2]; ++c[2])
-      for (c[1] = range_lo[1]; c[1] <= range_hi[1]; ++c[1])
-        for (c[0] = range_lo[0]; c[0] <= range_hi[0]; ++c[0]) {
+    spans.clear();
+    int o[3] = {0, 0, 0};
+    for (o[2] = lo[2]; o[2] <= hi[2]; ++o[2])
+      for (o[1] = lo[1]; o[1] <= hi[1]; ++o[1])
+        for (o[0] = lo[0]; o[0] <= hi[0]; ++o[0]) {
           std::size_t lin = 0;
+          Span sp;
           for (int d = D - 1; d >= 0; --d) {
-            int cd = c[d];
-            if (g.periodic[d] && !whole[d]) cd = ((cd % g.ncell[d]) + g.ncell[d]) % g.ncell[d];
+            int cd = o[d];
+            sp.shift[d] = 0;
+            if (g.periodic[d] && !whole[d]) {
+              if (cd < 0) {
+                cd += g.ncell[d];
+                sp.shift[d] = -box.length(d);
+              } else if (cd >= g.ncell[d]) {
+                cd -= g.ncell[d];
+                sp.shift[d] = box.length(d);
+              }
+            }
             lin = lin * g.ncell[d] + cd;
           }
-          for (LocalIndex kk = cstart[lin]; kk < cstart[lin + 1]; ++kk) {
-            const LocalIndex j = cparts[kk];
-            if (j == i) continue;
+          sp.begin = cstart[lin];
+          sp.end = cstart[lin + 1];
+          if (sp.begin < sp.end) spans.push_back(sp);
+        }
+    if (contiguous)
+      std::sort(spans.begin(), spans.end(),
+                [&](const Span& a, const Span& b) { return cparts[a.begin] < cparts[b.begin]; });
+    for (int d = 0; d < D; ++d) bx[d].clear();
+    bj.clear();
+    for (const Span& sp : spans)
+      for (LocalIndex k = sp.begin; k < sp.end; ++k) {
+        for (int d = 0; d < D; ++d) bx[d].push_back(xs[d][k] + sp.shift[d]);
+        bj.push_back(cparts[k]);
+      }
+    const std::size_t nb = bj.size();
+    bool any_whole = false;
+    for (int d = 0; d < D; ++d) any_whole = any_whole || whole[d];
+    const Real* bxp[D];
+    for (int d = 0; d < D; ++d) bxp[d] = bx[d].data();
+    const LocalIndex* bjp = bj.data();
+    for (LocalIndex k = cb; k < ce; ++k) {
+      const LocalIndex i = cparts[k];
+      const Real r2max = rs[k] * rs[k];
+      Real xi[D];
+      for (int d = 0; d < D; ++d) xi[d] = xs[d][k];
+      if (!any_whole) {
+        // common case: straight distances, vectorisable
+        emit(i, bjp, [&](auto&& take) {
+          for (std::size_t m = 0; m < nb; ++m) {
             Real r2 = 0;
             for (int d = 0; d < D; ++d) {
-              const Real dx = box.wrap_dx(d, x[d][i] - x[d][j]);
+              const Real dx = xi[d] - bxp[d][m];
               r2 += dx * dx;
             }
-            if (r2 < r2max) visit(j);
+            take(m, r2 < r2max && bjp[m] != i);
           }
-        }
+        });
+      } else {
+        emit(i, bjp, [&](auto&& take) {
+          for (std::size_t m = 0; m < nb; ++m) {
+            Real r2 = 0;
+            for (int d = 0; d < D; ++d) {
+              Real dx = xi[d] - bxp[d][m];
+              if (whole[d]) dx = box.wrap_dx(d, dx);
+              r2 += dx * dx;
+            }
+            take(m, r2 < r2max && bjp[m] != i);
+          }
+        });
+      }
+    }
   };
 
   // 1. Gather lists G_i = {j : r_ij < rad_i}, each sorted by index.
-  counts_.resize(n);
+  counts_.assign(n, 0);
   LocalIndex* counts = counts_.data();
-  parallel_for(ex, "neigh::count", n, [&](std::size_t i) {
-    LocalIndex c = 0;
-    for_gather(i, [&](LocalIndex) { ++c; });
-    counts[i] = c;
+  // emit(i, cand, scan) is called once per particle; scan(take) calls take(m, inside) for every
+  // candidate m of the buffer, whose particle index is cand[m].
+  parallel_for(ex, "neigh::count", nc, [&](std::size_t c) {
+    gather_cell(c, [&](LocalIndex i, const LocalIndex*, auto&& scan) {
+      LocalIndex cnt = 0;
+      scan([&](std::size_t, bool in) { cnt += in ? 1 : 0; });
+      counts[i] = cnt;
+    });
   });
   std::vector<std::uint64_t> goff(n + 1);
   std::uint64_t* go = goff.data();
@@ -200,10 +294,24 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
   go[n] = gtotal;
   std::vector<LocalIndex> gidx(gtotal);
   LocalIndex* gi = gidx.data();
-  parallel_for(ex, "neigh::fill", n, [&](std::size_t i) {
-    std::uint64_t p = go[i];
-    for_gather(i, [&](LocalIndex j) { gi[p++] = j; });
-    std::sort(gi + go[i], gi + go[i + 1]);
+  parallel_for(ex, "neigh::fill", nc, [&](std::size_t c) {
+    thread_local std::vector<LocalIndex> tmp;
+    gather_cell(c, [&](LocalIndex i, const LocalIndex* cand, auto&& scan) {
+      // branch-free compaction into a scratch row, then one copy into place
+      if (tmp.size() < n + 1) tmp.resize(n + 1);
+      LocalIndex* t = tmp.data();
+      std::size_t cnt = 0;
+      scan([&](std::size_t m, bool in) {
+        t[cnt] = cand[m];
+        cnt += in ? 1 : 0;
+      });
+      std::copy(t, t + cnt, gi + go[i]);
+    });
+    if (!contiguous)
+      for (LocalIndex k = cstart[c]; k < cstart[c + 1]; ++k) {
+        const LocalIndex i = cparts[k];
+        std::sort(gi + go[i], gi + go[i + 1]);
+      }
   });
 
   // 2. Transpose T_j = {i : j in G_i} (sorted by i, built in index order).
