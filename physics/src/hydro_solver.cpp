@@ -265,6 +265,7 @@ class HydroSolver final : public Solver {
   }
 
   void rebuild() {
+    check_finite();  // a NaN position or h would otherwise surface as a neighbour-search error
     const std::size_t n = ps_.size();
     const Real R = kernel_radius(p_.kernel);
     const Real fac = R * (1 + (p_.cache_neighbours ? p_.skin : Real(0)));
@@ -467,8 +468,18 @@ class HydroSolver final : public Solver {
     force();
   }
 
-  // dt = min_a min(C_cour h_a / vsig_a, C_force sqrt(h_a/|a_a|)).
+  // dt = min_a min(C_cour h_a / vsig_a, C_force sqrt(h_a/|a_a|)); a step that collapses to zero
+  // (overflowing accelerations) stops the run instead of looping forever.
   double timestep() const {
+    const double dt = timestep_raw();
+    if (!(dt > 0) || !std::isfinite(dt)) {
+      std::ostringstream os;
+      os << "time step collapsed to " << dt << " at t = " << time_ << " (step " << nsteps_ << ")";
+      throw NonFiniteError(os.str());
+    }
+    return dt;
+  }
+  double timestep_raw() const {
     const std::size_t n = ps_.size();
     const Real* h = ps_.data(f_.h);
     const Real* vs = ps_.data(f_.vsig);

@@ -249,17 +249,14 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
     std::ostringstream scene_toml;
     scene.write_toml(scene_toml);
 
-    std::filesystem::create_directories(cl.out_dir);
     const std::string prefix = scene.get_string("run.prefix");
     const std::string format = scene.get_string("run.format");
     const double tmax = scene.get_real("run.tmax"), dtout = scene.get_real("run.dtout");
     const long long nmax = scene.get_int("run.nmax");
     const double progress_every = scene.get_real("run.progress");
-    {
-      std::ofstream rec(cl.out_dir + "/scene_used.toml");
-      rec << "# scene of " << spec.name << " (" << scene.source() << " + command line)\n" << scene_toml.str();
-    }
 
+    // Everything that can fail on bad input (restart file, set-up, first derivatives) happens
+    // before the first file is written, so a refused run leaves the output folder as it was.
     int isnap = 0;
     if (!cl.restart_from.empty()) {
       io::Snapshot snap = io::read_hdf5(cl.restart_from);
@@ -269,6 +266,13 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
     } else {
       spec.setup(*solver, scene);
       solver->initialise();
+    }
+    solver->check_finite();
+
+    std::filesystem::create_directories(cl.out_dir);
+    {
+      std::ofstream rec(cl.out_dir + "/scene_used.toml");
+      rec << "# scene of " << spec.name << " (" << scene.source() << " + command line)\n" << scene_toml.str();
     }
     const std::size_t n = solver->particles().size();
     std::cout << spec.name << ": " << n << " particles, " << solver->dim() << "D, kernel "
@@ -328,7 +332,8 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
     ex.profiler()->print(std::cout);
     return spec.analyse ? spec.analyse(*solver, scene, cl.out_dir) : 0;
   } catch (const NonFiniteError& e) {
-    std::cerr << spec.name << ": stopped: " << e.what() << "; the last good snapshot is kept in " << cl.out_dir << "\n";
+    std::cerr << spec.name << ": stopped: " << e.what() << "; snapshots written before this point are kept in "
+              << cl.out_dir << "\n";
     return 3;
   } catch (const io::IoError& e) {
     std::cerr << spec.name << ": error: " << e.what() << "\n";
