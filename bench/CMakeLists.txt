@@ -1,27 +1,20 @@
 # bench/: mote-bench, the solver's throughput benchmark; its tiny --smoke run doubles as a ctest
-# smoke test (STYLE.md point 15). The build record (git hash, flags) is fixed at configure time.
+# smoke test (STYLE.md point 15). Its JSON records the git hash (at build time) and the flags.
 add_executable(mote-bench mote_bench.cpp)
 target_link_libraries(mote-bench PRIVATE mote_problems mote_flags)
 
-# Git hash of the source tree at configure time ("unknown" outside a git checkout); re-run cmake
-# after committing to refresh it.
+# Git hash of the source tree, refreshed at every build (not only at configure time, so a record
+# never names a stale commit): bench_git_hash.hpp, written by git_hash.cmake only when it changes.
 find_package(Git QUIET)
-set(MOTE_BENCH_GIT_HASH "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short HEAD
-                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                  OUTPUT_VARIABLE _mote_git_hash OUTPUT_STRIP_TRAILING_WHITESPACE
-                  RESULT_VARIABLE _mote_git_rc ERROR_QUIET)
-  if(_mote_git_rc EQUAL 0 AND _mote_git_hash)
-    execute_process(COMMAND ${GIT_EXECUTABLE} status --porcelain --untracked-files=no
-                    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                    OUTPUT_VARIABLE _mote_git_dirty OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-    set(MOTE_BENCH_GIT_HASH "${_mote_git_hash}")
-    if(_mote_git_dirty)
-      string(APPEND MOTE_BENCH_GIT_HASH "-dirty")
-    endif()
-  endif()
-endif()
+set(_mote_bench_hash_header ${CMAKE_CURRENT_BINARY_DIR}/generated/bench_git_hash.hpp)
+add_custom_target(mote_bench_git_hash
+  COMMAND ${CMAKE_COMMAND} -DGIT=${GIT_EXECUTABLE} -DSRC=${PROJECT_SOURCE_DIR}
+          -DOUT=${_mote_bench_hash_header} -P ${CMAKE_CURRENT_SOURCE_DIR}/git_hash.cmake
+  BYPRODUCTS ${_mote_bench_hash_header}
+  COMMENT "mote-bench: recording the git hash"
+  VERBATIM)
+add_dependencies(mote-bench mote_bench_git_hash)
+target_include_directories(mote-bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 # Compile flags of the benchmark: the global and build-type flags plus mote_flags' options
 # (evaluated for C++ by the generator expression, so they track cmake/MoteOptions.cmake).
@@ -29,7 +22,6 @@ string(TOUPPER "${CMAKE_BUILD_TYPE}" _mote_bt)
 set(_mote_bench_flags "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_mote_bt}}")
 string(STRIP "${_mote_bench_flags}" _mote_bench_flags)
 target_compile_definitions(mote-bench PRIVATE
-  MOTE_BENCH_GIT_HASH="${MOTE_BENCH_GIT_HASH}"
   MOTE_BENCH_VERSION="${PROJECT_VERSION}"
   MOTE_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   "MOTE_BENCH_FLAGS=\"${_mote_bench_flags} $<JOIN:$<TARGET_PROPERTY:mote_flags,INTERFACE_COMPILE_OPTIONS>, >\"")

@@ -19,6 +19,8 @@ mote_gtest(test_io unit test_io.cpp)
 target_link_libraries(test_io PRIVATE mote::io)
 mote_gtest(test_exact unit test_exact.cpp)
 target_link_libraries(test_exact PRIVATE mote::exact)
+mote_gtest(test_exact_dust unit test_exact_dust.cpp)
+target_link_libraries(test_exact_dust PRIVATE mote::exact)
 
 if(MOTE_BUILD_APPS)
   mote_gtest(test_problems validation test_problems.cpp)

@@ -1,9 +1,13 @@
-# mote_exact: exact and similarity solutions of the test problems (Riemann, sound wave, Sedov)
-# and error-norm helpers. Pure double-precision host code with no dependencies.
+# mote_exact: exact and similarity solutions of the test problems (Riemann, sound wave, Sedov,
+# DUSTYBOX, DUSTYWAVE, DUSTYSHOCK, DUSTYDIFFUSE) and error-norm helpers. Pure double-precision
+# host code with no dependencies.
 add_library(mote_exact STATIC
   src/riemann.cpp
   src/soundwave.cpp
-  src/sedov.cpp)
+  src/sedov.cpp
+  src/dustybox.cpp
+  src/dustywave.cpp
+  src/dustydiffuse.cpp)
 add_library(mote::exact ALIAS mote_exact)
 target_include_directories(mote_exact PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -1,9 +1,11 @@
 // HydroSolver<D>: fields, neighbour-list upkeep and the kick-drift-kick step (see solver.hpp).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "mote/core/parallel.hpp"
+#include "mote/physics/dust/drag.hpp"
 #include "mote/physics/hydro/density.hpp"
 #include "mote/physics/hydro/eos.hpp"
 #include "mote/physics/hydro/force.hpp"
@@ -17,7 +19,7 @@ template <int D>
 class HydroSolver final : public Solver {
  public:
   HydroSolver(const SolverConfig& cfg, const ExecutionSpace& ex)
-      : p_(cfg.hydro), ext_(cfg.external), ex_(ex), fixed_(cfg.fixed_particles) {
+      : p_(cfg.hydro), dust_(cfg.dust), ext_(cfg.external), ex_(ex), fixed_(cfg.fixed_particles) {
     for (int d = 0; d < D; ++d) {
       box_.lo[d] = static_cast<Real>(cfg.box_lo.at(d));
       box_.hi[d] = static_cast<Real>(cfg.box_hi.at(d));
@@ -44,12 +46,22 @@ class HydroSolver final : public Solver {
     if (p_.evolve_u()) f_.upred = ps_.add_field({"upred", 1, false, false});
     f_.rlist = ps_.add_field({"rlist", 1, false, false});
     f_.xbuild = ps_.add_field({"xbuild", D, false, false});
+    if (dust_.one_fluid()) {
+      // Phantom's names: dustfrac (eps) and tstop are written; the evolved variable is
+      // eps itself or s = sqrt(eps rho) (dust.variable)
+      f_.eps = ps_.add_field({"dustfrac", 1, true, false});
+      f_.tstop = ps_.add_field({"tstop", 1, true, false});
+      f_.dustevol = ps_.add_field({"dustevol", 1, false, true});
+      if (dust_.diffuses()) f_.ddustevol = ps_.add_field({"ddustevol", 1, false, true});
+      f_.dustpred = ps_.add_field({"dustpred", 1, false, false});
+    }
   }
 
   int dim() const override { return D; }
   ParticleSet& particles() override { return ps_; }
   const HydroFields& fields() const override { return f_; }
   const HydroParams& params() const override { return p_; }
+  const DustParams& dust() const override { return dust_; }
   const ExecutionSpace& exec() const override { return ex_; }
   std::vector<double> box_lo() const override { return std::vector<double>(box_.lo, box_.lo + D); }
   std::vector<double> box_hi() const override { return std::vector<double>(box_.hi, box_.hi + D); }
@@ -63,10 +75,23 @@ class HydroSolver final : public Solver {
       Real* al = ps_.data(f_.alpha);
       for (std::size_t i = 0; i < n; ++i) al[i] = p_.alpha;
     }
+    if (dust_.one_fluid()) {
+      // set-ups give the dust fraction; the evolved variable may be s = sqrt(eps rho), which
+      // needs the density first
+      rebuild();
+      density();
+      Real* ev = ps_.data(f_.dustevol);
+      const Real* eps = ps_.data(f_.eps);
+      const Real* rho = ps_.data(f_.rho);
+      const bool sq = dust_.diffuses() && dust_.sqrt_rho_eps;
+      parallel_for(ex_, "dust::state", n, [=](std::size_t i) { ev[i] = sq ? std::sqrt(eps[i] * rho[i]) : eps[i]; });
+      if (f_.ddustevol.valid()) std::fill(ps_.data(f_.ddustevol), ps_.data(f_.ddustevol) + n, Real(0));
+    }
     copy_predictor(0);
     rebuild_next_ = true;
     derivs(0);
     dt_next_ = timestep();
+    check_dust_validity(dt_next_);
   }
 
   void step(double dt_max) override {
@@ -100,6 +125,7 @@ class HydroSolver final : public Solver {
     time_ += dt;
     ++nsteps_;
     dt_next_ = timestep();
+    check_dust_validity(dt_next_);
   }
 
   Diagnostics diagnostics() const override {
@@ -128,7 +154,13 @@ class HydroSolver final : public Solver {
       for (int d = 0; d < D; ++d) v2 += double(v[d][i]) * v[d][i];
       return 0.5 * m[i] * v2;
     });
-    if (u) dg.etherm = sum("diag::sums", [&](std::size_t i) { return double(m[i]) * u[i]; });
+    const Real* eps = f_.eps.valid() ? ps_.data(f_.eps) : nullptr;
+    if (u) dg.etherm = sum("diag::sums", [&](std::size_t i) { return double(m[i]) * (eps ? 1 - eps[i] : Real(1)) * u[i]; });
+    if (eps) {
+      dg.dust_mass = sum("diag::sums", [&](std::size_t i) { return double(m[i]) * eps[i]; });
+      dg.eps_min = parallel_reduce<Min<double>>(ex_, "diag::sums", n, [&](std::size_t i, double& s) { s = std::min(s, double(eps[i])); });
+      dg.eps_max = parallel_reduce<Max<double>>(ex_, "diag::sums", n, [&](std::size_t i, double& s) { s = std::max(s, double(eps[i])); });
+    }
     if (ext.any())
       dg.epot = sum("diag::sums", [&](std::size_t i) {
         Real xi[D], acc[D];
@@ -206,6 +238,11 @@ class HydroSolver final : public Solver {
       const Real* du = ps_.data(f_.dudt);
       parallel_for(ex_, "step::kick", n, [=](std::size_t i) { u[i] += hdt * du[i]; });
     }
+    if (f_.ddustevol.valid()) {
+      Real* e = ps_.data(f_.dustevol);
+      const Real* de = ps_.data(f_.ddustevol);
+      parallel_for(ex_, "dust::kick", n, [=](std::size_t i) { e[i] += hdt * de[i]; });
+    }
   }
 
   // Predicted velocity and energy at the end of the step, used in velocity-dependent terms.
@@ -228,6 +265,12 @@ class HydroSolver final : public Solver {
       const Real* u = ps_.data(f_.u);
       const Real* du = ps_.data(f_.dudt);
       parallel_for(ex_, "step::predict", n, [=](std::size_t i) { up[i] = u[i] + hdt * du[i]; });
+    }
+    if (f_.dustpred.valid()) {
+      Real* ep = ps_.data(f_.dustpred);
+      const Real* e = ps_.data(f_.dustevol);
+      const Real* de = f_.ddustevol.valid() ? ps_.data(f_.ddustevol) : nullptr;
+      parallel_for(ex_, "dust::predict", n, [=](std::size_t i) { ep[i] = de ? e[i] + hdt * de[i] : e[i]; });
     }
   }
 
@@ -408,13 +451,37 @@ class HydroSolver final : public Solver {
                   ps_.data(f_.rho), f_.upred.valid() ? ps_.data(f_.upred) : nullptr,
                   ps_.data(f_.x, 0), D > 1 ? ps_.data(f_.x, 1) : nullptr,
                   ps_.data(f_.P), ps_.data(f_.cs)};
+    fn.eps = f_.eps.valid() ? ps_.data(f_.eps) : nullptr;
     parallel_for(ex_, "hydro::eos", ps_.size(), fn);
   }
 
-  void force() {
+  // One-fluid dust state at the predicted variable: eps (= s^2/rho with the sqrt variable).
+  void dust_fraction() {
+    if (!dust_.one_fluid()) return;
+    const Real* ev = ps_.data(f_.dustpred);
+    const Real* rho = ps_.data(f_.rho);
+    Real* eps = ps_.data(f_.eps);
+    const bool sq = dust_.diffuses() && dust_.sqrt_rho_eps;
+    parallel_for(ex_, "dust::state", ps_.size(),
+                 [=](std::size_t i) { eps[i] = sq ? ev[i] * ev[i] / rho[i] : ev[i]; });
+  }
+  // Stopping time from the drag law (needs the gas sound speed).
+  void dust_stopping_time() {
+    if (!dust_.one_fluid()) return;
+    const Real* eps = ps_.data(f_.eps);
+    const Real* rho = ps_.data(f_.rho);
+    const Real* cs = ps_.data(f_.cs);
+    Real* ts = ps_.data(f_.tstop);
+    const DustParams dp = dust_;
+    parallel_for(ex_, "dust::tstop", ps_.size(),
+                 [=](std::size_t i) { ts[i] = dust::stopping_time(dp, rho[i], eps[i], cs[i]); });
+  }
+
+  template <DustTerms Dust>
+  void force_loop() {
     const std::size_t n = ps_.size();
     visit_kernel(p_.kernel, [&](auto kern) {
-      HydroForceFunctor<D, decltype(kern)> fn;
+      HydroForceFunctor<D, decltype(kern), Dust> fn;
       for (int d = 0; d < D; ++d) {
         fn.x[d] = ps_.data(f_.x, d);
         fn.v[d] = ps_.data(f_.vpred, d);
@@ -436,8 +503,27 @@ class HydroSolver final : public Solver {
       fn.box = box_;
       fn.dudt = f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr;
       fn.vsigmax = ps_.data(f_.vsig);
-      parallel_for(ex_, "hydro::force", n, fn);
+      if constexpr (Dust != DustTerms::None) {
+        fn.eps = ps_.data(f_.eps);
+        fn.tstop = ps_.data(f_.tstop);
+        fn.sdust = ps_.data(f_.dustpred);
+        fn.divv = ps_.data(f_.divv);
+        fn.ddust = f_.ddustevol.valid() ? ps_.data(f_.ddustevol) : nullptr;
+      }
+      parallel_for(ex_, Dust == DustTerms::None ? "hydro::force" : "hydro+dust::force", n, fn);
     });
+  }
+
+  void force() {
+    const std::size_t n = ps_.size();
+    switch (dust_.method) {
+      case DustMethod::None: force_loop<DustTerms::None>(); break;
+      case DustMethod::HeavyFluid: force_loop<DustTerms::HeavyFluid>(); break;
+      case DustMethod::TerminalVelocity:
+        if (dust_.sqrt_rho_eps) force_loop<DustTerms::DiffuseSqrt>();
+        else force_loop<DustTerms::DiffuseEps>();
+        break;
+    }
     if (ext_.any()) {
       Real* a[D];
       const Real* x[D];
@@ -463,14 +549,16 @@ class HydroSolver final : public Solver {
     if (!list_valid()) rebuild();
     density();
     velocity_derivs();
+    dust_fraction();
     eos();  // sound speed is needed by the switch
+    dust_stopping_time();
     update_switch(dt);
     force();
   }
 
   // dt = min_a min(C_cour h_a / vsig_a, C_force sqrt(h_a/|a_a|)); a step that collapses to zero
   // (overflowing accelerations) stops the run instead of looping forever.
-  double timestep() const {
+  double timestep() {
     const double dt = timestep_raw();
     if (!(dt > 0) || !std::isfinite(dt)) {
       std::ostringstream os;
@@ -479,7 +567,7 @@ class HydroSolver final : public Solver {
     }
     return dt;
   }
-  double timestep_raw() const {
+  double timestep_raw() {
     const std::size_t n = ps_.size();
     const Real* h = ps_.data(f_.h);
     const Real* vs = ps_.data(f_.vsig);
@@ -487,18 +575,54 @@ class HydroSolver final : public Solver {
     for (int d = 0; d < D; ++d) a[d] = ps_.data(f_.a, d);
     const Real cc = p_.c_cour, cf = p_.c_force;
     const bool fixed = fixed_;
-    return parallel_reduce<Min<double>>(ex_, "step::timestep", n, [=](std::size_t i, double& s) {
-      double dt = cc * h[i] / vs[i];
+    double dt = parallel_reduce<Min<double>>(ex_, "step::timestep", n, [=](std::size_t i, double& s) {
+      double dti = fixed ? std::numeric_limits<double>::max() : cc * h[i] / vs[i];
       if (!fixed) {
         double a2 = 0;
         for (int d = 0; d < D; ++d) a2 += double(a[d][i]) * a[d][i];
-        if (a2 > 0) dt = std::min(dt, cf * std::sqrt(h[i] / std::sqrt(a2)));
+        if (a2 > 0) dti = std::min(dti, cf * std::sqrt(h[i] / std::sqrt(a2)));
       }
-      s = std::min(s, dt);
+      s = std::min(s, dti);
+    });
+    if (dust_.diffuses()) {
+      const double dtd = diffusion_timestep();
+      if (dtd < dt) ++validity_.steps_diffusion_limited;
+      dt = std::min(dt, dtd);
+    }
+    return dt;
+  }
+
+  // Terminal-velocity approximation: dt < c_diff h^2 / (eps t_s c_s^2) (PHYSICS.md section 4).
+  double diffusion_timestep() const {
+    const Real* h = ps_.data(f_.h);
+    const Real* eps = ps_.data(f_.eps);
+    const Real* ts = ps_.data(f_.tstop);
+    const Real* cs = ps_.data(f_.cs);
+    const Real c = dust_.c_diff;
+    return parallel_reduce<Min<double>>(ex_, "dust::timestep", ps_.size(), [=](std::size_t i, double& s) {
+      const double diff = double(eps[i]) * ts[i] * cs[i] * cs[i];
+      if (diff > 0) s = std::min(s, c * double(h[i]) * h[i] / diff);
     });
   }
 
+  // Counts where the terminal-velocity approximation is used outside its validity: t_s above dt.
+  void check_dust_validity(double dt) {
+    if (!dust_.diffuses()) return;
+    const Real* ts = ps_.data(f_.tstop);
+    const std::size_t n = ps_.size();
+    const double tsmax = parallel_reduce<Max<double>>(ex_, "dust::validity", n,
+                                                      [=](std::size_t i, double& s) { s = std::max(s, double(ts[i])); });
+    validity_.max_ts_over_dt = std::max(validity_.max_ts_over_dt, tsmax / dt);
+    if (tsmax > dt) {
+      ++validity_.steps_ts_above_dt;
+      validity_.particles_ts_above_dt = static_cast<long long>(parallel_reduce<Sum<double>>(
+          ex_, "dust::validity", n, [=](std::size_t i, double& s) { s += ts[i] > dt ? 1.0 : 0.0; }));
+      if (validity_.time_first_violation < 0) validity_.time_first_violation = time_;
+    }
+  }
+
   HydroParams p_;
+  DustParams dust_;
   ExternalForces ext_;
   ExecutionSpace ex_;
   bool fixed_;

@@ -52,6 +52,15 @@ void add_common_keys(config::Schema& s, const CommonDefaults& df) {
   s.add_real("timestep.c_force", 0.25, "", "force time-step factor", above(0.0), at_most(1.0));
   s.add_real("neighbours.skin", 0.1, "", "neighbour-list skin (fraction of the search radius)", at_least(0.0), at_most(1.0));
   s.add_bool("neighbours.cache", true, "reuse neighbour lists across steps while the skin allows");
+  s.add_string("dust.method", df.dust_method, "dust method: none, tva (terminal-velocity approximation, one fluid), heavy (zeroth order, eps advected)",
+               {"none", "tva", "heavy"});
+  s.add_string("dust.variable", "sqrt_rho_eps", "tva: evolve s = sqrt(eps rho) (eps >= 0 by construction) or eps", {"sqrt_rho_eps", "eps"});
+  s.add_string("dust.drag", df.drag, "drag law", {"constant_K", "constant_ts", "epstein"});
+  s.add_real("dust.K", 1.0, "code density / code time", "constant drag coefficient (drag = constant_K)", above(0.0));
+  s.add_real("dust.ts", 0.1, "code time", "constant stopping time (drag = constant_ts)", above(0.0));
+  s.add_real("dust.grain_size", 1.0, "code length", "grain radius (drag = epstein)", above(0.0));
+  s.add_real("dust.grain_density", 1.0, "code density", "intrinsic grain density (drag = epstein)", above(0.0));
+  s.add_real("dust.c_diff", 0.5, "", "tva time step factor: dt < c_diff h^2/(eps t_s c_s^2)", above(0.0), at_most(1.0));
   s.add_real_list("external.gravity", {0.0, 0.0, 0.0}, "code acceleration", "uniform gravity vector", 3, 3);
   s.add_real("external.point_mass", 0.0, "G M (code units)", "point mass at external.centre (0: none)", at_least(0.0));
   s.add_real("external.softening", 0.0, "code length", "point-mass softening", at_least(0.0));
@@ -86,6 +95,16 @@ SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
   p.cache_neighbours = sc.get_bool("neighbours.cache");
   if (p.visc_switch != ViscositySwitch::None && p.alpha_min > p.alpha_max)
     throw config::ConfigError(sc.source() + ": key 'visc.alpha_min' must be <= visc.alpha_max");
+  const std::string dm = sc.get_string("dust.method");
+  c.dust.method = dm == "tva" ? DustMethod::TerminalVelocity : (dm == "heavy" ? DustMethod::HeavyFluid : DustMethod::None);
+  c.dust.sqrt_rho_eps = sc.get_string("dust.variable") == "sqrt_rho_eps";
+  const std::string dl = sc.get_string("dust.drag");
+  c.dust.drag = dl == "constant_K" ? DragLaw::ConstantK : (dl == "epstein" ? DragLaw::Epstein : DragLaw::ConstantTs);
+  c.dust.K = sc.get_real("dust.K");
+  c.dust.ts = sc.get_real("dust.ts");
+  c.dust.grain_size = sc.get_real("dust.grain_size");
+  c.dust.grain_density = sc.get_real("dust.grain_density");
+  c.dust.c_diff = sc.get_real("dust.c_diff");
   const auto g = sc.get_real_list("external.gravity");
   for (int d = 0; d < 3; ++d) c.external.g[d] = static_cast<Real>(g[d]);
   c.external.uniform = g[0] != 0 || g[1] != 0 || g[2] != 0;
@@ -131,13 +150,14 @@ void add_particles(Solver& s, const std::vector<std::vector<double>>& points, do
 
 std::string source_dir() { return MOTE_SOURCE_DIR; }
 
-void plot_profile(const std::string& csv, const std::string& png, const std::string& title) {
+void plot_profile(const std::string& csv, const std::string& png, const std::string& title,
+                  const std::string& xcol) {
   const std::string script = source_dir() + "/scripts/plot_profile.py";
   if (!std::filesystem::exists("/usr/bin/python3") || !std::filesystem::exists(script)) {
     std::cout << "note: /usr/bin/python3 or " << script << " missing; no PNG written\n";
     return;
   }
-  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + csv + "' '" + png + "' --title '" + title + "'";
+  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + csv + "' '" + png + "' --title '" + title + "' --xcol '" + xcol + "'";
   if (std::system(cmd.c_str()) != 0) std::cout << "note: plotting failed (" << cmd << ")\n";
   else std::cout << "wrote " << png << "\n";
 }

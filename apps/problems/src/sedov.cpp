@@ -60,7 +60,7 @@ app::AppSpec sedov_spec() {
     const Norms e = sedov_errors(s, sc, csv);
     std::cout << "sedov: L1 errors (r < 1.5 R_shock) rho " << e.l1_rho << "  v_r " << e.l1_v << "  P " << e.l1_P
               << "\nwrote " << csv << "\n";
-    app::plot_profile(csv, out + "/sedov.png", "Sedov blast, t = " + std::to_string(s.time()));
+    app::plot_profile(csv, out + "/sedov.png", "Sedov blast, t = " + std::to_string(s.time()), "r");
     return 0;
   };
   return spec;

@@ -13,6 +13,7 @@
 #include "mote/core/execution_space.hpp"
 #include "mote/core/fields.hpp"
 #include "mote/core/neighbours.hpp"
+#include "mote/physics/dust/params.hpp"
 #include "mote/physics/external.hpp"
 #include "mote/physics/hydro/params.hpp"
 
@@ -33,12 +34,28 @@ struct Diagnostics {
   double rhomax = 0, rhomean = 0;
   double alphamax = 0;
   double mass = 0;
+  double dust_mass = 0;   // sum m eps (one-fluid dust)
+  double eps_min = 0, eps_max = 0;
+};
+
+// Where a dust method is used outside its validity, counted over the run (PHYSICS.md section 4:
+// the terminal-velocity approximation needs t_s below the time step and should not be limited by
+// its own diffusion step).
+struct DustValidity {
+  double max_ts_over_dt = 0;       // max_a t_s,a / dt
+  long long steps_ts_above_dt = 0; // steps where some t_s exceeded dt
+  long long steps_diffusion_limited = 0;
+  long long particles_ts_above_dt = 0;  // at the last such step
+  double time_first_violation = -1;
 };
 
 // Field handles of the hydro module (Phantom names where they are written).
 struct HydroFields {
   FieldRef x, v, a, h, m, rho, omega, u, dudt, alpha, divv, curlv, P, cs, vsig, vpred, upred, rlist,
       xbuild;
+  // one-fluid dust: the evolved variable (eps or s = sqrt(eps rho)), its rate and predictor,
+  // and the derived dust fraction and stopping time
+  FieldRef dustevol, ddustevol, dustpred, eps, tstop;
 };
 
 class Solver {
@@ -48,6 +65,8 @@ class Solver {
   virtual ParticleSet& particles() = 0;
   virtual const HydroFields& fields() const = 0;
   virtual const HydroParams& params() const = 0;
+  virtual const DustParams& dust() const = 0;
+  const DustValidity& dust_validity() const { return validity_; }
   virtual const ExecutionSpace& exec() const = 0;
   virtual std::vector<double> box_lo() const = 0;
   virtual std::vector<double> box_hi() const = 0;
@@ -76,10 +95,12 @@ class Solver {
   double time_ = 0, dt_next_ = 0;
   long long nsteps_ = 0, nrebuilds_ = 0;
   std::size_t npairs_ = 0;
+  DustValidity validity_;
 };
 
 struct SolverConfig {
   HydroParams hydro;
+  DustParams dust;
   ExternalForces external;
   std::vector<double> box_lo, box_hi;
   std::vector<bool> periodic;

@@ -22,6 +22,8 @@ struct CommonDefaults {
   std::string eos = "adiabatic";
   std::string kernel = "M4";
   double tol_h = 1e-6;
+  std::string dust_method = "none";
+  std::string drag = "constant_ts";
 };
 void add_common_keys(config::Schema& schema, const CommonDefaults& defaults);
 // Solver configuration from a validated scene (dim and the box are given by the app's set-up).
@@ -64,7 +66,8 @@ void add_particles(Solver& s, const std::vector<std::vector<double>>& points, do
 
 // --- output helpers -------------------------------------------------------------------------
 // Runs /usr/bin/python3 scripts/plot_profile.py CSV PNG; prints a note (not an error) if missing.
-void plot_profile(const std::string& csv, const std::string& png, const std::string& title);
+void plot_profile(const std::string& csv, const std::string& png, const std::string& title,
+                  const std::string& xcol = "x");
 std::string source_dir();  // the Mote source tree (compiled in), for scripts
 // Writes a CSV: '#' comment lines, a header of column names, then rows.
 void write_csv(const std::string& path, const std::vector<std::string>& comments,

@@ -31,4 +31,13 @@ Norms sedov_errors(const Solver& s, const config::Scene& sc, const std::string& 
 // Uniform periodic box (the benchmark's scene): lattice with small random velocities.
 app::AppSpec box_spec();
 
+// DUSTYWAVE (1D, one-fluid dust: tva or heavy): errors relative to the amplitude of the
+// barycentric velocity (l2_v), gas density (l2_rho) and dust density (l1_rho holds its L2 error).
+app::AppSpec dustywave_spec();
+Norms dustywave_errors(const Solver& s, const config::Scene& sc, const std::string& csv_path = "");
+
+// DUSTYDIFFUSE (3D, particles fixed, tva): L1 (l1_rho) and L2 (l2_rho) errors of eps.
+app::AppSpec dustydiffuse_spec();
+Norms dustydiffuse_errors(const Solver& s, const config::Scene& sc, const std::string& csv_path = "");
+
 }  // namespace mote::problems

@@ -1,5 +1,6 @@
-// Equations of state: adiabatic P = (gamma-1) rho u, isothermal P = cs^2 rho, and locally
-// isothermal P = cs(R)^2 rho with cs = cs0 (R/r0)^-q on the cylindrical radius (discs).
+// Equations of state: adiabatic P = (gamma-1) rho_g u, isothermal P = cs^2 rho_g, and locally
+// isothermal P = cs(R)^2 rho_g with cs = cs0 (R/r0)^-q on the cylindrical radius (discs). The gas
+// density is rho_g = (1 - eps) rho for a one-fluid dusty mixture, rho otherwise; cs is the gas's.
 #pragma once
 #include <cmath>
 
@@ -18,13 +19,14 @@ struct EosFunctor {
   const Real* x1;
   Real* P;
   Real* cs;
+  const Real* eps = nullptr;  // dust fraction (one-fluid dust), null: pure gas
 
   MOTE_INLINE void operator()(std::size_t a) const {
     Real c;
+    const Real rhog = eps ? (1 - eps[a]) * rho[a] : rho[a];
     if (eos == Eos::Adiabatic) {
-      const Real p = (gamma - 1) * rho[a] * u[a];
-      P[a] = p;
-      cs[a] = std::sqrt(gamma * p / rho[a]);
+      P[a] = (gamma - 1) * rhog * u[a];
+      cs[a] = std::sqrt(gamma * (gamma - 1) * u[a]);
       return;
     }
     if (eos == Eos::Isothermal) {
@@ -35,7 +37,7 @@ struct EosFunctor {
       c = cs0 * std::pow(R2 / (r0 * r0), -q / 2);
     }
     cs[a] = c;
-    P[a] = c * c * rho[a];
+    P[a] = c * c * rhog;
   }
 };
 

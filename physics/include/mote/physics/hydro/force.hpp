@@ -2,6 +2,9 @@
 // artificial viscosity in the signal-velocity form (Monaghan 1997) applied to approaching pairs,
 // artificial conductivity with v_sig = sqrt(|P_a - P_b|/rho_ab) (Price 2008), and the maximum
 // signal speed for the Courant condition. Gather form: particle a writes only its own sums.
+// Dust as one fluid (template parameter Dust): rho is the mixture density, P the gas pressure,
+// the pdV work is divided by the gas fraction, and with the terminal-velocity approximation the
+// pair also diffuses dust, eps or s = sqrt(eps rho) (Price & Laibe 2015; PHYSICS.md section 4).
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -19,9 +22,15 @@ MOTE_INLINE Real signal_speed(Real ca, Real cb, Real beta, Real vdotr) {
 }
 }  // namespace hydro
 
-template <int D, class K>
+// What the force loop does for dust: nothing, the heavy-fluid (zeroth-order) one-fluid mixture,
+// or the terminal-velocity approximation evolving eps or s = sqrt(eps rho).
+enum class DustTerms { None, HeavyFluid, DiffuseEps, DiffuseSqrt };
+
+template <int D, class K, DustTerms Dust = DustTerms::None>
 struct HydroForceFunctor {
   using Kern = KernelND<K, D>;
+  static constexpr bool one_fluid = Dust != DustTerms::None;
+  static constexpr bool diffuse = Dust == DustTerms::DiffuseEps || Dust == DustTerms::DiffuseSqrt;
   const Real* x[D];
   const Real* v[D];
   const Real* m;
@@ -40,6 +49,12 @@ struct HydroForceFunctor {
   Real* acc[D];
   Real* dudt;          // null when u is not evolved
   Real* vsigmax;
+  // one-fluid dust (unused when Dust == None)
+  const Real* eps = nullptr;     // dust fraction
+  const Real* tstop = nullptr;   // stopping time
+  const Real* sdust = nullptr;   // s = sqrt(eps rho) (DiffuseSqrt)
+  const Real* divv = nullptr;    // velocity divergence (DiffuseSqrt: ds/dt has -s div v / 2)
+  Real* ddust = nullptr;         // d eps/dt or ds/dt
 
   MOTE_INLINE void operator()(std::size_t a) const {
     const Real ha = h[a], hainv = 1 / ha;
@@ -49,6 +64,13 @@ struct HydroForceFunctor {
     Real fa[D];
     for (int d = 0; d < D; ++d) fa[d] = 0;
     Real du_p = 0, du_diss = 0, vsig_a = ca;
+    Real dd = 0, du_dust = 0;  // dust diffusion sums
+    // diffusion coefficients: eps t_s (eps equation, energy) and t_s/rho (s equation)
+    [[maybe_unused]] Real Da = 0, Dsa = 0;
+    if constexpr (diffuse) {
+      Da = eps[a] * tstop[a];
+      Dsa = tstop[a] / rho[a];
+    }
     for (std::uint64_t k = off[a]; k < off[a + 1]; ++k) {
       const LocalIndex b = nbr[k];
       const Real hb = h[b];
@@ -90,9 +112,31 @@ struct HydroForceFunctor {
       }
       fr *= rinv;
       for (int d = 0; d < D; ++d) fa[d] += fr * dx[d];
+      if constexpr (diffuse) {
+        // Brookshaw-type second derivative: sum_b (m_b/rho_b) (A_a - A_b) (-2 F/r) ~ -2 lap A
+        const Real Db = eps[b] * tstop[b];
+        const Real grad2 = (P[a] - P[b]) * (-2 * Fbar * rinv) * mb / rho[b];
+        // the eps pair term, also the energy's: d eps_a/dt = sum_b m_b/(rho_a rho_b) D_ab (P_a - P_b)(-2F/r)
+        const Real deps_ab = Real(0.5) * (Da + Db) * grad2 / rho[a];
+        if (u) du_dust += (u[a] - u[b]) * deps_ab;
+        if constexpr (Dust == DustTerms::DiffuseEps) {
+          dd += deps_ab;
+        } else {
+          // ds_a/dt += 1/2 sum_b (m_b s_b/rho_b) D'_ab (P_a - P_b)(-2F/r), D' = t_s/rho
+          dd += Real(0.25) * sdust[b] * (Dsa + tstop[b] / rho[b]) * grad2;
+        }
+      }
     }
     for (int d = 0; d < D; ++d) acc[d][a] = fa[d];
-    if (dudt) dudt[a] = pa * du_p + du_diss;
+    if constexpr (one_fluid) {
+      // pdV work on the gas: P_a/(Omega_a rho_a rho_g,a) sum_b m_b v_ab . grad W (rho_g = (1-eps) rho)
+      const Real gas = 1 - eps[a];
+      if (dudt) dudt[a] = pa * du_p / gas + du_diss + (diffuse ? Real(0.5) * du_dust / gas : Real(0));
+      if constexpr (Dust == DustTerms::DiffuseEps) ddust[a] = dd;
+      if constexpr (Dust == DustTerms::DiffuseSqrt) ddust[a] = dd - Real(0.5) * sdust[a] * divv[a];
+    } else {
+      if (dudt) dudt[a] = pa * du_p + du_diss;
+    }
     vsigmax[a] = vsig_a;
   }
 };

@@ -1,0 +1,4 @@
+// mote-dustydiffuse: thin app over problems::dustydiffuse_spec() (set-up, run loop and analysis live there).
+#include "mote/problems/problems.hpp"
+
+int main(int argc, char** argv) { return mote::app::run_app(mote::problems::dustydiffuse_spec(), argc, argv); }

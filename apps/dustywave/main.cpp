@@ -1,0 +1,4 @@
+// mote-dustywave: thin app over problems::dustywave_spec() (set-up, run loop and analysis live there).
+#include "mote/problems/problems.hpp"
+
+int main(int argc, char** argv) { return mote::app::run_app(mote::problems::dustywave_spec(), argc, argv); }

@@ -1,0 +1,35 @@
+// Parameters of the dust module: the method chosen per scene (none, terminal-velocity
+// approximation, heavy fluid; two-fluid and full one-fluid are later pieces), the drag law and
+// the grain properties (PHYSICS.md sections 2-5).
+#pragma once
+#include "mote/core/types.hpp"
+
+namespace mote {
+
+enum class DustMethod { None, TerminalVelocity, HeavyFluid };
+enum class DragLaw { ConstantK, ConstantTs, Epstein };
+
+struct DustParams {
+  DustMethod method = DustMethod::None;
+  DragLaw drag = DragLaw::ConstantTs;
+  Real K = 1;                 // constant drag coefficient (DragLaw::ConstantK)
+  Real ts = Real(0.1);        // constant stopping time (DragLaw::ConstantTs)
+  Real grain_size = 1;        // Epstein: grain radius s (code units)
+  Real grain_density = 1;     // Epstein: intrinsic grain density (code units)
+  bool sqrt_rho_eps = true;   // TVA: evolve s = sqrt(eps rho) (eps >= 0 by construction), else eps
+  Real c_diff = Real(0.5);    // TVA time step: dt < c_diff h^2 / (eps t_s c_s^2)
+
+  bool one_fluid() const { return method == DustMethod::TerminalVelocity || method == DustMethod::HeavyFluid; }
+  bool diffuses() const { return method == DustMethod::TerminalVelocity; }
+};
+
+inline const char* dust_method_name(DustMethod m) {
+  switch (m) {
+    case DustMethod::None: return "none";
+    case DustMethod::TerminalVelocity: return "tva";
+    case DustMethod::HeavyFluid: return "heavy";
+  }
+  return "?";
+}
+
+}  // namespace mote
