@@ -503,6 +503,7 @@ class HydroSolver final : public Solver {
       fn.box = box_;
       fn.dudt = f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr;
       fn.vsigmax = ps_.data(f_.vsig);
+      fn.divv_out = f_.alpha.valid() ? nullptr : ps_.data(f_.divv);
       if constexpr (Dust != DustTerms::None) {
         fn.eps = ps_.data(f_.eps);
         fn.tstop = ps_.data(f_.tstop);
@@ -548,11 +549,13 @@ class HydroSolver final : public Solver {
     divv_new_.resize(ps_.size());
     if (!list_valid()) rebuild();
     density();
-    velocity_derivs();
+    // A viscosity switch needs div v before the force loop; otherwise the force loop's own pdV
+    // sum gives it at no cost.
+    if (f_.alpha.valid()) velocity_derivs();
     dust_fraction();
     eos();  // sound speed is needed by the switch
     dust_stopping_time();
-    update_switch(dt);
+    if (f_.alpha.valid()) update_switch(dt);
     force();
   }
 

@@ -18,11 +18,11 @@ inline constexpr int simd_width = static_cast<int>(RealV::size());
 namespace detail {
 // max(x, 0), lane by lane.
 template <class T, class Abi>
-inline stdx::simd<T, Abi> pos0(const stdx::simd<T, Abi>& x) {
+MOTE_INLINE stdx::simd<T, Abi> pos0(const stdx::simd<T, Abi>& x) {
   return stdx::max(x, stdx::simd<T, Abi>(T(0)));
 }
 }  // namespace detail
 
-inline RealV load_aligned(const Real* p) { return RealV(p, stdx::vector_aligned); }
+MOTE_INLINE RealV load_aligned(const Real* p) { return RealV(p, stdx::vector_aligned); }
 
 }  // namespace mote

@@ -7,6 +7,11 @@
 #if defined(__CUDACC__) || defined(__HIPCC__)
 #define MOTE_HOST_DEVICE __host__ __device__
 #define MOTE_INLINE __host__ __device__ inline
+#elif defined(__GNUC__)
+#define MOTE_HOST_DEVICE
+// Pair-loop helpers must inline into the loops (GCC otherwise keeps the SIMD kernel helpers out
+// of line, which cost 13 % of the instructions of a step).
+#define MOTE_INLINE inline __attribute__((always_inline))
 #else
 #define MOTE_HOST_DEVICE
 #define MOTE_INLINE inline

@@ -49,6 +49,9 @@ struct HydroForceFunctor {
   Real* acc[D];
   Real* dudt;          // null when u is not evolved
   Real* vsigmax;
+  // div v_a = -1/(Omega_a rho_a) sum_b m_b v_ab . grad W(h_a), the pdV sum: written here when no
+  // viscosity switch needs it before the force loop (null otherwise)
+  Real* divv_out = nullptr;
   // one-fluid dust (unused when Dust == None)
   const Real* eps = nullptr;     // dust fraction
   const Real* tstop = nullptr;   // stopping time
@@ -128,12 +131,14 @@ struct HydroForceFunctor {
       }
     }
     for (int d = 0; d < D; ++d) acc[d][a] = fa[d];
+    if (divv_out) divv_out[a] = -du_p / (omega[a] * rho[a]);
     if constexpr (one_fluid) {
       // pdV work on the gas: P_a/(Omega_a rho_a rho_g,a) sum_b m_b v_ab . grad W (rho_g = (1-eps) rho)
       const Real gas = 1 - eps[a];
       if (dudt) dudt[a] = pa * du_p / gas + du_diss + (diffuse ? Real(0.5) * du_dust / gas : Real(0));
       if constexpr (Dust == DustTerms::DiffuseEps) ddust[a] = dd;
-      if constexpr (Dust == DustTerms::DiffuseSqrt) ddust[a] = dd - Real(0.5) * sdust[a] * divv[a];
+      if constexpr (Dust == DustTerms::DiffuseSqrt)
+        ddust[a] = dd - Real(0.5) * sdust[a] * (divv_out ? divv_out[a] : divv[a]);
     } else {
       if (dudt) dudt[a] = pa * du_p + du_diss;
     }
