@@ -60,7 +60,7 @@ void add_common_keys(config::Schema& s, const CommonDefaults& df) {
   s.add_real("dust.ts", 0.1, "code time", "constant stopping time (drag = constant_ts)", above(0.0));
   s.add_real("dust.grain_size", 1.0, "code length", "grain radius (drag = epstein)", above(0.0));
   s.add_real("dust.grain_density", 1.0, "code density", "intrinsic grain density (drag = epstein)", above(0.0));
-  s.add_real("dust.c_diff", 0.5, "", "tva time step factor: dt < c_diff h^2/(eps t_s c_s^2)", above(0.0), at_most(1.0));
+  s.add_real("dust.c_diff", 0.2, "", "tva time step factor: dt < c_diff h^2/(eps t_s c_s^2) (0.5 is unstable in 1D)", above(0.0), at_most(1.0));
   s.add_real_list("external.gravity", {0.0, 0.0, 0.0}, "code acceleration", "uniform gravity vector", 3, 3);
   s.add_real("external.point_mass", 0.0, "G M (code units)", "point mass at external.centre (0: none)", at_least(0.0));
   s.add_real("external.softening", 0.0, "code length", "point-mass softening", at_least(0.0));
@@ -167,15 +167,18 @@ namespace {
 // Phantom-style .ev log: a header of numbered labelled columns, then one line per step.
 class EvLog {
  public:
-  EvLog(const std::string& path, bool append) : path_(path) {
+  EvLog(const std::string& path, bool append, bool dust) : dust_(dust) {
     const bool exists = std::filesystem::exists(path);
     os_.open(path, append ? std::ios::app : std::ios::trunc);
     if (!os_) throw std::runtime_error("cannot write log file '" + path + "'");
     if (!append || !exists) {
-      const char* cols[] = {"time", "ekin", "etherm", "epot", "etot", "totmom", "angmom", "rhomax", "rhomean", "dt", "alphamax", "mass"};
+      std::vector<const char*> cols = {"time", "ekin", "etherm", "epot", "etot", "totmom", "angmom",
+                                       "rhomax", "rhomean", "dt", "alphamax", "mass"};
+      if (dust_) cols.insert(cols.end(), {"dustmass", "epsmin", "epsmax"});
       os_ << "#";
       int k = 1;
-      for (const char* c : cols) os_ << " [" << std::setw(2) << std::setfill('0') << k++ << std::setfill(' ') << " " << std::setw(11) << c << "]";
+      for (const char* c : cols)
+        os_ << " [" << std::setw(2) << std::setfill('0') << k++ << std::setfill(' ') << " " << std::setw(11) << c << "]";
       os_ << "\n";
     }
     os_ << std::scientific << std::setprecision(10);
@@ -183,14 +186,32 @@ class EvLog {
   void write(const Diagnostics& d) {
     const double v[] = {d.time, d.ekin, d.etherm, d.epot, d.etot, d.totmom, d.angmom, d.rhomax, d.rhomean, d.dt, d.alphamax, d.mass};
     for (double x : v) os_ << " " << std::setw(17) << x;
+    if (dust_)
+      for (double x : {d.dust_mass, d.eps_min, d.eps_max}) os_ << " " << std::setw(17) << x;
     os_ << "\n";
   }
   void flush() { os_.flush(); }
 
  private:
-  std::string path_;
+  bool dust_;
   std::ofstream os_;
 };
+
+// Warns once when the terminal-velocity approximation leaves its validity (PHYSICS.md section 4).
+void warn_dust_validity(const Solver& s, bool& warned_ts, bool& warned_diff) {
+  const DustValidity& v = s.dust_validity();
+  if (!warned_ts && v.steps_ts_above_dt > 0) {
+    warned_ts = true;
+    std::cout << "warning: terminal-velocity approximation outside its validity at t = " << s.time() << ": "
+              << v.particles_ts_above_dt << " particles have a stopping time above the time step (max t_s/dt = "
+              << v.max_ts_over_dt << "); use a two-fluid or full one-fluid method for these grains\n";
+  }
+  if (!warned_diff && v.steps_diffusion_limited > 0) {
+    warned_diff = true;
+    std::cout << "warning: the dust diffusion limit sets the time step at t = " << s.time()
+              << " (t_s too large for the terminal-velocity approximation to be efficient)\n";
+  }
+}
 
 std::string snapshot_name(const std::string& dir, const std::string& prefix, int k, const char* ext) {
   std::ostringstream os;
@@ -307,12 +328,14 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
       if (format == "phantom" || format == "both") io::write_phantom_native(snapshot_name(cl.out_dir, prefix, k, ""), snap);
       solver->force_rebuild();
     };
-    EvLog ev(cl.out_dir + "/" + prefix + ".ev", !cl.restart_from.empty());
+    EvLog ev(cl.out_dir + "/" + prefix + ".ev", !cl.restart_from.empty(), solver->dust().one_fluid());
     if (cl.restart_from.empty()) {
       write_snap(isnap++);
       ev.write(solver->diagnostics());
     }
 
+    bool warned_ts = false, warned_diff = false;
+    warn_dust_validity(*solver, warned_ts, warned_diff);
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     auto last_progress = t0;
@@ -324,6 +347,7 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
       const double tstop = std::min(tnext, tmax);
       solver->step(tstop - solver->time());
       solver->check_finite();
+      warn_dust_validity(*solver, warned_ts, warned_diff);
       ev.write(solver->diagnostics());
       if (solver->time() >= tstop - eps) {
         if (solver->time() >= tnext - eps) {

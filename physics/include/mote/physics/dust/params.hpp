@@ -17,7 +17,8 @@ struct DustParams {
   Real grain_size = 1;        // Epstein: grain radius s (code units)
   Real grain_density = 1;     // Epstein: intrinsic grain density (code units)
   bool sqrt_rho_eps = true;   // TVA: evolve s = sqrt(eps rho) (eps >= 0 by construction), else eps
-  Real c_diff = Real(0.5);    // TVA time step: dt < c_diff h^2 / (eps t_s c_s^2)
+  Real c_diff = Real(0.2);    // TVA time step: dt < c_diff h^2 / (eps t_s c_s^2); 0.5 (ndspmhd) is unstable
+                              // with the kick-drift-kick update on the 1D dusty wave at K = 1
 
   bool one_fluid() const { return method == DustMethod::TerminalVelocity || method == DustMethod::HeavyFluid; }
   bool diffuses() const { return method == DustMethod::TerminalVelocity; }

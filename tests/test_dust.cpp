@@ -1,0 +1,89 @@
+// Tests of the one-fluid dust methods on every execution space: the dusty wave against the
+// four-mode exact solution (terminal-velocity approximation with s = sqrt(eps rho) and with eps,
+// and the heavy fluid), dust diffusion through fixed particles against the Barenblatt solution,
+// dust-mass conservation, eps >= 0, and the validity bookkeeping of the terminal-velocity method.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "harness.hpp"
+#include "mote/problems/problems.hpp"
+
+namespace mote {
+namespace {
+
+using test::EverySpace;
+
+class DustTest : public EverySpace {};
+
+// 1D dusty wave, rho_g = rho_d = 1, c_s = 1, amplitude 1e-4, 100 particles per wavelength, t = 1.
+// Errors of v, rho_g, rho_d relative to the amplitude. Measured (TVA, s variable): K = 100:
+// 0.0059 / 0.0059 / 0.0051; K = 1000: 0.0071 / 0.0067 / 0.0065. Bound: 0.012 for each.
+TEST_P(DustTest, DustyWaveTerminalVelocity) {
+  for (const char* var : {"sqrt_rho_eps", "eps"})
+    for (int K : {100, 1000}) {
+      auto run = app::run_in_memory(problems::dustywave_spec(),
+                                    {"dust.K=" + std::to_string(K), std::string("dust.variable=") + var}, ex);
+      const problems::Norms e = problems::dustywave_errors(*run.solver, run.scene);
+      std::printf("dustywave tva (%s) K=%d: v %.4f rho_g %.4f rho_d %.4f\n", var, K, e.l2_v, e.l2_rho, e.l1_rho);
+      EXPECT_LT(e.l2_v, 0.012);
+      EXPECT_LT(e.l2_rho, 0.012);
+      EXPECT_LT(e.l1_rho, 0.012);
+    }
+}
+
+// Heavy fluid (eps advected, Delta v = 0) at K = 1000: the coupled wave at c_s/sqrt(2) without its
+// (small) damping. Measured 0.0083 / 0.0079 / 0.0142.
+TEST_P(DustTest, DustyWaveHeavyFluid) {
+  auto run = app::run_in_memory(problems::dustywave_spec(), {"dust.K=1000", "dust.method=heavy"}, ex);
+  const problems::Norms e = problems::dustywave_errors(*run.solver, run.scene);
+  std::printf("dustywave heavy K=1000: v %.4f rho_g %.4f rho_d %.4f\n", e.l2_v, e.l2_rho, e.l1_rho);
+  EXPECT_LT(e.l2_v, 0.012);
+  EXPECT_LT(e.l2_rho, 0.012);
+  EXPECT_LT(e.l1_rho, 0.02);
+}
+
+// Dust diffusion (3D, 16^3 fixed particles, M6, t_s = 0.1, t = 1): eps against the Barenblatt
+// solution, eps >= 0 everywhere with the s variable, and the dust mass conserved (to round-off
+// with the eps variable, whose pair terms are antisymmetric).
+TEST_P(DustTest, DustyDiffuse) {
+  for (const char* var : {"sqrt_rho_eps", "eps"}) {
+    auto run = app::run_in_memory(problems::dustydiffuse_spec(),
+                                  {"setup.nx=16", "run.tmax=1", std::string("dust.variable=") + var}, ex);
+    const problems::Norms e = problems::dustydiffuse_errors(*run.solver, run.scene);
+    const Diagnostics d = run.solver->diagnostics();
+    auto fresh = app::run_in_memory(problems::dustydiffuse_spec(),
+                                    {"setup.nx=16", "run.tmax=0", std::string("dust.variable=") + var}, ex);
+    const double m0 = fresh.solver->diagnostics().dust_mass;
+    std::printf("dustydiffuse (%s): L1 %.3e L2 %.3e, eps in [%.3e, %.3e], dust mass change %.3e\n", var, e.l1_rho,
+                e.l2_rho, d.eps_min, d.eps_max, (d.dust_mass - m0) / m0);
+    EXPECT_LT(e.l1_rho, 1.0e-3);  // measured 5.5e-4 (s), 3.3e-4 (eps); eps0 = 0.1
+    EXPECT_GE(d.eps_min, 0.0);
+    EXPECT_LE(d.eps_max, 0.1);
+    if (std::string(var) == "eps") {
+      EXPECT_LT(std::fabs(d.dust_mass - m0) / m0, 1e-13);
+    } else {
+      EXPECT_LT(std::fabs(d.dust_mass - m0) / m0, 2e-2);
+    }
+  }
+}
+
+// The terminal-velocity approximation outside its validity: at K = 1 the stopping time (0.5)
+// is far above the time step, and the solver records it (the app warns).
+TEST_P(DustTest, TerminalVelocityValidityIsTracked) {
+  auto valid = app::run_in_memory(problems::dustywave_spec(), {"dust.K=1000", "run.tmax=0.1"}, ex);
+  EXPECT_EQ(valid.solver->dust_validity().steps_ts_above_dt, 0);
+  auto invalid = app::run_in_memory(problems::dustywave_spec(), {"dust.K=1", "run.tmax=0.1"}, ex);
+  const DustValidity& v = invalid.solver->dust_validity();
+  std::printf("tva at K=1: max t_s/dt %.1f over %lld steps, %lld particles, diffusion-limited steps %lld\n",
+              v.max_ts_over_dt, v.steps_ts_above_dt, v.particles_ts_above_dt, v.steps_diffusion_limited);
+  EXPECT_GT(v.steps_ts_above_dt, 0);
+  EXPECT_GT(v.max_ts_over_dt, 10.0);
+  EXPECT_EQ(v.particles_ts_above_dt, static_cast<long long>(invalid.solver->particles().size()));
+}
+
+MOTE_INSTANTIATE_EVERY_SPACE(DustTest);
+
+}  // namespace
+}  // namespace mote
