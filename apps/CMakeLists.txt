@@ -13,3 +13,6 @@ foreach(app sod soundwave sedov box dustywave dustydiffuse)
   add_executable(mote-${app} ${app}/main.cpp)
   target_link_libraries(mote-${app} PRIVATE mote_problems mote_flags)
 endforeach()
+
+add_executable(mote-dustywave-study dustywave_study/main.cpp)
+target_link_libraries(mote-dustywave-study PRIVATE mote_problems mote_flags)

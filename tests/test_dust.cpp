@@ -1,6 +1,6 @@
 // Tests of the one-fluid dust methods on every execution space: the dusty wave against the
-// four-mode exact solution (terminal-velocity approximation with s = sqrt(eps rho) and with eps,
-// and the heavy fluid), dust diffusion through fixed particles against the Barenblatt solution,
+// four-mode exact solution (two-fluid; terminal-velocity approximation with s = sqrt(eps rho) and
+// with eps; the heavy fluid), the Laibe & Price (2012a) resolution finding, dust diffusion through fixed particles against the Barenblatt solution,
 // dust-mass conservation, eps >= 0, and the validity bookkeeping of the terminal-velocity method.
 #include <gtest/gtest.h>
 
@@ -25,11 +25,11 @@ TEST_P(DustTest, DustyWaveTerminalVelocity) {
     for (int K : {100, 1000}) {
       auto run = app::run_in_memory(problems::dustywave_spec(),
                                     {"dust.K=" + std::to_string(K), std::string("dust.variable=") + var}, ex);
-      const problems::Norms e = problems::dustywave_errors(*run.solver, run.scene);
-      std::printf("dustywave tva (%s) K=%d: v %.4f rho_g %.4f rho_d %.4f\n", var, K, e.l2_v, e.l2_rho, e.l1_rho);
-      EXPECT_LT(e.l2_v, 0.012);
-      EXPECT_LT(e.l2_rho, 0.012);
-      EXPECT_LT(e.l1_rho, 0.012);
+      const problems::DustyWaveNorms e = problems::dustywave_errors(*run.solver, run.scene);
+      std::printf("dustywave tva (%s) K=%d: v %.4f rho_g %.4f rho_d %.4f\n", var, K, e.v_gas, e.rho_gas, e.rho_dust);
+      EXPECT_LT(e.v_gas, 0.012);
+      EXPECT_LT(e.rho_gas, 0.012);
+      EXPECT_LT(e.rho_dust, 0.012);
     }
 }
 
@@ -37,11 +37,11 @@ TEST_P(DustTest, DustyWaveTerminalVelocity) {
 // (small) damping. Measured 0.0083 / 0.0079 / 0.0142.
 TEST_P(DustTest, DustyWaveHeavyFluid) {
   auto run = app::run_in_memory(problems::dustywave_spec(), {"dust.K=1000", "dust.method=heavy"}, ex);
-  const problems::Norms e = problems::dustywave_errors(*run.solver, run.scene);
-  std::printf("dustywave heavy K=1000: v %.4f rho_g %.4f rho_d %.4f\n", e.l2_v, e.l2_rho, e.l1_rho);
-  EXPECT_LT(e.l2_v, 0.012);
-  EXPECT_LT(e.l2_rho, 0.012);
-  EXPECT_LT(e.l1_rho, 0.02);
+  const problems::DustyWaveNorms e = problems::dustywave_errors(*run.solver, run.scene);
+  std::printf("dustywave heavy K=1000: v %.4f rho_g %.4f rho_d %.4f\n", e.v_gas, e.rho_gas, e.rho_dust);
+  EXPECT_LT(e.v_gas, 0.012);
+  EXPECT_LT(e.rho_gas, 0.012);
+  EXPECT_LT(e.rho_dust, 0.02);
 }
 
 // Dust diffusion (3D, 16^3 fixed particles, M6, t_s = 0.1, t = 1): eps against the Barenblatt
@@ -81,6 +81,47 @@ TEST_P(DustTest, TerminalVelocityValidityIsTracked) {
   EXPECT_GT(v.steps_ts_above_dt, 0);
   EXPECT_GT(v.max_ts_over_dt, 10.0);
   EXPECT_EQ(v.particles_ts_above_dt, static_cast<long long>(invalid.solver->particles().size()));
+}
+
+// Two-fluid dusty wave at weak drag (K = 0.01): the gas velocity converges at second order from
+// 32 to 256 particles per wavelength per phase (measured L2/A 0.099, 0.025, 0.0063, 0.0016).
+TEST_P(DustTest, DustyWaveTwoFluidConvergesAtWeakDrag) {
+  std::vector<double> nx = {32, 64, 128, 256}, err;
+  for (double n : nx) {
+    auto run = app::run_in_memory(problems::dustywave_spec(),
+                                  {"dust.method=two_fluid", "dust.K=0.01", "setup.nx=" + std::to_string(int(n))}, ex);
+    const problems::DustyWaveNorms e = problems::dustywave_errors(*run.solver, run.scene);
+    err.push_back(e.v_gas);
+    std::printf("two-fluid K=0.01 nx=%d: v_gas %.4e v_dust %.4e rho_g %.4e rho_d %.4e\n", int(n), e.v_gas, e.v_dust,
+                e.rho_gas, e.rho_dust);
+    EXPECT_LT(e.v_dust, 1e-3);
+    EXPECT_LT(e.rho_dust, 0.05);
+  }
+  const double order = std::log(err.front() / err.back()) / std::log(nx.back() / nx.front());
+  std::printf("two-fluid K=0.01 order of v_gas: %.3f\n", order);
+  EXPECT_GE(order, 1.8);
+}
+
+// Laibe & Price (2012a) Figs. 8-9 at the sizes that fit CI: dusty wave at K = 100, dust-to-gas 1
+// (t_s = 0.005, so h < c_s t_s needs about 240 particles per wavelength). The two-fluid wave is
+// over-damped at low resolution (kinetic energy at t = 1 measured 7 % of the exact value at 32,
+// 84 % at 128) and converges by 512 (99 %); the terminal-velocity one fluid is accurate already
+// at 32 (100 %).
+TEST_P(DustTest, ResolutionStudyTwoFluidOverdampsOneFluidDoesNot) {
+  auto ke_ratio = [&](const char* method, int nx) {
+    auto run = app::run_in_memory(problems::dustywave_spec(),
+                                  {std::string("dust.method=") + method, "dust.K=100", "setup.nx=" + std::to_string(nx)}, ex);
+    const problems::DustyWaveNorms e = problems::dustywave_errors(*run.solver, run.scene);
+    std::printf("K=100 %s nx=%d: E/E_exact %.4f, L2(v)/A %.4f\n", method, nx, e.ekin / e.ekin_exact, e.v_gas);
+    return e.ekin / e.ekin_exact;
+  };
+  const double tf32 = ke_ratio("two_fluid", 32), tf128 = ke_ratio("two_fluid", 128), tf512 = ke_ratio("two_fluid", 512);
+  EXPECT_LT(tf32, 0.5);
+  EXPECT_LT(tf128, 0.95);
+  EXPECT_GT(tf128, tf32);
+  EXPECT_NEAR(tf512, 1.0, 0.03);
+  EXPECT_NEAR(ke_ratio("tva", 32), 1.0, 0.02);
+  EXPECT_NEAR(ke_ratio("tva", 64), 1.0, 0.02);
 }
 
 MOTE_INSTANTIATE_EVERY_SPACE(DustTest);

@@ -6,6 +6,7 @@
 
 #include "mote/core/parallel.hpp"
 #include "mote/physics/dust/drag.hpp"
+#include "mote/physics/dust/two_fluid.hpp"
 #include "mote/physics/hydro/density.hpp"
 #include "mote/physics/hydro/eos.hpp"
 #include "mote/physics/hydro/force.hpp"
@@ -54,6 +55,10 @@ class HydroSolver final : public Solver {
       f_.dustevol = ps_.add_field({"dustevol", 1, false, true});
       if (dust_.diffuses()) f_.ddustevol = ps_.add_field({"ddustevol", 1, false, true});
       f_.dustpred = ps_.add_field({"dustpred", 1, false, false});
+    }
+    if (dust_.two_fluid()) {
+      f_.tstop = ps_.add_field({"tstop", 1, true, false});  // smallest pair stopping time
+      sigma_drag_ = visit_kernel(p_.kernel, [](auto kern) { return Real(double_hump_norm<decltype(kern)>(D)); });
     }
   }
 
@@ -156,6 +161,17 @@ class HydroSolver final : public Solver {
     });
     const Real* eps = f_.eps.valid() ? ps_.data(f_.eps) : nullptr;
     if (u) dg.etherm = sum("diag::sums", [&](std::size_t i) { return double(m[i]) * (eps ? 1 - eps[i] : Real(1)) * u[i]; });
+    if (dust_.two_fluid()) {
+      const std::int8_t* ty = ps_.itype.data();
+      dg.dust_mass = sum("diag::sums", [&](std::size_t i) { return ty[i] == 7 ? double(m[i]) : 0.0; });
+      auto ke = [&](std::size_t i) {
+        double v2 = 0;
+        for (int d = 0; d < D; ++d) v2 += double(v[d][i]) * v[d][i];
+        return 0.5 * m[i] * v2;
+      };
+      dg.ekin_gas = sum("diag::sums", [&](std::size_t i) { return ty[i] == 1 ? ke(i) : 0.0; });
+      dg.ekin_dust = sum("diag::sums", [&](std::size_t i) { return ty[i] == 7 ? ke(i) : 0.0; });
+    }
     if (eps) {
       dg.dust_mass = sum("diag::sums", [&](std::size_t i) { return double(m[i]) * eps[i]; });
       dg.eps_min = parallel_reduce<Min<double>>(ex_, "diag::sums", n, [&](std::size_t i, double& s) { s = std::min(s, double(eps[i])); });
@@ -220,6 +236,9 @@ class HydroSolver final : public Solver {
   }
 
  private:
+  // Particle types for the loops that must tell the phases apart (two-fluid only).
+  const std::int8_t* types() const { return dust_.two_fluid() ? ps_.itype.data() : nullptr; }
+
   void kick(Real hdt) {
     const std::size_t n = ps_.size();
     if (!fixed_) {
@@ -360,6 +379,7 @@ class HydroSolver final : public Solver {
         fn.rho = ps_.data(f_.rho);
         fn.omega = ps_.data(f_.omega);
         fn.status = status.data();
+        fn.type = types();
         parallel_for(ex_, "hydro::density", n, fn);
         const std::uint8_t* st = status.data();
         const std::uint8_t worst = parallel_reduce<Max<std::uint8_t>>(
@@ -406,6 +426,7 @@ class HydroSolver final : public Solver {
       fn.box = box_;
       fn.divv = divv_new_.data();
       fn.curlv = f_.curlv.valid() ? ps_.data(f_.curlv) : nullptr;
+      fn.type = types();
       parallel_for(ex_, "hydro::divv", n, fn);
     });
   }
@@ -452,6 +473,7 @@ class HydroSolver final : public Solver {
                   ps_.data(f_.x, 0), D > 1 ? ps_.data(f_.x, 1) : nullptr,
                   ps_.data(f_.P), ps_.data(f_.cs)};
     fn.eps = f_.eps.valid() ? ps_.data(f_.eps) : nullptr;
+    fn.type = types();
     parallel_for(ex_, "hydro::eos", ps_.size(), fn);
   }
 
@@ -504,6 +526,7 @@ class HydroSolver final : public Solver {
       fn.dudt = f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr;
       fn.vsigmax = ps_.data(f_.vsig);
       fn.divv_out = f_.alpha.valid() ? nullptr : ps_.data(f_.divv);
+      fn.type = types();
       if constexpr (Dust != DustTerms::None) {
         fn.eps = ps_.data(f_.eps);
         fn.tstop = ps_.data(f_.tstop);
@@ -515,10 +538,40 @@ class HydroSolver final : public Solver {
     });
   }
 
+  // Two-fluid drag between gas and dust particles, added to the hydro accelerations.
+  void drag_loop() {
+    visit_kernel(p_.kernel, [&](auto kern) {
+      TwoFluidDragFunctor<D, decltype(kern)> fn;
+      for (int d = 0; d < D; ++d) {
+        fn.x[d] = ps_.data(f_.x, d);
+        fn.v[d] = ps_.data(f_.vpred, d);
+        fn.acc[d] = ps_.data(f_.a, d);
+      }
+      fn.m = ps_.data(f_.m);
+      fn.h = ps_.data(f_.h);
+      fn.rho = ps_.data(f_.rho);
+      fn.cs = ps_.data(f_.cs);
+      fn.u = f_.upred.valid() ? ps_.data(f_.upred) : nullptr;
+      fn.type = ps_.itype.data();
+      fn.off = list_.offsets();
+      fn.nbr = list_.indices();
+      fn.box = box_;
+      fn.dust = dust_;
+      fn.sigma_d = sigma_drag_;
+      fn.dudt = f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr;
+      fn.tsmin = ps_.data(f_.tstop);
+      parallel_for(ex_, "dust::drag", ps_.size(), fn);
+    });
+  }
+
   void force() {
     const std::size_t n = ps_.size();
     switch (dust_.method) {
       case DustMethod::None: force_loop<DustTerms::None>(); break;
+      case DustMethod::TwoFluid:
+        force_loop<DustTerms::None>();
+        drag_loop();
+        break;
       case DustMethod::HeavyFluid: force_loop<DustTerms::HeavyFluid>(); break;
       case DustMethod::TerminalVelocity:
         if (dust_.sqrt_rho_eps) force_loop<DustTerms::DiffuseSqrt>();
@@ -587,6 +640,12 @@ class HydroSolver final : public Solver {
       }
       s = std::min(s, dti);
     });
+    if (dust_.two_fluid()) {
+      const Real* ts = ps_.data(f_.tstop);
+      const double tsmin = parallel_reduce<Min<double>>(ex_, "dust::timestep", n,
+                                                        [=](std::size_t i, double& s) { s = std::min(s, double(ts[i])); });
+      dt = std::min(dt, double(dust_.c_drag) * tsmin);
+    }
     if (dust_.diffuses()) {
       const double dtd = diffusion_timestep();
       if (dtd < dt) ++validity_.steps_diffusion_limited;
@@ -626,6 +685,7 @@ class HydroSolver final : public Solver {
 
   HydroParams p_;
   DustParams dust_;
+  Real sigma_drag_ = 0;  // double-hump normalisation (two-fluid)
   ExternalForces ext_;
   ExecutionSpace ex_;
   bool fixed_;

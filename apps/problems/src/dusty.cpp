@@ -32,7 +32,7 @@ exact::DustyWave dustywave_of(const config::Scene& sc) {
 app::AppSpec dustywave_spec() {
   app::AppSpec spec;
   spec.name = "mote-dustywave";
-  spec.description = "linear dusty wave (1D) with a one-fluid dust method against the exact solution";
+  spec.description = "linear dusty wave (1D) with any dust method against the four-mode exact solution";
   spec.defaults.tmax = 1.0;
   spec.defaults.dtout = 0.5;
   spec.defaults.alpha = 0.0;
@@ -42,15 +42,15 @@ app::AppSpec dustywave_spec() {
   spec.defaults.dust_method = "tva";
   spec.defaults.drag = "constant_K";
   spec.add_keys = [](config::Schema& s) {
-    s.add_int("setup.nx", 100, "particles per wavelength", "resolution", 8);
+    s.add_int("setup.nx", 100, "particles per wavelength", "resolution (of each phase with two_fluid)", 8);
     s.add_real("setup.rho_g", 1.0, "code density", "background gas density", above(0.0));
     s.add_real("setup.rho_d", 1.0, "code density", "background dust density", above(0.0));
     s.add_real("setup.amplitude", 1e-4, "", "relative amplitude of v (absolute), rho_g and rho_d", above(0.0));
   };
   spec.configure = [](const config::Scene& sc) {
     SolverConfig c = app::solver_config_from_scene(sc, 1);
-    if (!c.dust.one_fluid())
-      throw config::ConfigError(sc.source() + ": key 'dust.method' must be tva or heavy for mote-dustywave");
+    if (c.dust.method == DustMethod::None)
+      throw config::ConfigError(sc.source() + ": key 'dust.method' must be two_fluid, tva or heavy for mote-dustywave");
     if (c.hydro.eos != Eos::Isothermal)
       throw config::ConfigError(sc.source() + ": key 'hydro.eos' must be isothermal for the dusty wave");
     if (c.dust.drag != DragLaw::ConstantK)
@@ -62,77 +62,117 @@ app::AppSpec dustywave_spec() {
   };
   spec.setup = [](Solver& s, const config::Scene& sc) {
     const double rg = sc.get_real("setup.rho_g"), rd = sc.get_real("setup.rho_d");
-    const double rho0 = rg + rd, A = sc.get_real("setup.amplitude"), k = two_pi;
+    const double A = sc.get_real("setup.amplitude"), k = two_pi;
     const double dx = 1.0 / sc.get_int("setup.nx");
-    app::add_particles(s, app::cubic_lattice(1, {0.0}, {1.0}, dx), rho0 * dx, s.params().hfact * dx);
+    const double hfact = s.params().hfact;
     ParticleSet& ps = s.particles();
     const HydroFields& f = s.fields();
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      // both phases perturbed by A sin kx relative: the mixture density too, eps stays uniform
-      Real& x = ps.data(f.x, 0)[i];
-      const double x0 = x;
-      x = static_cast<Real>(x0 + A / k * std::cos(k * x0));
-      ps.data(f.v, 0)[i] = static_cast<Real>(A * std::sin(k * x));
-      ps.data(f.eps)[i] = static_cast<Real>(rd / rho0);
+    // Displacing lattice particles by (A/k) cos(k x0) gives each phase delta rho = A rho0 sin kx.
+    auto perturb = [&](std::size_t first) {
+      for (std::size_t i = first; i < ps.size(); ++i) {
+        Real& x = ps.data(f.x, 0)[i];
+        const double x0 = x;
+        x = static_cast<Real>(x0 + A / k * std::cos(k * x0));
+        ps.data(f.v, 0)[i] = static_cast<Real>(A * std::sin(k * x));
+      }
+    };
+    if (s.dust().two_fluid()) {
+      app::add_particles(s, app::cubic_lattice(1, {0.0}, {1.0}, dx), rg * dx, hfact * dx);
+      const std::size_t ngas = ps.size();
+      // dust lattice offset by half a spacing
+      app::add_particles(s, app::cubic_lattice(1, {0.5 * dx}, {1.0 + 0.5 * dx}, dx), rd * dx, hfact * dx);
+      for (std::size_t i = ngas; i < ps.size(); ++i) {
+        ps.itype[i] = 7;
+        if (ps.data(f.x, 0)[i] >= 1) ps.data(f.x, 0)[i] -= 1;
+      }
+      perturb(0);
+    } else {
+      const double rho0 = rg + rd;
+      app::add_particles(s, app::cubic_lattice(1, {0.0}, {1.0}, dx), rho0 * dx, hfact * dx);
+      perturb(0);
+      for (std::size_t i = 0; i < ps.size(); ++i) ps.data(f.eps)[i] = static_cast<Real>(rd / rho0);
     }
   };
   spec.analyse = [](Solver& s, const config::Scene& sc, const std::string& out) {
     const std::string csv = out + "/dustywave.csv";
-    const Norms e = dustywave_errors(s, sc, csv);
-    std::cout << "dustywave: L2 errors relative to the amplitude: v " << e.l2_v << ", rho_g " << e.l2_rho
-              << ", rho_d " << e.l1_rho << " (L2)\nwrote " << csv << "\n";
+    const DustyWaveNorms e = dustywave_errors(s, sc, csv);
+    std::cout << "dustywave (" << dust_method_name(s.dust().method) << "): L2 errors / amplitude: v_gas " << e.v_gas
+              << ", v_dust " << e.v_dust << ", rho_gas " << e.rho_gas << ", rho_dust " << e.rho_dust
+              << "; kinetic energy " << e.ekin << " (exact " << e.ekin_exact << ")\nwrote " << csv << "\n";
     app::plot_profile(csv, out + "/dustywave.png", "dusty wave, t = " + std::to_string(s.time()));
     return 0;
   };
   return spec;
 }
 
-// Errors of the barycentric velocity and of the gas and dust densities, relative to the
-// amplitude: l2_v (v), l2_rho (rho_g), l1_rho holds the L2 error of rho_d.
-Norms dustywave_errors(const Solver& solver, const config::Scene& sc, const std::string& csv_path) {
+DustyWaveNorms dustywave_errors(const Solver& solver, const config::Scene& sc, const std::string& csv_path) {
   Solver& s = const_cast<Solver&>(solver);
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
   const exact::DustyWaveSolution ex = exact::solve_dustywave(dustywave_of(sc));
   const double t = s.time(), A = sc.get_real("setup.amplitude");
   const double rg0 = ex.wave.rho_g0, rd0 = ex.wave.rho_d0;
-  Norms n;
-  std::vector<std::vector<double>> rows;
+  const bool two = s.dust().two_fluid();
+  const std::size_t n = ps.size();
   // Densities are compared about their measured means: summation on a lattice carries a uniform
   // offset (about 2e-3 for M4, hfact 1.2 in 1D) larger than the wave amplitude.
-  double mean_g = 0, mean_d = 0;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    mean_g += (1 - ps.data(f.eps)[i]) * ps.data(f.rho)[i];
-    mean_d += ps.data(f.eps)[i] * ps.data(f.rho)[i];
+  auto rho_gas = [&](std::size_t i) { return two ? ps.data(f.rho)[i] : (1 - ps.data(f.eps)[i]) * ps.data(f.rho)[i]; };
+  auto rho_dust = [&](std::size_t i) { return two ? ps.data(f.rho)[i] : ps.data(f.eps)[i] * ps.data(f.rho)[i]; };
+  double mean_g = 0, mean_d = 0, ng = 0, nd = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!two || ps.itype[i] == 1) {
+      mean_g += rho_gas(i);
+      ng += 1;
+    }
+    if (!two || ps.itype[i] == 7) {
+      mean_d += rho_dust(i);
+      nd += 1;
+    }
   }
-  mean_g /= static_cast<double>(ps.size());
-  mean_d /= static_cast<double>(ps.size());
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    const double x = ps.data(f.x, 0)[i];
-    const exact::DustyWaveState e = ex.sample(x, t);
-    const double vbar = (e.rho_g * e.v_g + e.rho_d * e.v_d) / (e.rho_g + e.rho_d);
-    const double rho = ps.data(f.rho)[i], eps = ps.data(f.eps)[i], v = ps.data(f.v, 0)[i];
-    const double rhog = (1 - eps) * rho - mean_g + rg0, rhod = eps * rho - mean_d + rd0;
-    n.l2_v += (v - vbar) * (v - vbar);
-    n.l2_rho += (rhog - e.rho_g) * (rhog - e.rho_g);
-    n.l1_rho += (rhod - e.rho_d) * (rhod - e.rho_d);
-    ++n.npart;
-    if (!csv_path.empty()) rows.push_back({x, v, rhog, rhod, vbar, e.rho_g, e.rho_d});
+  mean_g /= ng;
+  mean_d /= nd;
+  DustyWaveNorms e;
+  double ke = 0;
+  std::vector<std::vector<double>> rows;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = ps.data(f.x, 0)[i], v = ps.data(f.v, 0)[i];
+    const exact::DustyWaveState w = ex.sample(x, t);
+    const double vbar = (w.rho_g * w.v_g + w.rho_d * w.v_d) / (w.rho_g + w.rho_d);
+    const double rg = rho_gas(i) - mean_g + rg0, rd = rho_dust(i) - mean_d + rd0;
+    ke += 0.5 * ps.data(f.m)[i] * v * v;
+    if (two) {
+      if (ps.itype[i] == 1) {
+        e.v_gas += (v - w.v_g) * (v - w.v_g);
+        e.rho_gas += (rg - w.rho_g) * (rg - w.rho_g);
+        if (!csv_path.empty()) rows.push_back({x, v, rg, std::nan(""), w.v_g, w.rho_g, std::nan(""), 1});
+      } else {
+        e.v_dust += (v - w.v_d) * (v - w.v_d);
+        e.rho_dust += (rd - w.rho_d) * (rd - w.rho_d);
+        if (!csv_path.empty()) rows.push_back({x, v, std::nan(""), rd, w.v_d, std::nan(""), w.rho_d, 7});
+      }
+    } else {
+      e.v_gas += (v - vbar) * (v - vbar);
+      e.rho_gas += (rg - w.rho_g) * (rg - w.rho_g);
+      e.rho_dust += (rd - w.rho_d) * (rd - w.rho_d);
+      if (!csv_path.empty()) rows.push_back({x, v, rg, rd, vbar, w.rho_g, w.rho_d, 0});
+    }
   }
-  const double N = static_cast<double>(n.npart);
-  n.l2_v = std::sqrt(n.l2_v / N) / A;
-  n.l2_rho = std::sqrt(n.l2_rho / N) / (A * rg0);
-  n.l1_rho = std::sqrt(n.l1_rho / N) / (A * rd0);
+  e.v_gas = std::sqrt(e.v_gas / ng) / A;
+  e.rho_gas = std::sqrt(e.rho_gas / ng) / (A * rg0);
+  e.rho_dust = std::sqrt(e.rho_dust / nd) / (A * rd0);
+  e.v_dust = two ? std::sqrt(e.v_dust / nd) / A : e.v_gas;
+  e.ekin = ke;
+  e.ekin_exact = ex.kinetic_energy(t).total;
   if (!csv_path.empty()) {
     std::sort(rows.begin(), rows.end());
     app::write_csv(csv_path,
                    {"dusty wave at t = " + std::to_string(t) + ", K = " + std::to_string(ex.wave.K) + ", method " +
                         dust_method_name(s.dust().method),
-                    "L2/A: v = " + std::to_string(n.l2_v) + ", rho_g = " + std::to_string(n.l2_rho) +
-                        ", rho_d = " + std::to_string(n.l1_rho)},
-                   {"x", "v", "rho_g", "rho_d", "v_exact", "rho_g_exact", "rho_d_exact"}, rows);
+                    "L2/A: v_gas = " + std::to_string(e.v_gas) + ", v_dust = " + std::to_string(e.v_dust) +
+                        ", rho_gas = " + std::to_string(e.rho_gas) + ", rho_dust = " + std::to_string(e.rho_dust)},
+                   {"x", "v", "rho_g", "rho_d", "v_exact", "rho_g_exact", "rho_d_exact", "itype"}, rows);
   }
-  return n;
+  return e;
 }
 
 app::AppSpec dustydiffuse_spec() {

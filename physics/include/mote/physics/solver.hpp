@@ -34,7 +34,8 @@ struct Diagnostics {
   double rhomax = 0, rhomean = 0;
   double alphamax = 0;
   double mass = 0;
-  double dust_mass = 0;   // sum m eps (one-fluid dust)
+  double dust_mass = 0;   // sum m eps (one-fluid dust) or sum of dust-particle masses (two-fluid)
+  double ekin_gas = 0, ekin_dust = 0;  // two-fluid: kinetic energy of each phase
   double eps_min = 0, eps_max = 0;
 };
 

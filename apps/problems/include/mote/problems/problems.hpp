@@ -31,10 +31,13 @@ Norms sedov_errors(const Solver& s, const config::Scene& sc, const std::string& 
 // Uniform periodic box (the benchmark's scene): lattice with small random velocities.
 app::AppSpec box_spec();
 
-// DUSTYWAVE (1D, one-fluid dust: tva or heavy): errors relative to the amplitude of the
-// barycentric velocity (l2_v), gas density (l2_rho) and dust density (l1_rho holds its L2 error).
+// DUSTYWAVE (1D; two_fluid, tva or heavy): L2 errors relative to the amplitude.
+struct DustyWaveNorms {
+  double v_gas = 0, v_dust = 0, rho_gas = 0, rho_dust = 0;  // per phase (one fluid: v_gas = v_dust = barycentric v)
+  double ekin = 0, ekin_exact = 0;                        // perturbation kinetic energy per wavelength
+};
 app::AppSpec dustywave_spec();
-Norms dustywave_errors(const Solver& s, const config::Scene& sc, const std::string& csv_path = "");
+DustyWaveNorms dustywave_errors(const Solver& s, const config::Scene& sc, const std::string& csv_path = "");
 
 // DUSTYDIFFUSE (3D, particles fixed, tva): L1 (l1_rho) and L2 (l2_rho) errors of eps.
 app::AppSpec dustydiffuse_spec();

@@ -1,12 +1,13 @@
-// Parameters of the dust module: the method chosen per scene (none, terminal-velocity
-// approximation, heavy fluid; two-fluid and full one-fluid are later pieces), the drag law and
+// Parameters of the dust module: the method chosen per scene (none, two-fluid with explicit drag,
+// terminal-velocity approximation, heavy fluid; the full one-fluid method and implicit two-fluid
+// drag are later pieces), the drag law and
 // the grain properties (PHYSICS.md sections 2-5).
 #pragma once
 #include "mote/core/types.hpp"
 
 namespace mote {
 
-enum class DustMethod { None, TerminalVelocity, HeavyFluid };
+enum class DustMethod { None, TwoFluid, TerminalVelocity, HeavyFluid };
 enum class DragLaw { ConstantK, ConstantTs, Epstein };
 
 struct DustParams {
@@ -17,16 +18,19 @@ struct DustParams {
   Real grain_size = 1;        // Epstein: grain radius s (code units)
   Real grain_density = 1;     // Epstein: intrinsic grain density (code units)
   bool sqrt_rho_eps = true;   // TVA: evolve s = sqrt(eps rho) (eps >= 0 by construction), else eps
+  Real c_drag = Real(0.9);    // two-fluid explicit drag: dt < c_drag min t_s
   Real c_diff = Real(0.2);    // TVA time step: dt < c_diff h^2 / (eps t_s c_s^2); 0.5 (ndspmhd) is unstable
                               // with the kick-drift-kick update on the 1D dusty wave at K = 1
 
   bool one_fluid() const { return method == DustMethod::TerminalVelocity || method == DustMethod::HeavyFluid; }
   bool diffuses() const { return method == DustMethod::TerminalVelocity; }
+  bool two_fluid() const { return method == DustMethod::TwoFluid; }
 };
 
 inline const char* dust_method_name(DustMethod m) {
   switch (m) {
     case DustMethod::None: return "none";
+    case DustMethod::TwoFluid: return "two_fluid";
     case DustMethod::TerminalVelocity: return "tva";
     case DustMethod::HeavyFluid: return "heavy";
   }

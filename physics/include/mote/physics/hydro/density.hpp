@@ -27,6 +27,7 @@ struct DensityFunctor {
   Real* rho;
   Real* omega;
   std::uint8_t* status;       // 0 converged, 1 list too short (rebuild), 2 no convergence
+  const std::int8_t* type = nullptr;  // two-fluid: each phase sums over its own particles only
 
   // rho_a(h) = sum_b m_b W_ab(h) (self term included) and its h-derivative.
   MOTE_INLINE void sums(std::size_t a, Real ha, Real& rsum, Real& dsum) const {
@@ -52,7 +53,7 @@ struct DensityFunctor {
           r2 += dx * dx;
         }
         r2buf[k] = r2 < rmax2 ? r2 : rmax2;
-        mbuf[k] = m[b];
+        mbuf[k] = (!type || type[b] == type[a]) ? m[b] : Real(0);
       }
       const int npad = (nk + simd_width - 1) / simd_width * simd_width;
       for (int k = nk; k < npad; ++k) {
@@ -79,7 +80,7 @@ struct DensityFunctor {
         const Real dx = box.wrap_dx(d, x[d][a] - x[d][b]);
         r2 += dx * dx;
       }
-      if (r2 >= rmax2) continue;
+      if (r2 >= rmax2 || (type && type[b] != type[a])) continue;
       const Real r = std::sqrt(r2);
       rsum += m[b] * Kern::w(r, hinv);
       dsum += m[b] * Kern::dwdh(r, hinv);
@@ -145,6 +146,7 @@ struct VelocityDerivsFunctor {
   Box<D> box;
   Real* divv;
   Real* curlv;   // may be null
+  const std::int8_t* type = nullptr;  // two-fluid: own phase only
 
   MOTE_INLINE void operator()(std::size_t a) const {
     const Real ha = h[a], hinv = 1 / ha;
@@ -157,7 +159,7 @@ struct VelocityDerivsFunctor {
         dx[d] = box.wrap_dx(d, x[d][a] - x[d][b]);
         r2 += dx[d] * dx[d];
       }
-      if (r2 >= rmax2 || r2 <= 0) continue;
+      if (r2 >= rmax2 || r2 <= 0 || (type && type[b] != type[a])) continue;
       const Real r = std::sqrt(r2);
       const Real fr = m[b] * Kern::grad(r, hinv) / r;  // grad W = dx * fr / m_b
       Real dv[D];

@@ -3,6 +3,7 @@
 // density is rho_g = (1 - eps) rho for a one-fluid dusty mixture, rho otherwise; cs is the gas's.
 #pragma once
 #include <cmath>
+#include <cstdint>
 
 #include "mote/core/types.hpp"
 #include "mote/physics/hydro/params.hpp"
@@ -20,9 +21,15 @@ struct EosFunctor {
   Real* P;
   Real* cs;
   const Real* eps = nullptr;  // dust fraction (one-fluid dust), null: pure gas
+  const std::int8_t* type = nullptr;  // two-fluid: dust particles (type 7) are pressureless
 
   MOTE_INLINE void operator()(std::size_t a) const {
     Real c;
+    if (type && type[a] != 1) {
+      P[a] = 0;
+      cs[a] = 0;
+      return;
+    }
     const Real rhog = eps ? (1 - eps[a]) * rho[a] : rho[a];
     if (eos == Eos::Adiabatic) {
       P[a] = (gamma - 1) * rhog * u[a];

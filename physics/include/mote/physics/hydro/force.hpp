@@ -52,6 +52,8 @@ struct HydroForceFunctor {
   // div v_a = -1/(Omega_a rho_a) sum_b m_b v_ab . grad W(h_a), the pdV sum: written here when no
   // viscosity switch needs it before the force loop (null otherwise)
   Real* divv_out = nullptr;
+  // two-fluid: the hydro force acts between gas particles only (dust is pressureless)
+  const std::int8_t* type = nullptr;
   // one-fluid dust (unused when Dust == None)
   const Real* eps = nullptr;     // dust fraction
   const Real* tstop = nullptr;   // stopping time
@@ -74,8 +76,10 @@ struct HydroForceFunctor {
       Da = eps[a] * tstop[a];
       Dsa = tstop[a] / rho[a];
     }
-    for (std::uint64_t k = off[a]; k < off[a + 1]; ++k) {
+    const bool active = !type || type[a] == 1;
+    for (std::uint64_t k = off[a]; k < off[a + 1] && active; ++k) {
       const LocalIndex b = nbr[k];
+      if (type && type[b] != 1) continue;
       const Real hb = h[b];
       Real dx[D], r2 = 0;
       for (int d = 0; d < D; ++d) {
