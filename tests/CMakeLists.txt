@@ -29,6 +29,8 @@ if(MOTE_BUILD_APPS)
   target_link_libraries(test_modules PRIVATE mote_problems)
   mote_gtest(test_dust validation test_dust.cpp)
   target_link_libraries(test_dust PRIVATE mote_problems)
+  mote_gtest(test_dust_extremes validation test_dust_extremes.cpp)
+  target_link_libraries(test_dust_extremes PRIVATE mote_problems)
   include(${CMAKE_CURRENT_SOURCE_DIR}/apps.cmake)
 endif()
 

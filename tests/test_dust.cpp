@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "harness.hpp"
+#include "mote/exact/dustybox.hpp"
 #include "mote/problems/problems.hpp"
 
 namespace mote {
@@ -122,6 +123,40 @@ TEST_P(DustTest, ResolutionStudyTwoFluidOverdampsOneFluidDoesNot) {
   EXPECT_NEAR(tf512, 1.0, 0.03);
   EXPECT_NEAR(ke_ratio("tva", 32), 1.0, 0.02);
   EXPECT_NEAR(ke_ratio("tva", 64), 1.0, 0.02);
+}
+
+// Two-fluid dusty box (1D, 32 particles per unit length per phase, explicit drag with
+// dt < 0.1 t_s): Delta v(t) against the closed form at t = t_s/4, t_s/2, t_s for K = 0.01, 1, 100.
+// The error (measured <= 1.3e-3 of Delta v0) is set by the SPH density on the lattice (+0.18 %),
+// which enters the pair drag rate as 1/(rho_g rho_d); momentum is conserved to round-off and the
+// kinetic energy never grows.
+TEST_P(DustTest, DustyBoxTwoFluid) {
+  for (double K : {0.01, 1.0, 100.0}) {
+    const auto spec = problems::dustybox_spec();
+    const auto sc = config::Scene::load(app::make_schema(spec), "", {"dust.K=" + std::to_string(K), "dust.c_drag=0.1"});
+    auto s = make_solver(spec.configure(sc), ex);
+    spec.setup(*s, sc);
+    s->initialise();
+    const exact::DustyBox box = problems::dustybox_exact(sc);
+    const double ts = 0.5 / K;  // rho_g rho_d / (K rho)
+    const Diagnostics d0 = s->diagnostics();
+    double ke_prev = d0.ekin, worst = 0;
+    for (double frac : {0.25, 0.5, 1.0}) {
+      while (s->time() < frac * ts - 1e-12 * ts) {
+        s->step(frac * ts - s->time());
+        const double ke = s->diagnostics().ekin;
+        EXPECT_LE(ke, ke_prev * (1 + 1e-14));
+        ke_prev = ke;
+      }
+      const double dv = problems::dustybox_delta_v(*s), dvx = exact::dustybox_delta_v(box, s->time());
+      worst = std::max(worst, std::fabs(dv - dvx));
+      EXPECT_LT(std::fabs(dv - dvx), 6e-3) << "K = " << K << " t/t_s = " << frac;
+    }
+    const Diagnostics d1 = s->diagnostics();
+    std::printf("dustybox two-fluid K=%g: max |dv - exact|/dv0 %.2e over %lld steps, momentum %.3e -> %.3e\n", K, worst,
+                s->nsteps(), d0.mom[0], d1.mom[0]);
+    EXPECT_NEAR(d1.mom[0], d0.mom[0], 1e-13 * d0.mom_scale);
+  }
 }
 
 MOTE_INSTANTIATE_EVERY_SPACE(DustTest);

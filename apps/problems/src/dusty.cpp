@@ -265,3 +265,98 @@ Norms dustydiffuse_errors(const Solver& solver, const config::Scene& sc, const s
 }
 
 }  // namespace mote::problems
+
+namespace mote::problems {
+
+app::AppSpec dustybox_spec() {
+  app::AppSpec spec;
+  spec.name = "mote-dustybox";
+  spec.description = "uniform gas-dust mixture with a relative velocity decaying by drag (two_fluid)";
+  spec.defaults.tmax = 1.0;
+  spec.defaults.dtout = 0.5;
+  spec.defaults.alpha = 0.0;
+  spec.defaults.alpha_u = 0.0;
+  spec.defaults.eos = "isothermal";
+  spec.defaults.dust_method = "two_fluid";
+  spec.defaults.drag = "constant_K";
+  spec.add_keys = [](config::Schema& s) {
+    s.add_int("setup.dim", 1, "", "dimension", 1, 3);
+    s.add_int("setup.nx", 32, "particles per unit length", "lattice resolution of each phase", 4);
+    s.add_real("setup.rho_g", 1.0, "code density", "gas density", above(0.0));
+    s.add_real("setup.rho_d", 1.0, "code density", "dust density", above(0.0));
+    s.add_real("setup.vg0", 0.0, "code velocity", "initial gas velocity (x)");
+    s.add_real("setup.vd0", 1.0, "code velocity", "initial dust velocity (x)");
+  };
+  spec.configure = [](const config::Scene& sc) {
+    const int dim = static_cast<int>(sc.get_int("setup.dim"));
+    SolverConfig c = app::solver_config_from_scene(sc, dim);
+    if (!c.dust.two_fluid())
+      throw config::ConfigError(sc.source() + ": key 'dust.method' must be two_fluid for mote-dustybox");
+    c.box_lo = {0.0, 0.0, 0.0};
+    c.box_hi = {1.0, 1.0, 1.0};
+    c.periodic = {true, true, true};
+    return c;
+  };
+  spec.setup = [](Solver& s, const config::Scene& sc) {
+    const int dim = s.dim();
+    const double dx = 1.0 / sc.get_int("setup.nx"), vol = std::pow(dx, dim);
+    const double hfact = s.params().hfact;
+    ParticleSet& ps = s.particles();
+    const HydroFields& f = s.fields();
+    app::add_particles(s, app::cubic_lattice(dim, s.box_lo(), s.box_hi(), dx), sc.get_real("setup.rho_g") * vol, hfact * dx);
+    const std::size_t ngas = ps.size();
+    std::vector<double> lo = s.box_lo(), hi = s.box_hi();
+    for (int d = 0; d < dim; ++d) {
+      lo[d] += 0.5 * dx;
+      hi[d] += 0.5 * dx;
+    }
+    app::add_particles(s, app::cubic_lattice(dim, lo, hi, dx), sc.get_real("setup.rho_d") * vol, hfact * dx);
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const bool dust = i >= ngas;
+      ps.itype[i] = dust ? 7 : 1;
+      for (int d = 0; d < dim; ++d)
+        if (ps.data(f.x, d)[i] >= 1) ps.data(f.x, d)[i] -= 1;
+      ps.data(f.v, 0)[i] = static_cast<Real>(dust ? sc.get_real("setup.vd0") : sc.get_real("setup.vg0"));
+    }
+  };
+  spec.analyse = [](Solver& s, const config::Scene& sc, const std::string&) {
+    const exact::DustyBox box = dustybox_exact(sc);
+    std::cout << "dustybox: delta v = " << dustybox_delta_v(s) << " (exact " << exact::dustybox_delta_v(box, s.time())
+              << ") at t = " << s.time() << "\n";
+    return 0;
+  };
+  return spec;
+}
+
+exact::DustyBox dustybox_exact(const config::Scene& sc) {
+  exact::DustyBox b;
+  b.rho_g = sc.get_real("setup.rho_g");
+  b.rho_d = sc.get_real("setup.rho_d");
+  b.v_g0 = sc.get_real("setup.vg0");
+  b.v_d0 = sc.get_real("setup.vd0");
+  const std::string drag = sc.get_string("dust.drag");
+  if (drag == "constant_ts") {
+    b.law = exact::DragLaw::ConstantStoppingTime;
+    b.t_s = sc.get_real("dust.ts");
+  } else if (drag == "constant_K") {
+    b.law = exact::DragLaw::ConstantK;
+    b.K0 = sc.get_real("dust.K");
+  } else {
+    throw config::ConfigError(sc.source() + ": key 'dust.drag' must be constant_K or constant_ts for the dusty box");
+  }
+  return b;
+}
+
+double dustybox_delta_v(const Solver& solver) {
+  Solver& s = const_cast<Solver&>(solver);
+  const ParticleSet& ps = s.particles();
+  double pg = 0, pd = 0, mg = 0, md = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const double m = ps.data(s.fields().m)[i], v = ps.data(s.fields().v, 0)[i];
+    (ps.itype[i] == 7 ? pd : pg) += m * v;
+    (ps.itype[i] == 7 ? md : mg) += m;
+  }
+  return pd / md - pg / mg;
+}
+
+}  // namespace mote::problems

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "mote/app/app.hpp"
+#include "mote/exact/dustybox.hpp"
 
 namespace mote::problems {
 
@@ -38,6 +39,11 @@ struct DustyWaveNorms {
 };
 app::AppSpec dustywave_spec();
 DustyWaveNorms dustywave_errors(const Solver& s, const config::Scene& sc, const std::string& csv_path = "");
+
+// DUSTYBOX (1D-3D, two_fluid): mass-weighted mean dust minus gas velocity, and the exact problem.
+app::AppSpec dustybox_spec();
+double dustybox_delta_v(const Solver& s);
+exact::DustyBox dustybox_exact(const config::Scene& sc);
 
 // DUSTYDIFFUSE (3D, particles fixed, tva): L1 (l1_rho) and L2 (l2_rho) errors of eps.
 app::AppSpec dustydiffuse_spec();

@@ -1,0 +1,4 @@
+// mote-dustybox: thin app over problems::dustybox_spec() (set-up, run loop and analysis live there).
+#include "mote/problems/problems.hpp"
+
+int main(int argc, char** argv) { return mote::app::run_app(mote::problems::dustybox_spec(), argc, argv); }
