@@ -19,8 +19,8 @@ def main():
         for r in csv.DictReader(line for line in f if not line.startswith("#")):
             rows.setdefault(r["method"], {}).setdefault(int(r["N"]), []).append(
                 (float(r["t"]), float(r["ekin"]), float(r["ekin_exact"])))
-    names = {"two_fluid": "two-fluid", "tva": "one-fluid (terminal velocity)"}
-    fig, axes = plt.subplots(1, len(rows), figsize=(6 * len(rows), 4.5), sharey=True, squeeze=False)
+    names = {"two_fluid": "two-fluid", "one_fluid": "one-fluid (full)", "tva": "one-fluid (terminal velocity)"}
+    fig, axes = plt.subplots(1, len(rows), figsize=(5.2 * len(rows), 4.5), sharey=True, squeeze=False)
     for ax, (method, by_n) in zip(axes[0], rows.items()):
         cmap = plt.get_cmap("viridis")
         for k, (n, pts) in enumerate(sorted(by_n.items())):

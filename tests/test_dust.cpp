@@ -106,8 +106,8 @@ TEST_P(DustTest, DustyWaveTwoFluidConvergesAtWeakDrag) {
 // Laibe & Price (2012a) Figs. 8-9 at the sizes that fit CI: dusty wave at K = 100, dust-to-gas 1
 // (t_s = 0.005, so h < c_s t_s needs about 240 particles per wavelength). The two-fluid wave is
 // over-damped at low resolution (kinetic energy at t = 1 measured 7 % of the exact value at 32,
-// 84 % at 128) and converges by 512 (99 %); the terminal-velocity one fluid is accurate already
-// at 32 (100 %).
+// 84 % at 128) and converges by 512 (99 %); the one-fluid methods (full and terminal-velocity)
+// are accurate already at 32.
 TEST_P(DustTest, ResolutionStudyTwoFluidOverdampsOneFluidDoesNot) {
   auto ke_ratio = [&](const char* method, int nx) {
     auto run = app::run_in_memory(problems::dustywave_spec(),
@@ -122,6 +122,8 @@ TEST_P(DustTest, ResolutionStudyTwoFluidOverdampsOneFluidDoesNot) {
   EXPECT_GT(tf128, tf32);
   EXPECT_NEAR(tf512, 1.0, 0.03);
   EXPECT_NEAR(ke_ratio("tva", 32), 1.0, 0.02);
+  EXPECT_NEAR(ke_ratio("one_fluid", 32), 1.0, 0.02);
+  EXPECT_NEAR(ke_ratio("one_fluid", 64), 1.0, 0.02);
   EXPECT_NEAR(ke_ratio("tva", 64), 1.0, 0.02);
 }
 
@@ -156,6 +158,47 @@ TEST_P(DustTest, DustyBoxTwoFluid) {
     std::printf("dustybox two-fluid K=%g: max |dv - exact|/dv0 %.2e over %lld steps, momentum %.3e -> %.3e\n", K, worst,
                 s->nsteps(), d0.mom[0], d1.mom[0]);
     EXPECT_NEAR(d1.mom[0], d0.mom[0], 1e-13 * d0.mom_scale);
+  }
+}
+
+// Full one fluid (Laibe & Price 2014b) dusty box: Delta v decays with the exact exponential over
+// each half kick, so the time step is free of t_s (K = 100 takes 2 steps to t = t_s) and the
+// error is the SPH density on the lattice entering t_s = eps (1 - eps) rho / K. With M6 and
+// hfact 1.2 (density within 2e-5 of rho0) Delta v is within 1e-4 of the closed form
+// (measured 1.4e-5 of Delta v0 at t_s/4, t_s/2 and t_s for K = 0.01, 1, 100).
+TEST_P(DustTest, DustyBoxOneFluid) {
+  for (double K : {0.01, 1.0, 100.0}) {
+    const auto spec = problems::dustybox_spec();
+    const auto sc = config::Scene::load(app::make_schema(spec), "",
+                                        {"dust.method=one_fluid", "dust.K=" + std::to_string(K), "kernel.type=M6"});
+    auto s = make_solver(spec.configure(sc), ex);
+    spec.setup(*s, sc);
+    s->initialise();
+    const exact::DustyBox box = problems::dustybox_exact(sc);
+    const double ts = 0.5 / K;
+    double worst = 0;
+    for (double frac : {0.25, 0.5, 1.0}) {
+      while (s->time() < frac * ts - 1e-12 * ts) s->step(frac * ts - s->time());
+      const double dv = problems::dustybox_delta_v(*s), dvx = exact::dustybox_delta_v(box, s->time());
+      worst = std::max(worst, std::fabs(dv - dvx));
+    }
+    std::printf("dustybox one-fluid K=%g: max |dv - exact|/dv0 %.2e in %lld steps\n", K, worst, s->nsteps());
+    EXPECT_LT(worst, 1e-4) << "K = " << K;
+  }
+}
+
+// Full one fluid on the dusty wave, K = 0.01 ... 1000 at 100 particles per wavelength: gas and
+// dust velocities (v -/+ Delta v) and densities within 1.5 % of the amplitude (measured <= 1.1 %).
+TEST_P(DustTest, DustyWaveOneFluid) {
+  for (double K : {0.01, 1.0, 100.0, 1000.0}) {
+    auto run = app::run_in_memory(problems::dustywave_spec(), {"dust.method=one_fluid", "dust.K=" + std::to_string(K)}, ex);
+    const problems::DustyWaveNorms e = problems::dustywave_errors(*run.solver, run.scene);
+    std::printf("dustywave one-fluid K=%g: v_g %.4f v_d %.4f rho_g %.4f rho_d %.4f\n", K, e.v_gas, e.v_dust, e.rho_gas,
+                e.rho_dust);
+    EXPECT_LT(e.v_gas, 0.015);
+    EXPECT_LT(e.v_dust, 0.015);
+    EXPECT_LT(e.rho_gas, 0.015);
+    EXPECT_LT(e.rho_dust, 0.015);
   }
 }
 

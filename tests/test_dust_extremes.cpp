@@ -1,6 +1,6 @@
 // Stability of the dust methods at the extremes (every space): drag coefficients from 1e-6 to 1e6
-// and dust fractions from 1e-6 to 0.99, for the two-fluid dusty box and the one-fluid dusty wave
-// (terminal-velocity approximation, both variables, and the heavy fluid). Each run (30 steps)
+// and dust fractions from 1e-6 to 0.99, for the dusty box (two-fluid, full one fluid) and the
+// one-fluid dusty wave (full; terminal-velocity approximation, both variables; heavy fluid). Each run (30 steps)
 // must stay finite with 0 <= eps <= 1, conserve the total momentum to 1e-13 of the natural scale
 // max(sum m|v|, M c_s) (pressure forces on a lattice are round-off of order M c_s / t), the
 // dust mass to 1e-13 (eps variable; s = sqrt(eps rho) to 1e-6), and in the box the kinetic energy
@@ -26,13 +26,14 @@ std::string num(double x) {
   return b;
 }
 
-TEST_P(DustExtremesTest, TwoFluidDustyBox) {
+TEST_P(DustExtremesTest, DustyBox) {
+  for (const char* method : {"two_fluid", "one_fluid"})
   for (double K : {1e-6, 1e-3, 1.0, 1e3, 1e6})
     for (double eps : {1e-6, 0.5, 0.99}) {
-      SCOPED_TRACE("K = " + num(K) + ", eps = " + num(eps));
+      SCOPED_TRACE(std::string(method) + ", K = " + num(K) + ", eps = " + num(eps));
       auto run = app::run_in_memory(problems::dustybox_spec(),
-                                    {"dust.K=" + num(K), "setup.rho_g=" + num(1 - eps), "setup.rho_d=" + num(eps),
-                                     "setup.nx=16", "run.nmax=30", "run.tmax=1e30"},
+                                    {std::string("dust.method=") + method, "dust.K=" + num(K), "setup.rho_g=" + num(1 - eps),
+                                     "setup.rho_d=" + num(eps), "setup.nx=16", "run.nmax=30", "run.tmax=1e30"},
                                     ex);
       const Diagnostics d = run.solver->diagnostics();
       EXPECT_NO_THROW(run.solver->check_finite());
@@ -44,11 +45,11 @@ TEST_P(DustExtremesTest, TwoFluidDustyBox) {
 }
 
 TEST_P(DustExtremesTest, OneFluidDustyWave) {
-  for (const char* method : {"tva", "heavy"})
+  for (const char* method : {"one_fluid", "tva", "heavy"})
     for (const char* var : {"sqrt_rho_eps", "eps"})
       for (double K : {1e-6, 1.0, 1e3, 1e6})
         for (double eps : {1e-6, 0.5, 0.99}) {
-          if (std::string(method) == "heavy" && std::string(var) == "sqrt_rho_eps") continue;  // no variable choice
+          if (std::string(method) != "tva" && std::string(var) == "sqrt_rho_eps") continue;  // no variable choice
           SCOPED_TRACE(std::string(method) + " " + var + ", K = " + num(K) + ", eps = " + num(eps));
           const std::vector<std::string> ov = {std::string("dust.method=") + method, std::string("dust.variable=") + var,
                                                "dust.K=" + num(K), "setup.rho_g=" + num(1 - eps),

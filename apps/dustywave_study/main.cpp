@@ -1,6 +1,6 @@
 // mote-dustywave-study: the resolution study of Laibe & Price (2012a, Figs. 8-9) in one command.
 // The dusty wave at K = 100 (dust-to-gas 1, t_s = 0.005) with the two-fluid and the one-fluid
-// (terminal-velocity) methods at 32 ... 1024 particles per wavelength: kinetic energy against time
+// methods (full, and terminal-velocity) at 32 ... 1024 particles per wavelength: kinetic energy against time
 // over the exact curve (resolution_ke.csv, resolution_ke.png) and a table of N, L2 error, wall time
 // and particles/s per method (resolution_table.csv and .md).
 //   mote-dustywave-study [--out DIR] [--backend B] [--threads N] [key=value ...]
@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   const app::AppSpec spec = problems::dustywave_spec();
   const config::Schema schema = app::make_schema(spec);
   const int sizes[] = {32, 64, 128, 256, 512, 1024};
-  const char* methods[] = {"two_fluid", "tva"};
+  const char* methods[] = {"two_fluid", "one_fluid", "tva"};
 
   std::ofstream ke(out + "/resolution_ke.csv.tmp");
   ke << "# dusty wave, K = 100, dust-to-gas 1: perturbation kinetic energy per wavelength\n"

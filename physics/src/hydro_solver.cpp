@@ -51,10 +51,16 @@ class HydroSolver final : public Solver {
       // Phantom's names: dustfrac (eps) and tstop are written; the evolved variable is
       // eps itself or s = sqrt(eps rho) (dust.variable)
       f_.eps = ps_.add_field({"dustfrac", 1, true, false});
-      f_.tstop = ps_.add_field({"tstop", 1, true, false});
+      // the Delta v kick decays on t_s: a restart needs the t_s of the last evaluation
+      f_.tstop = ps_.add_field({"tstop", 1, true, dust_.full_one_fluid()});
       f_.dustevol = ps_.add_field({"dustevol", 1, false, true});
-      if (dust_.diffuses()) f_.ddustevol = ps_.add_field({"ddustevol", 1, false, true});
+      if (dust_.evolves_eps()) f_.ddustevol = ps_.add_field({"ddustevol", 1, false, true});
       f_.dustpred = ps_.add_field({"dustpred", 1, false, false});
+      if (dust_.full_one_fluid()) {
+        f_.deltav = ps_.add_field({"deltavxyz", D, true, true});
+        f_.ddeltav = ps_.add_field({"ddeltav", D, false, true});
+        f_.deltavpred = ps_.add_field({"deltavpred", D, false, false});
+      }
     }
     if (dust_.two_fluid()) {
       f_.tstop = ps_.add_field({"tstop", 1, true, false});  // smallest pair stopping time
@@ -91,6 +97,9 @@ class HydroSolver final : public Solver {
       const bool sq = dust_.diffuses() && dust_.sqrt_rho_eps;
       parallel_for(ex_, "dust::state", n, [=](std::size_t i) { ev[i] = sq ? std::sqrt(eps[i] * rho[i]) : eps[i]; });
       if (f_.ddustevol.valid()) std::fill(ps_.data(f_.ddustevol), ps_.data(f_.ddustevol) + n, Real(0));
+      if (f_.ddeltav.valid())
+        for (int d = 0; d < D; ++d) std::fill(ps_.data(f_.ddeltav, d), ps_.data(f_.ddeltav, d) + n, Real(0));
+      if (f_.tstop.valid()) std::fill(ps_.data(f_.tstop), ps_.data(f_.tstop) + n, Real(1));
     }
     copy_predictor(0);
     rebuild_next_ = true;
@@ -262,6 +271,21 @@ class HydroSolver final : public Solver {
       const Real* de = ps_.data(f_.ddustevol);
       parallel_for(ex_, "dust::kick", n, [=](std::size_t i) { e[i] += hdt * de[i]; });
     }
+    if (f_.deltav.valid())
+      for (int d = 0; d < D; ++d) decay_deltav(ps_.data(f_.deltav, d), ps_.data(f_.deltav, d), ps_.data(f_.ddeltav, d), hdt);
+  }
+
+  // Delta v over tau with the stiff drag exact: dDv/dt = F - Dv/t_s gives
+  // Dv(tau) = Dv e^{-tau/t_s} + F t_s (1 - e^{-tau/t_s}), so dt is not bound by t_s and the
+  // terminal velocity F t_s is reached when t_s << dt (Laibe & Price 2014a; PHYSICS.md section 3).
+  void decay_deltav(Real* out, const Real* in, const Real* F, Real tau) {
+    const Real* ts = ps_.data(f_.tstop);
+    parallel_for(ex_, "dust::deltav", ps_.size(), [=](std::size_t i) {
+      const Real x = tau / ts[i];
+      const Real e = std::exp(-x);
+      const Real one_minus = x < Real(1e-5) ? x * (1 - Real(0.5) * x) : 1 - e;  // 1 - e^{-x} without cancellation
+      out[i] = in[i] * e + F[i] * ts[i] * one_minus;
+    });
   }
 
   // Predicted velocity and energy at the end of the step, used in velocity-dependent terms.
@@ -291,6 +315,9 @@ class HydroSolver final : public Solver {
       const Real* de = f_.ddustevol.valid() ? ps_.data(f_.ddustevol) : nullptr;
       parallel_for(ex_, "dust::predict", n, [=](std::size_t i) { ep[i] = de ? e[i] + hdt * de[i] : e[i]; });
     }
+    if (f_.deltav.valid())
+      for (int d = 0; d < D; ++d)
+        decay_deltav(ps_.data(f_.deltavpred, d), ps_.data(f_.deltav, d), ps_.data(f_.ddeltav, d), hdt);
   }
 
   // The cached list stays complete while every particle satisfies
@@ -533,6 +560,11 @@ class HydroSolver final : public Solver {
         fn.sdust = ps_.data(f_.dustpred);
         fn.divv = ps_.data(f_.divv);
         fn.ddust = f_.ddustevol.valid() ? ps_.data(f_.ddustevol) : nullptr;
+        if (f_.deltav.valid())
+          for (int d = 0; d < D; ++d) {
+            fn.dv[d] = ps_.data(f_.deltavpred, d);
+            fn.ddv[d] = ps_.data(f_.ddeltav, d);
+          }
       }
       parallel_for(ex_, Dust == DustTerms::None ? "hydro::force" : "hydro+dust::force", n, fn);
     });
@@ -573,6 +605,7 @@ class HydroSolver final : public Solver {
         drag_loop();
         break;
       case DustMethod::HeavyFluid: force_loop<DustTerms::HeavyFluid>(); break;
+      case DustMethod::OneFluid: force_loop<DustTerms::Full>(); break;
       case DustMethod::TerminalVelocity:
         if (dust_.sqrt_rho_eps) force_loop<DustTerms::DiffuseSqrt>();
         else force_loop<DustTerms::DiffuseEps>();

@@ -53,8 +53,8 @@ void add_common_keys(config::Schema& s, const CommonDefaults& df) {
   s.add_real("neighbours.skin", 0.1, "", "neighbour-list skin (fraction of the search radius)", at_least(0.0), at_most(1.0));
   s.add_bool("neighbours.cache", true, "reuse neighbour lists across steps while the skin allows");
   s.add_string("dust.method", df.dust_method,
-               "dust method: none, two_fluid (dust particles, explicit drag), tva (terminal-velocity approximation, one fluid), heavy (zeroth order, eps advected)",
-               {"none", "two_fluid", "tva", "heavy"});
+               "dust method: none, two_fluid (dust particles, explicit drag), one_fluid (full, with Delta v), tva (terminal-velocity approximation), heavy (zeroth order, eps advected)",
+               {"none", "two_fluid", "one_fluid", "tva", "heavy"});
   s.add_real("dust.c_drag", 0.9, "", "two_fluid explicit drag time step: dt < c_drag min t_s", above(0.0), at_most(1.0));
   s.add_string("dust.variable", "sqrt_rho_eps", "tva: evolve s = sqrt(eps rho) (eps >= 0 by construction) or eps", {"sqrt_rho_eps", "eps"});
   s.add_string("dust.drag", df.drag, "drag law", {"constant_K", "constant_ts", "epstein"});
@@ -101,6 +101,7 @@ SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
   c.dust.method = dm == "tva"         ? DustMethod::TerminalVelocity
                   : dm == "heavy"     ? DustMethod::HeavyFluid
                   : dm == "two_fluid" ? DustMethod::TwoFluid
+                  : dm == "one_fluid" ? DustMethod::OneFluid
                                       : DustMethod::None;
   c.dust.c_drag = sc.get_real("dust.c_drag");
   c.dust.sqrt_rho_eps = sc.get_string("dust.variable") == "sqrt_rho_eps";

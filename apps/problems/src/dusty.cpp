@@ -112,7 +112,7 @@ DustyWaveNorms dustywave_errors(const Solver& solver, const config::Scene& sc, c
   const exact::DustyWaveSolution ex = exact::solve_dustywave(dustywave_of(sc));
   const double t = s.time(), A = sc.get_real("setup.amplitude");
   const double rg0 = ex.wave.rho_g0, rd0 = ex.wave.rho_d0;
-  const bool two = s.dust().two_fluid();
+  const bool two = s.dust().two_fluid(), full = s.dust().full_one_fluid();
   const std::size_t n = ps.size();
   // Densities are compared about their measured means: summation on a lattice carries a uniform
   // offset (about 2e-3 for M4, hfact 1.2 in 1D) larger than the wave amplitude.
@@ -139,7 +139,13 @@ DustyWaveNorms dustywave_errors(const Solver& solver, const config::Scene& sc, c
     const exact::DustyWaveState w = ex.sample(x, t);
     const double vbar = (w.rho_g * w.v_g + w.rho_d * w.v_d) / (w.rho_g + w.rho_d);
     const double rg = rho_gas(i) - mean_g + rg0, rd = rho_dust(i) - mean_d + rd0;
-    ke += 0.5 * ps.data(f.m)[i] * v * v;
+    if (full) {
+      const double eps = ps.data(f.eps)[i], dv = ps.data(f.deltav, 0)[i];
+      const double vg = v - eps * dv, vd = v + (1 - eps) * dv;
+      ke += 0.5 * ps.data(f.m)[i] * ((1 - eps) * vg * vg + eps * vd * vd);
+    } else {
+      ke += 0.5 * ps.data(f.m)[i] * v * v;
+    }
     if (two) {
       if (ps.itype[i] == 1) {
         e.v_gas += (v - w.v_g) * (v - w.v_g);
@@ -150,6 +156,15 @@ DustyWaveNorms dustywave_errors(const Solver& solver, const config::Scene& sc, c
         e.rho_dust += (rd - w.rho_d) * (rd - w.rho_d);
         if (!csv_path.empty()) rows.push_back({x, v, std::nan(""), rd, w.v_d, std::nan(""), w.rho_d, 7});
       }
+    } else if (full) {
+      // v_g = v - eps Delta v, v_d = v + (1 - eps) Delta v
+      const double eps = ps.data(f.eps)[i], dv = ps.data(f.deltav, 0)[i];
+      const double vg = v - eps * dv, vd = v + (1 - eps) * dv;
+      e.v_gas += (vg - w.v_g) * (vg - w.v_g);
+      e.v_dust += (vd - w.v_d) * (vd - w.v_d);
+      e.rho_gas += (rg - w.rho_g) * (rg - w.rho_g);
+      e.rho_dust += (rd - w.rho_d) * (rd - w.rho_d);
+      if (!csv_path.empty()) rows.push_back({x, v, rg, rd, vbar, w.rho_g, w.rho_d, 0});
     } else {
       e.v_gas += (v - vbar) * (v - vbar);
       e.rho_gas += (rg - w.rho_g) * (rg - w.rho_g);
@@ -160,7 +175,7 @@ DustyWaveNorms dustywave_errors(const Solver& solver, const config::Scene& sc, c
   e.v_gas = std::sqrt(e.v_gas / ng) / A;
   e.rho_gas = std::sqrt(e.rho_gas / ng) / (A * rg0);
   e.rho_dust = std::sqrt(e.rho_dust / nd) / (A * rd0);
-  e.v_dust = two ? std::sqrt(e.v_dust / nd) / A : e.v_gas;
+  e.v_dust = (two || full) ? std::sqrt(e.v_dust / nd) / A : e.v_gas;
   e.ekin = ke;
   e.ekin_exact = ex.kinetic_energy(t).total;
   if (!csv_path.empty()) {
@@ -290,8 +305,8 @@ app::AppSpec dustybox_spec() {
   spec.configure = [](const config::Scene& sc) {
     const int dim = static_cast<int>(sc.get_int("setup.dim"));
     SolverConfig c = app::solver_config_from_scene(sc, dim);
-    if (!c.dust.two_fluid())
-      throw config::ConfigError(sc.source() + ": key 'dust.method' must be two_fluid for mote-dustybox");
+    if (!c.dust.two_fluid() && !c.dust.full_one_fluid())
+      throw config::ConfigError(sc.source() + ": key 'dust.method' must be two_fluid or one_fluid for mote-dustybox");
     c.box_lo = {0.0, 0.0, 0.0};
     c.box_hi = {1.0, 1.0, 1.0};
     c.periodic = {true, true, true};
@@ -301,22 +316,34 @@ app::AppSpec dustybox_spec() {
     const int dim = s.dim();
     const double dx = 1.0 / sc.get_int("setup.nx"), vol = std::pow(dx, dim);
     const double hfact = s.params().hfact;
+    const double rg = sc.get_real("setup.rho_g"), rd = sc.get_real("setup.rho_d");
+    const double vg0 = sc.get_real("setup.vg0"), vd0 = sc.get_real("setup.vd0");
     ParticleSet& ps = s.particles();
     const HydroFields& f = s.fields();
-    app::add_particles(s, app::cubic_lattice(dim, s.box_lo(), s.box_hi(), dx), sc.get_real("setup.rho_g") * vol, hfact * dx);
+    if (s.dust().full_one_fluid()) {
+      // one fluid: barycentric velocity, uniform eps, Delta v = v_d0 - v_g0
+      app::add_particles(s, app::cubic_lattice(dim, s.box_lo(), s.box_hi(), dx), (rg + rd) * vol, hfact * dx);
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        ps.data(f.v, 0)[i] = static_cast<Real>((rg * vg0 + rd * vd0) / (rg + rd));
+        ps.data(f.eps)[i] = static_cast<Real>(rd / (rg + rd));
+        ps.data(f.deltav, 0)[i] = static_cast<Real>(vd0 - vg0);
+      }
+      return;
+    }
+    app::add_particles(s, app::cubic_lattice(dim, s.box_lo(), s.box_hi(), dx), rg * vol, hfact * dx);
     const std::size_t ngas = ps.size();
     std::vector<double> lo = s.box_lo(), hi = s.box_hi();
     for (int d = 0; d < dim; ++d) {
       lo[d] += 0.5 * dx;
       hi[d] += 0.5 * dx;
     }
-    app::add_particles(s, app::cubic_lattice(dim, lo, hi, dx), sc.get_real("setup.rho_d") * vol, hfact * dx);
+    app::add_particles(s, app::cubic_lattice(dim, lo, hi, dx), rd * vol, hfact * dx);
     for (std::size_t i = 0; i < ps.size(); ++i) {
       const bool dust = i >= ngas;
       ps.itype[i] = dust ? 7 : 1;
       for (int d = 0; d < dim; ++d)
         if (ps.data(f.x, d)[i] >= 1) ps.data(f.x, d)[i] -= 1;
-      ps.data(f.v, 0)[i] = static_cast<Real>(dust ? sc.get_real("setup.vd0") : sc.get_real("setup.vg0"));
+      ps.data(f.v, 0)[i] = static_cast<Real>(dust ? vd0 : vg0);
     }
   };
   spec.analyse = [](Solver& s, const config::Scene& sc, const std::string&) {
@@ -350,6 +377,14 @@ exact::DustyBox dustybox_exact(const config::Scene& sc) {
 double dustybox_delta_v(const Solver& solver) {
   Solver& s = const_cast<Solver&>(solver);
   const ParticleSet& ps = s.particles();
+  if (s.dust().full_one_fluid()) {  // mass-weighted mean Delta v
+    double m = 0, mdv = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      m += ps.data(s.fields().m)[i];
+      mdv += ps.data(s.fields().m)[i] * ps.data(s.fields().deltav, 0)[i];
+    }
+    return mdv / m;
+  }
   double pg = 0, pd = 0, mg = 0, md = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     const double m = ps.data(s.fields().m)[i], v = ps.data(s.fields().v, 0)[i];

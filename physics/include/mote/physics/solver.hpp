@@ -57,6 +57,8 @@ struct HydroFields {
   // one-fluid dust: the evolved variable (eps or s = sqrt(eps rho)), its rate and predictor,
   // and the derived dust fraction and stopping time
   FieldRef dustevol, ddustevol, dustpred, eps, tstop;
+  // full one fluid: the differential velocity Delta v = v_d - v_g, its non-stiff rate, predictor
+  FieldRef deltav, ddeltav, deltavpred;
 };
 
 class Solver {

@@ -1,13 +1,13 @@
 // Parameters of the dust module: the method chosen per scene (none, two-fluid with explicit drag,
-// terminal-velocity approximation, heavy fluid; the full one-fluid method and implicit two-fluid
-// drag are later pieces), the drag law and
+// full one fluid with Delta v, terminal-velocity approximation, heavy fluid; implicit two-fluid
+// drag is a later piece), the drag law and
 // the grain properties (PHYSICS.md sections 2-5).
 #pragma once
 #include "mote/core/types.hpp"
 
 namespace mote {
 
-enum class DustMethod { None, TwoFluid, TerminalVelocity, HeavyFluid };
+enum class DustMethod { None, TwoFluid, OneFluid, TerminalVelocity, HeavyFluid };
 enum class DragLaw { ConstantK, ConstantTs, Epstein };
 
 struct DustParams {
@@ -22,7 +22,11 @@ struct DustParams {
   Real c_diff = Real(0.2);    // TVA time step: dt < c_diff h^2 / (eps t_s c_s^2); 0.5 (ndspmhd) is unstable
                               // with the kick-drift-kick update on the 1D dusty wave at K = 1
 
-  bool one_fluid() const { return method == DustMethod::TerminalVelocity || method == DustMethod::HeavyFluid; }
+  bool one_fluid() const {
+    return method == DustMethod::OneFluid || method == DustMethod::TerminalVelocity || method == DustMethod::HeavyFluid;
+  }
+  bool full_one_fluid() const { return method == DustMethod::OneFluid; }
+  bool evolves_eps() const { return method == DustMethod::OneFluid || method == DustMethod::TerminalVelocity; }
   bool diffuses() const { return method == DustMethod::TerminalVelocity; }
   bool two_fluid() const { return method == DustMethod::TwoFluid; }
 };
@@ -31,6 +35,7 @@ inline const char* dust_method_name(DustMethod m) {
   switch (m) {
     case DustMethod::None: return "none";
     case DustMethod::TwoFluid: return "two_fluid";
+    case DustMethod::OneFluid: return "one_fluid";
     case DustMethod::TerminalVelocity: return "tva";
     case DustMethod::HeavyFluid: return "heavy";
   }

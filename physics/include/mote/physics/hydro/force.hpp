@@ -24,13 +24,15 @@ MOTE_INLINE Real signal_speed(Real ca, Real cb, Real beta, Real vdotr) {
 
 // What the force loop does for dust: nothing, the heavy-fluid (zeroth-order) one-fluid mixture,
 // or the terminal-velocity approximation evolving eps or s = sqrt(eps rho).
-enum class DustTerms { None, HeavyFluid, DiffuseEps, DiffuseSqrt };
+// Full: the one-fluid formulation with the differential velocity Delta v (Laibe & Price 2014b).
+enum class DustTerms { None, HeavyFluid, DiffuseEps, DiffuseSqrt, Full };
 
 template <int D, class K, DustTerms Dust = DustTerms::None>
 struct HydroForceFunctor {
   using Kern = KernelND<K, D>;
   static constexpr bool one_fluid = Dust != DustTerms::None;
   static constexpr bool diffuse = Dust == DustTerms::DiffuseEps || Dust == DustTerms::DiffuseSqrt;
+  static constexpr bool full = Dust == DustTerms::Full;
   const Real* x[D];
   const Real* v[D];
   const Real* m;
@@ -60,6 +62,8 @@ struct HydroForceFunctor {
   const Real* sdust = nullptr;   // s = sqrt(eps rho) (DiffuseSqrt)
   const Real* divv = nullptr;    // velocity divergence (DiffuseSqrt: ds/dt has -s div v / 2)
   Real* ddust = nullptr;         // d eps/dt or ds/dt
+  const Real* dv[D] = {};        // Full: Delta v = v_d - v_g
+  Real* ddv[D] = {};             // Full: d Delta v/dt without the -Delta v/t_s decay
 
   MOTE_INLINE void operator()(std::size_t a) const {
     const Real ha = h[a], hainv = 1 / ha;
@@ -75,6 +79,14 @@ struct HydroForceFunctor {
     if constexpr (diffuse) {
       Da = eps[a] * tstop[a];
       Dsa = tstop[a] / rho[a];
+    }
+    // Full one fluid (LP2014b, PHYSICS.md section 3): sums of the eps, anisotropic-stress and
+    // Delta v equations, and the pdV work on the gas velocity v_g = v - eps Delta v
+    [[maybe_unused]] Real eps_a = 0, ca_f = 0, dva2 = 0, fstress[D] = {}, fdv[D] = {}, du_g = 0, du_e = 0;
+    if constexpr (full) {
+      eps_a = eps[a];
+      ca_f = eps_a * (1 - eps_a) / (omega[a] * rho[a]);
+      for (int d = 0; d < D; ++d) dva2 += dv[d][a] * dv[d][a];
     }
     const bool active = !type || type[a] == 1;
     for (std::uint64_t k = off[a]; k < off[a + 1] && active; ++k) {
@@ -102,7 +114,32 @@ struct HydroForceFunctor {
       Real fr = -mb * (pa * Fa + pb * Fb);
       du_p += mb * vdotr * Fa;
       const Real cb = cs[b];
-      const Real vs_dt = Real(0.5) * (ca + cb + beta * std::fabs(vdotr));
+      Real vs_dt = Real(0.5) * (ca + cb + beta * std::fabs(vdotr));
+      if constexpr (full) {
+        const Real eps_b = eps[b];
+        const Real cb_f = eps_b * (1 - eps_b) / (omega[b] * rho[b]);
+        Real dva_r = 0, dvb_r = 0, dvb2 = 0, vg_r = 0;
+        for (int d = 0; d < D; ++d) {
+          dva_r += dv[d][a] * dx[d];
+          dvb_r += dv[d][b] * dx[d];
+          dvb2 += dv[d][b] * dv[d][b];
+          vg_r += (v[d][a] - v[d][b] - (eps_a * dv[d][a] - eps_b * dv[d][b])) * dx[d];
+        }
+        dva_r *= rinv;
+        dvb_r *= rinv;
+        vg_r *= rinv;
+        // d eps_a/dt = -sum_b m_b [c_a Dv_a . grad W_a + c_b Dv_b . grad W_b], c = eps(1-eps)/(Omega rho)
+        dd -= mb * (ca_f * dva_r * Fa + cb_f * dvb_r * Fb);
+        // anisotropic stress: dv_a/dt -= sum_b m_b [c_a Dv_a (Dv_a . grad W_a) + c_b Dv_b (Dv_b . grad W_b)]
+        for (int d = 0; d < D; ++d) fstress[d] -= mb * (ca_f * dv[d][a] * dva_r * Fa + cb_f * dv[d][b] * dvb_r * Fb);
+        // Delta v: (1/rho_a) sum_b m_b [v_ab (Dv_a . grad W_a) + 1/2 ((1-2eps_a)Dv_a^2 - (1-2eps_b)Dv_b^2) grad W_a]
+        const Real half_diff = Real(0.5) * ((1 - 2 * eps_a) * dva2 - (1 - 2 * eps_b) * dvb2);
+        for (int d = 0; d < D; ++d)
+          fdv[d] += mb * ((v[d][a] - v[d][b]) * dva_r * Fa + half_diff * Fa * dx[d] * rinv);
+        du_g += mb * vg_r * Fa;
+        if (u) du_e += mb * (u[a] - u[b]) * dva_r * Fa;
+        vs_dt += std::sqrt(dva2 + dvb2);
+      }
       vsig_a = vs_dt > vsig_a ? vs_dt : vsig_a;
       const Real Fbar = Real(0.5) * (Fa + Fb);
       const Real rhobar = Real(0.5) * (rho[a] + rho[b]);
@@ -133,6 +170,21 @@ struct HydroForceFunctor {
           dd += Real(0.25) * sdust[b] * (Dsa + tstop[b] / rho[b]) * grad2;
         }
       }
+    }
+    if constexpr (full) {
+      // Delta v feels the gas-only force: -(rho/rho_g) times the pressure + viscous acceleration
+      const Real gas = 1 - eps_a;
+      for (int d = 0; d < D; ++d) ddv[d][a] = fdv[d] / rho[a] - fa[d] / gas;
+      ddust[a] = dd;
+      for (int d = 0; d < D; ++d) acc[d][a] = fa[d] + fstress[d];
+      if (dudt) {
+        // pdV on v_g, advection of u by eps Delta v, and the drag heating eps Delta v^2 / t_s
+        dudt[a] = P[a] / (omega[a] * rho[a] * rho[a] * gas) * du_g - eps_a / rho[a] * du_e + du_diss +
+                  eps_a * dva2 / tstop[a];
+      }
+      if (divv_out) divv_out[a] = -du_p / (omega[a] * rho[a]);
+      vsigmax[a] = vsig_a;
+      return;
     }
     for (int d = 0; d < D; ++d) acc[d][a] = fa[d];
     if (divv_out) divv_out[a] = -du_p / (omega[a] * rho[a]);
