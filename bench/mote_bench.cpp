@@ -397,7 +397,9 @@ Result run_config(const Config& c, const Options& o) {
       r.rebuilds += s->nrebuilds() - rb0;
       step_s.push_back(wall / o.steps);
       dens_s.push_back(prof.seconds("hydro::density") / o.steps);
-      force_s.push_back(prof.seconds("hydro::force") / o.steps);
+      // the force phase: hydro (or hydro + one-fluid dust) loop plus the two-fluid drag loop
+      force_s.push_back((prof.seconds("hydro::force") + prof.seconds("hydro+dust::force") + prof.seconds("dust::drag")) /
+                        o.steps);
       neigh_frac.push_back(sum_labels(prof, [](const std::string& l) { return l.rfind("neigh::", 0) == 0; }) / wall);
       for (const auto& [label, e] : prof.entries()) phases[label].push_back(e.seconds / o.steps);
       // One step with a forced rebuild: the cost of building the list.

@@ -117,6 +117,8 @@ app::AppSpec box_spec() {
   spec.add_keys = [](config::Schema& s) {
     s.add_int("setup.nx", 32, "particles per unit length", "lattice resolution (nx^3 particles)", 4);
     s.add_real("setup.vrandom", 1e-2, "code velocity", "amplitude of the random velocities", config::at_least(0.0));
+    s.add_real("setup.dust_to_gas", 0.0, "", "dust-to-gas ratio (with a dust method): eps for one fluid, a dust lattice for two fluid",
+               config::at_least(0.0));
     s.add_int("setup.seed", 1, "", "random seed");
   };
   spec.configure = [](const config::Scene& sc) {
@@ -128,9 +130,28 @@ app::AppSpec box_spec() {
   };
   spec.setup = [](Solver& s, const config::Scene& sc) {
     const double dx = 1.0 / sc.get_int("setup.nx");
-    app::add_particles(s, app::cubic_lattice(3, s.box_lo(), s.box_hi(), dx), dx * dx * dx, s.params().hfact * dx);
+    const double d2g = sc.get_real("setup.dust_to_gas");
+    const bool one = s.dust().one_fluid(), two = s.dust().two_fluid();
+    app::add_particles(s, app::cubic_lattice(3, s.box_lo(), s.box_hi(), dx), (one ? 1 + d2g : 1.0) * dx * dx * dx,
+                       s.params().hfact * dx);
     ParticleSet& ps = s.particles();
     const HydroFields& f = s.fields();
+    if (one)
+      for (std::size_t i = 0; i < ps.size(); ++i) ps.data(f.eps)[i] = static_cast<Real>(d2g / (1 + d2g));
+    if (two && d2g > 0) {
+      const std::size_t ngas = ps.size();
+      std::vector<double> lo = s.box_lo(), hi = s.box_hi();
+      for (int d = 0; d < 3; ++d) {
+        lo[d] += 0.5 * dx;
+        hi[d] += 0.5 * dx;
+      }
+      app::add_particles(s, app::cubic_lattice(3, lo, hi, dx), d2g * dx * dx * dx, s.params().hfact * dx);
+      for (std::size_t i = ngas; i < ps.size(); ++i) {
+        ps.itype[i] = 7;
+        for (int d = 0; d < 3; ++d)
+          if (ps.data(f.x, d)[i] >= 1) ps.data(f.x, d)[i] -= 1;
+      }
+    }
     const double amp = sc.get_real("setup.vrandom");
     std::uint64_t state = static_cast<std::uint64_t>(sc.get_int("setup.seed")) * 0x9E3779B97F4A7C15ULL + 1;
     auto uniform = [&] {  // splitmix64: reproducible on every platform
@@ -142,7 +163,7 @@ app::AppSpec box_spec() {
     };
     for (std::size_t i = 0; i < ps.size(); ++i) {
       for (int d = 0; d < 3; ++d) ps.data(f.v, d)[i] = static_cast<Real>(amp * (2 * uniform() - 1));
-      if (f.u.valid()) ps.data(f.u)[i] = 1;
+      if (f.u.valid()) ps.data(f.u)[i] = ps.itype[i] == 1 ? 1 : 0;
     }
   };
   spec.analyse = nullptr;
