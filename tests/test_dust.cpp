@@ -202,6 +202,37 @@ TEST_P(DustTest, DustyWaveOneFluid) {
   }
 }
 
+// DUSTYSHOCK (1D isothermal, rho_g = 1 | 0.125, dust-to-gas 1, 400 particles per unit length in
+// the dense gas, t = 0.2), volume-weighted L1 errors over |x| <= 0.5, bounds 30 % above the
+// measured values. K = 0, two-fluid, against the decoupled solution (measured rho_g 0.0075,
+// v_g 0.025; the dust stays exactly at rest). K = 1000 against the strong-coupling limit (the
+// isothermal shock at c_s/sqrt(2)): one fluid (rho_g 0.0080, v_g 0.019) and terminal velocity
+// (0.0079, 0.019) resolve it; two-fluid at this resolution does not (0.064, 0.14: LP2012a need
+// ~1e4 particles).
+TEST_P(DustTest, DustyShock) {
+  auto run = [&](const char* method, const char* K) {
+    auto r = app::run_in_memory(problems::dustyshock_spec(), {std::string("dust.method=") + method, std::string("dust.K=") + K}, ex);
+    const problems::DustyShockNorms e = problems::dustyshock_errors(*r.solver, r.scene);
+    std::printf("dustyshock %s K=%s: rho_g %.4f v_g %.4f rho_d %.4f v_d %.4f\n", method, K, e.rho_gas, e.v_gas,
+                e.rho_dust, e.v_dust);
+    return e;
+  };
+  const auto decoupled = run("two_fluid", "0");
+  EXPECT_LT(decoupled.rho_gas, 0.010);
+  EXPECT_LT(decoupled.v_gas, 0.032);
+  EXPECT_EQ(decoupled.v_dust, 0.0);
+  EXPECT_LT(decoupled.rho_dust, 0.0046);
+  for (const char* m : {"one_fluid", "tva"}) {
+    const auto e = run(m, "1000");
+    EXPECT_LT(e.rho_gas, 0.0105);
+    EXPECT_LT(e.v_gas, 0.025);
+    EXPECT_LT(e.rho_dust, 0.0105);
+    EXPECT_LT(e.v_dust, 0.025);
+  }
+  const auto tf = run("two_fluid", "1000");
+  EXPECT_GT(tf.v_gas, 3 * 0.019);  // over-damped at h >> c_s t_s
+}
+
 MOTE_INSTANTIATE_EVERY_SPACE(DustTest);
 
 }  // namespace

@@ -281,10 +281,11 @@ class HydroSolver final : public Solver {
   void decay_deltav(Real* out, const Real* in, const Real* F, Real tau) {
     const Real* ts = ps_.data(f_.tstop);
     parallel_for(ex_, "dust::deltav", ps_.size(), [=](std::size_t i) {
+      // Dv e^{-x} + F tau phi(x), phi = (1 - e^{-x})/x, x = tau/t_s: finite for t_s -> infinity (K = 0)
       const Real x = tau / ts[i];
       const Real e = std::exp(-x);
-      const Real one_minus = x < Real(1e-5) ? x * (1 - Real(0.5) * x) : 1 - e;  // 1 - e^{-x} without cancellation
-      out[i] = in[i] * e + F[i] * ts[i] * one_minus;
+      const Real phi = x < Real(1e-5) ? 1 - Real(0.5) * x : (1 - e) / x;
+      out[i] = in[i] * e + F[i] * tau * phi;
     });
   }
 

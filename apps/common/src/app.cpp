@@ -58,7 +58,7 @@ void add_common_keys(config::Schema& s, const CommonDefaults& df) {
   s.add_real("dust.c_drag", 0.9, "", "two_fluid explicit drag time step: dt < c_drag min t_s", above(0.0), at_most(1.0));
   s.add_string("dust.variable", "sqrt_rho_eps", "tva: evolve s = sqrt(eps rho) (eps >= 0 by construction) or eps", {"sqrt_rho_eps", "eps"});
   s.add_string("dust.drag", df.drag, "drag law", {"constant_K", "constant_ts", "epstein"});
-  s.add_real("dust.K", 1.0, "code density / code time", "constant drag coefficient (drag = constant_K)", above(0.0));
+  s.add_real("dust.K", 1.0, "code density / code time", "constant drag coefficient (drag = constant_K; 0: no drag)", at_least(0.0));
   s.add_real("dust.ts", 0.1, "code time", "constant stopping time (drag = constant_ts)", above(0.0));
   s.add_real("dust.grain_size", 1.0, "code length", "grain radius (drag = epstein)", above(0.0));
   s.add_real("dust.grain_density", 1.0, "code density", "intrinsic grain density (drag = epstein)", above(0.0));
@@ -112,6 +112,9 @@ SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
   c.dust.grain_size = sc.get_real("dust.grain_size");
   c.dust.grain_density = sc.get_real("dust.grain_density");
   c.dust.c_diff = sc.get_real("dust.c_diff");
+  if (c.dust.one_fluid() && c.dust.drag == DragLaw::ConstantK && c.dust.K == 0)
+    throw config::ConfigError(sc.source() + ": key 'dust.K' = 0 (no drag) needs dust.method = two_fluid; the one-fluid methods (" +
+                              dm + ") describe coupled dust");
   const auto g = sc.get_real_list("external.gravity");
   for (int d = 0; d < 3; ++d) c.external.g[d] = static_cast<Real>(g[d]);
   c.external.uniform = g[0] != 0 || g[1] != 0 || g[2] != 0;

@@ -395,3 +395,135 @@ double dustybox_delta_v(const Solver& solver) {
 }
 
 }  // namespace mote::problems
+
+namespace mote::problems {
+
+// DUSTYSHOCK (Laibe & Price 2012a,b; PHYSICS.md section 7): a 1D isothermal shock tube with
+// rho_g = 1 | 0.125 and the same dust-to-gas ratio on both sides; periodic on [-1, 1] (the
+// second interface at x = +-1 does not reach |x| <= 0.5 by t = 0.2). K = 0 is compared with the
+// decoupled solution, any K > 0 with the strong-coupling limit (one fluid, c_s/sqrt(1 + d2g)).
+app::AppSpec dustyshock_spec() {
+  app::AppSpec spec;
+  spec.name = "mote-dustyshock";
+  spec.description = "1D isothermal dusty shock tube with any dust method";
+  spec.defaults.tmax = 0.2;
+  spec.defaults.dtout = 0.1;
+  spec.defaults.eos = "isothermal";
+  spec.defaults.dust_method = "one_fluid";
+  spec.defaults.drag = "constant_K";
+  spec.add_keys = [](config::Schema& s) {
+    s.add_int("setup.nx", 400, "particles per unit length", "resolution of the dense (left) state", 8);
+    s.add_real("setup.rho_left", 1.0, "code density", "left gas density", above(0.0));
+    s.add_real("setup.rho_right", 0.125, "code density", "right gas density", above(0.0));
+    s.add_real("setup.dust_to_gas", 1.0, "", "dust-to-gas ratio on both sides", above(0.0));
+  };
+  spec.configure = [](const config::Scene& sc) {
+    SolverConfig c = app::solver_config_from_scene(sc, 1);
+    if (c.dust.method == DustMethod::None)
+      throw config::ConfigError(sc.source() + ": key 'dust.method' must name a dust method for mote-dustyshock");
+    if (c.hydro.eos != Eos::Isothermal)
+      throw config::ConfigError(sc.source() + ": key 'hydro.eos' must be isothermal for mote-dustyshock");
+    c.box_lo = {-1.0};
+    c.box_hi = {1.0};
+    c.periodic = {true};
+    return c;
+  };
+  spec.setup = [](Solver& s, const config::Scene& sc) {
+    const double rl = sc.get_real("setup.rho_left"), rr = sc.get_real("setup.rho_right");
+    const double d2g = sc.get_real("setup.dust_to_gas");
+    const double dxl = 1.0 / sc.get_int("setup.nx"), dxr = dxl * rl / rr;
+    const double hfact = s.params().hfact;
+    ParticleSet& ps = s.particles();
+    const HydroFields& f = s.fields();
+    const bool two = s.dust().two_fluid();
+    const double mgas = (two ? 1.0 : 1.0 + d2g) * rl * dxl;
+    app::add_particles(s, app::cubic_lattice(1, {-1.0}, {0.0}, dxl), mgas, hfact * dxl);
+    app::add_particles(s, app::cubic_lattice(1, {0.0}, {1.0}, dxr), mgas, hfact * dxr);
+    if (two) {
+      const std::size_t ngas = ps.size();
+      app::add_particles(s, app::cubic_lattice(1, {-1.0 + 0.5 * dxl}, {0.5 * dxl}, dxl), d2g * rl * dxl, hfact * dxl);
+      app::add_particles(s, app::cubic_lattice(1, {0.5 * dxr}, {1.0 + 0.5 * dxr}, dxr), d2g * rl * dxl, hfact * dxr);
+      for (std::size_t i = ngas; i < ps.size(); ++i) {
+        ps.itype[i] = 7;
+        if (ps.data(f.x, 0)[i] >= 1) ps.data(f.x, 0)[i] -= 2;
+      }
+    } else {
+      for (std::size_t i = 0; i < ps.size(); ++i) ps.data(f.eps)[i] = static_cast<Real>(d2g / (1 + d2g));
+    }
+  };
+  spec.analyse = [](Solver& s, const config::Scene& sc, const std::string& out) {
+    const std::string csv = out + "/dustyshock.csv";
+    const DustyShockNorms e = dustyshock_errors(s, sc, csv);
+    std::cout << "dustyshock (" << dust_method_name(s.dust().method) << ", K = " << sc.get_real("dust.K")
+              << "): L1 errors (|x| <= 0.5) rho_g " << e.rho_gas << ", v_g " << e.v_gas << ", rho_d " << e.rho_dust
+              << ", v_d " << e.v_dust << "\nwrote " << csv << "\n";
+    app::plot_profile(csv, out + "/dustyshock.png", "dusty shock, t = " + std::to_string(s.time()));
+    return 0;
+  };
+  return spec;
+}
+
+DustyShockNorms dustyshock_errors(const Solver& solver, const config::Scene& sc, const std::string& csv_path) {
+  Solver& s = const_cast<Solver&>(solver);
+  const ParticleSet& ps = s.particles();
+  const HydroFields& f = s.fields();
+  const double rl = sc.get_real("setup.rho_left"), rr = sc.get_real("setup.rho_right");
+  const double d2g = sc.get_real("setup.dust_to_gas"), cs = sc.get_real("hydro.cs");
+  const bool coupled = sc.get_real("dust.K") > 0;
+  const exact::State gl{rl, 0.0, cs * cs * rl}, gr{rr, 0.0, cs * cs * rr};
+  const exact::DustyShockSolution ex =
+      coupled ? exact::solve_dustyshock_coupled_isothermal(gl, gr, d2g * rl, d2g * rr, cs)
+              : exact::solve_dustyshock_decoupled_isothermal(gl, gr, d2g * rl, d2g * rr, cs);
+  const bool two = s.dust().two_fluid(), full = s.dust().full_one_fluid();
+  const double t = s.time();
+  DustyShockNorms e;
+  double wg = 0, wd = 0;
+  std::vector<std::vector<double>> rows;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const double x = ps.data(f.x, 0)[i];
+    if (std::fabs(x) > 0.5) continue;
+    const exact::DustyShockState w = ex.sample(x, t);
+    const double rho = ps.data(f.rho)[i], v = ps.data(f.v, 0)[i], vol = ps.data(f.m)[i] / rho;
+    double rg, rd, vg, vd;
+    if (two) {
+      const bool dust = ps.itype[i] == 7;
+      rg = dust ? std::nan("") : rho;
+      rd = dust ? rho : std::nan("");
+      vg = dust ? std::nan("") : v;
+      vd = dust ? v : std::nan("");
+    } else {
+      const double eps = ps.data(f.eps)[i], dv = full ? ps.data(f.deltav, 0)[i] : 0.0;
+      rg = (1 - eps) * rho;
+      rd = eps * rho;
+      vg = v - eps * dv;
+      vd = v + (1 - eps) * dv;
+    }
+    if (!std::isnan(rg)) {
+      e.rho_gas += vol * std::fabs(rg - w.rho_g);
+      e.v_gas += vol * std::fabs(vg - w.v_g);
+      wg += vol;
+    }
+    if (!std::isnan(rd)) {
+      e.rho_dust += vol * std::fabs(rd - w.rho_d);
+      e.v_dust += vol * std::fabs(vd - w.v_d);
+      wd += vol;
+    }
+    if (!csv_path.empty()) rows.push_back({x, rg, vg, rd, vd, w.rho_g, w.v_g, w.rho_d, w.v_d});
+  }
+  e.rho_gas /= wg;
+  e.v_gas /= wg;
+  e.rho_dust /= wd;
+  e.v_dust /= wd;
+  if (!csv_path.empty()) {
+    std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a[0] < b[0]; });
+    app::write_csv(csv_path,
+                   {"dusty shock at t = " + std::to_string(t) + ", method " + dust_method_name(s.dust().method) +
+                        (coupled ? " (strong-coupling reference)" : " (decoupled reference)"),
+                    "L1: rho_g = " + std::to_string(e.rho_gas) + ", v_g = " + std::to_string(e.v_gas) +
+                        ", rho_d = " + std::to_string(e.rho_dust) + ", v_d = " + std::to_string(e.v_dust)},
+                   {"x", "rho_g", "v_g", "rho_d", "v_d", "rho_g_exact", "v_g_exact", "rho_d_exact", "v_d_exact"}, rows);
+  }
+  return e;
+}
+
+}  // namespace mote::problems

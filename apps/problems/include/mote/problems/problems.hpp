@@ -5,6 +5,7 @@
 
 #include "mote/app/app.hpp"
 #include "mote/exact/dustybox.hpp"
+#include "mote/exact/dustyshock.hpp"
 
 namespace mote::problems {
 
@@ -44,6 +45,14 @@ DustyWaveNorms dustywave_errors(const Solver& s, const config::Scene& sc, const 
 app::AppSpec dustybox_spec();
 double dustybox_delta_v(const Solver& s);
 exact::DustyBox dustybox_exact(const config::Scene& sc);
+
+// DUSTYSHOCK (1D isothermal, any dust method): volume-weighted L1 errors over |x| <= 0.5 against
+// the decoupled (K = 0) or strong-coupling (K > 0) reference.
+struct DustyShockNorms {
+  double rho_gas = 0, v_gas = 0, rho_dust = 0, v_dust = 0;
+};
+app::AppSpec dustyshock_spec();
+DustyShockNorms dustyshock_errors(const Solver& s, const config::Scene& sc, const std::string& csv_path = "");
 
 // DUSTYDIFFUSE (3D, particles fixed, tva): L1 (l1_rho) and L2 (l2_rho) errors of eps.
 app::AppSpec dustydiffuse_spec();
