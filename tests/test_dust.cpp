@@ -9,6 +9,7 @@
 
 #include "harness.hpp"
 #include "mote/exact/dustybox.hpp"
+#include "mote/physics/dust/drag.hpp"
 #include "mote/problems/problems.hpp"
 
 namespace mote {
@@ -187,6 +188,39 @@ TEST_P(DustTest, DustyBoxOneFluid) {
   }
 }
 
+// Velocity-dependent drag laws in the dusty box against their closed forms (PHYSICS.md section 7):
+// the power law K = K0 |dv| and Epstein with the Kwok supersonic correction (dv0 = 3 c_s), at
+// t = 0.25, 0.5, 1 and 2 times rho_*/K0. Full one fluid with M6: within 1e-4 of dv0 (measured
+// 2.8e-5 for the power law); two-fluid: within 1e-3.
+TEST_P(DustTest, DustyBoxVelocityDependentDrag) {
+  struct Law {
+    std::vector<std::string> keys;
+    double K0;
+  };
+  const Law laws[] = {{{"dust.drag=power_law", "dust.K=1", "dust.power=1"}, 1.0},
+                      {{"dust.drag=epstein", "dust.grain_size=2", "dust.grain_density=1", "setup.vd0=3"},
+                       std::sqrt(8 / 3.14159265358979323846) / 2}};
+  for (const Law& law : laws)
+    for (const char* method : {"one_fluid", "two_fluid"}) {
+      std::vector<std::string> ov = law.keys;
+      ov.insert(ov.end(), {std::string("dust.method=") + method, "kernel.type=M6", "dust.c_drag=0.1"});
+      const auto spec = problems::dustybox_spec();
+      const auto sc = config::Scene::load(app::make_schema(spec), "", ov);
+      auto s = make_solver(spec.configure(sc), ex);
+      spec.setup(*s, sc);
+      s->initialise();
+      const exact::DustyBox box = problems::dustybox_exact(sc);
+      const double tau = 0.5 / law.K0, dv0 = box.v_d0 - box.v_g0;
+      double worst = 0;
+      for (double frac : {0.25, 0.5, 1.0, 2.0}) {
+        while (s->time() < frac * tau - 1e-12 * tau) s->step(frac * tau - s->time());
+        worst = std::max(worst, std::fabs(problems::dustybox_delta_v(*s) - exact::dustybox_delta_v(box, s->time())) / dv0);
+      }
+      std::printf("dustybox %s %s: max |dv - exact|/dv0 %.2e\n", method, law.keys[0].c_str(), worst);
+      EXPECT_LT(worst, std::string(method) == "one_fluid" ? 1e-4 : 1e-3) << method << " " << law.keys[0];
+    }
+}
+
 // Full one fluid on the dusty wave, K = 0.01 ... 1000 at 100 particles per wavelength: gas and
 // dust velocities (v -/+ Delta v) and densities within 1.5 % of the amplitude (measured <= 1.1 %).
 TEST_P(DustTest, DustyWaveOneFluid) {
@@ -234,6 +268,43 @@ TEST_P(DustTest, DustyShock) {
 }
 
 MOTE_INSTANTIATE_EVERY_SPACE(DustTest);
+
+// Drag laws (PHYSICS.md section 5): the linear limits, Epstein = Stokes at s = 9 lambda/4, the
+// Kwok factor, and C_D continuous across the Reynolds-number branches.
+TEST(DragLaws, StoppingTimes) {
+  DustParams p;
+  const Real rho = 2, eps = 0.25, cs = 0.5;
+  p.drag = DragLaw::ConstantK;
+  p.K = 3;
+  EXPECT_NEAR(dust::stopping_time(p, rho, eps, cs), 0.25 * 0.75 * 2 / 3.0, 1e-15);
+  p.drag = DragLaw::Epstein;
+  p.grain_density = 3;
+  p.grain_size = 0.1;
+  p.kwok = false;
+  const Real vth = std::sqrt(8 / 3.14159265358979323846) * cs;
+  EXPECT_NEAR(dust::stopping_time(p, rho, eps, cs), 3 * 0.1 / (rho * vth), 1e-14);
+  p.kwok = true;
+  EXPECT_NEAR(dust::stopping_time(p, rho, eps, cs, 2 * cs),
+              3 * 0.1 / (rho * vth) / std::sqrt(1 + 9 * 3.14159265358979323846 * 4 / 128), 1e-14);
+  // Stokes in the linear regime equals Epstein at s = 9 lambda / 4
+  DustParams st = p;
+  st.drag = DragLaw::Stokes;
+  st.mean_free_path = 4 * p.grain_size / 9;
+  p.kwok = false;
+  EXPECT_NEAR(dust::stopping_time(st, rho, eps, cs, 0), dust::stopping_time(p, rho, eps, cs), 1e-13);
+  // C_D branches meet: t_s continuous at Re = 1 and Re = 800
+  const Real nu = 0.5 * st.mean_free_path * vth;
+  for (double re : {1.0, 800.0}) {
+    const Real dv = re * nu / (2 * st.grain_size);
+    const Real below = dust::stopping_time(st, rho, eps, cs, dv * (1 - 1e-9));
+    const Real above = dust::stopping_time(st, rho, eps, cs, dv * (1 + 1e-9));
+    EXPECT_NEAR(below, above, 1e-6 * below) << "Re = " << re;
+  }
+  p.drag = DragLaw::PowerLaw;
+  p.K = 2;
+  p.power = 1.5;
+  EXPECT_NEAR(dust::stopping_time(p, rho, eps, cs, 4.0), 0.25 * 0.75 * 2 / (2 * 8.0), 1e-14);
+}
 
 }  // namespace
 }  // namespace mote

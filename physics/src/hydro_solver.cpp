@@ -523,8 +523,18 @@ class HydroSolver final : public Solver {
     const Real* cs = ps_.data(f_.cs);
     Real* ts = ps_.data(f_.tstop);
     const DustParams dp = dust_;
-    parallel_for(ex_, "dust::tstop", ps_.size(),
-                 [=](std::size_t i) { ts[i] = dust::stopping_time(dp, rho[i], eps[i], cs[i]); });
+    // velocity-dependent laws use |Delta v| of the full one fluid (the terminal-velocity and
+    // heavy-fluid methods take the linear limit)
+    const Real* dv[D] = {};
+    const bool full = f_.deltavpred.valid();
+    if (full)
+      for (int d = 0; d < D; ++d) dv[d] = ps_.data(f_.deltavpred, d);
+    parallel_for(ex_, "dust::tstop", ps_.size(), [=](std::size_t i) {
+      Real dv2 = 0;
+      if (full)
+        for (int d = 0; d < D; ++d) dv2 += dv[d][i] * dv[d][i];
+      ts[i] = dust::stopping_time(dp, rho[i], eps[i], cs[i], std::sqrt(dv2));
+    });
   }
 
   template <DustTerms Dust>
@@ -584,7 +594,6 @@ class HydroSolver final : public Solver {
       fn.h = ps_.data(f_.h);
       fn.rho = ps_.data(f_.rho);
       fn.cs = ps_.data(f_.cs);
-      fn.u = f_.upred.valid() ? ps_.data(f_.upred) : nullptr;
       fn.type = ps_.itype.data();
       fn.off = list_.offsets();
       fn.nbr = list_.indices();

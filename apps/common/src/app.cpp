@@ -57,7 +57,10 @@ void add_common_keys(config::Schema& s, const CommonDefaults& df) {
                {"none", "two_fluid", "one_fluid", "tva", "heavy"});
   s.add_real("dust.c_drag", 0.9, "", "two_fluid explicit drag time step: dt < c_drag min t_s", above(0.0), at_most(1.0));
   s.add_string("dust.variable", "sqrt_rho_eps", "tva: evolve s = sqrt(eps rho) (eps >= 0 by construction) or eps", {"sqrt_rho_eps", "eps"});
-  s.add_string("dust.drag", df.drag, "drag law", {"constant_K", "constant_ts", "epstein"});
+  s.add_string("dust.drag", df.drag, "drag law", {"constant_K", "constant_ts", "epstein", "stokes", "power_law"});
+  s.add_bool("dust.kwok", true, "epstein: supersonic correction sqrt(1 + 9 pi dv^2/(128 c_s^2)) (Kwok 1975)");
+  s.add_real("dust.mean_free_path", 1.0, "code length", "stokes: gas mean free path (kinematic viscosity lambda v_th/2)", above(0.0));
+  s.add_real("dust.power", 1.0, "", "power_law: K = dust.K |dv|^power", above(0.0));
   s.add_real("dust.K", 1.0, "code density / code time", "constant drag coefficient (drag = constant_K; 0: no drag)", at_least(0.0));
   s.add_real("dust.ts", 0.1, "code time", "constant stopping time (drag = constant_ts)", above(0.0));
   s.add_real("dust.grain_size", 1.0, "code length", "grain radius (drag = epstein)", above(0.0));
@@ -106,7 +109,16 @@ SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
   c.dust.c_drag = sc.get_real("dust.c_drag");
   c.dust.sqrt_rho_eps = sc.get_string("dust.variable") == "sqrt_rho_eps";
   const std::string dl = sc.get_string("dust.drag");
-  c.dust.drag = dl == "constant_K" ? DragLaw::ConstantK : (dl == "epstein" ? DragLaw::Epstein : DragLaw::ConstantTs);
+  c.dust.drag = dl == "constant_K"  ? DragLaw::ConstantK
+                : dl == "epstein"   ? DragLaw::Epstein
+                : dl == "stokes"    ? DragLaw::Stokes
+                : dl == "power_law" ? DragLaw::PowerLaw
+                                    : DragLaw::ConstantTs;
+  c.dust.kwok = sc.get_bool("dust.kwok");
+  c.dust.mean_free_path = sc.get_real("dust.mean_free_path");
+  c.dust.power = sc.get_real("dust.power");
+  if (c.dust.drag == DragLaw::PowerLaw && (c.dust.method == DustMethod::TerminalVelocity || c.dust.method == DustMethod::HeavyFluid))
+    throw config::ConfigError(sc.source() + ": key 'dust.drag' = power_law needs Delta v: use dust.method = one_fluid or two_fluid");
   c.dust.K = sc.get_real("dust.K");
   c.dust.ts = sc.get_real("dust.ts");
   c.dust.grain_size = sc.get_real("dust.grain_size");

@@ -368,8 +368,18 @@ exact::DustyBox dustybox_exact(const config::Scene& sc) {
   } else if (drag == "constant_K") {
     b.law = exact::DragLaw::ConstantK;
     b.K0 = sc.get_real("dust.K");
+  } else if (drag == "power_law") {
+    b.law = exact::DragLaw::PowerLaw;
+    b.K0 = sc.get_real("dust.K");
+    b.exponent = sc.get_real("dust.power");
+  } else if (drag == "epstein" && sc.get_bool("dust.kwok")) {
+    // K0 = rho_g rho_d v_th / (rho_grain s), v_th = sqrt(8/pi) c_s
+    b.law = exact::DragLaw::EpsteinKwok;
+    b.cs = sc.get_real("hydro.cs");
+    b.K0 = b.rho_g * b.rho_d * std::sqrt(8 / 3.14159265358979323846) * b.cs /
+           (sc.get_real("dust.grain_density") * sc.get_real("dust.grain_size"));
   } else {
-    throw config::ConfigError(sc.source() + ": key 'dust.drag' must be constant_K or constant_ts for the dusty box");
+    throw config::ConfigError(sc.source() + ": key 'dust.drag' must be constant_K, constant_ts, power_law or epstein (with kwok) for the dusty box");
   }
   return b;
 }

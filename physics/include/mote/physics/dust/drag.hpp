@@ -1,5 +1,6 @@
 // Drag laws: the stopping time t_s of a gas-dust mixture (PHYSICS.md section 5; Laibe & Price
-// 2012b). With the mixture density rho = rho_g + rho_d and the dust fraction eps = rho_d/rho,
+// 2012b): constant K, constant t_s, Epstein with the Kwok correction, Stokes with its Reynolds
+// branches, and a power law (a test law). With the mixture density rho = rho_g + rho_d and the dust fraction eps = rho_d/rho,
 // t_s = rho_g rho_d / (K (rho_g + rho_d)) = eps (1 - eps) rho / K. Pure functions.
 #pragma once
 #include <cmath>
@@ -16,11 +17,30 @@ MOTE_INLINE Real epstein_stopping_time(Real grain_density, Real grain_size, Real
   return grain_density * grain_size / (rho * vth);
 }
 
-// Stopping time of the mixture at total density rho, dust fraction eps and gas sound speed cs.
-MOTE_INLINE Real stopping_time(const DustParams& p, Real rho, Real eps, Real cs) {
+// Stopping time of the mixture at total density rho, dust fraction eps, gas sound speed cs and
+// relative speed dv = |v_d - v_g| (used by the velocity-dependent laws; 0 gives their linear limit).
+MOTE_INLINE Real stopping_time(const DustParams& p, Real rho, Real eps, Real cs, Real dv = 0) {
+  constexpr Real pi = Real(3.14159265358979323846);
   switch (p.drag) {
     case DragLaw::ConstantK: return eps * (1 - eps) * rho / p.K;
-    case DragLaw::Epstein: return epstein_stopping_time(p.grain_density, p.grain_size, rho, cs);
+    case DragLaw::PowerLaw: return eps * (1 - eps) * rho / (p.K * std::pow(dv, p.power));
+    case DragLaw::Epstein: {
+      const Real ts = epstein_stopping_time(p.grain_density, p.grain_size, rho, cs);
+      // Kwok (1975): K grows as sqrt(1 + 9 pi dv^2 / (128 c_s^2)) for supersonic grains
+      return p.kwok ? ts / std::sqrt(1 + 9 * pi * dv * dv / (128 * cs * cs)) : ts;
+    }
+    case DragLaw::Stokes: {
+      // F = -1/2 C_D pi s^2 rho_g |dv| dv with C_D = 24/Re, 24 Re^-0.6, 24 * 800^-0.6 (continuous),
+      // Re = 2 s |dv| / nu, nu = lambda v_th / 2; t_s = 8 rho_grain s / (3 C_D rho |dv|), which is
+      // (2/9) rho_grain s^2 / (nu rho) in the linear regime (PHYSICS.md section 5)
+      const Real vth = std::sqrt(Real(8) / pi) * cs;
+      const Real nu = Real(0.5) * p.mean_free_path * vth;
+      const Real s = p.grain_size;
+      const Real re = 2 * s * dv / nu;
+      if (re < 1) return Real(2) / 9 * p.grain_density * s * s / (nu * rho);
+      const Real cd = re < 800 ? 24 * std::pow(re, Real(-0.6)) : 24 * std::pow(Real(800), Real(-0.6));
+      return 8 * p.grain_density * s / (3 * cd * rho * dv);
+    }
     case DragLaw::ConstantTs:
     default: return p.ts;
   }

@@ -8,7 +8,7 @@
 namespace mote {
 
 enum class DustMethod { None, TwoFluid, OneFluid, TerminalVelocity, HeavyFluid };
-enum class DragLaw { ConstantK, ConstantTs, Epstein };
+enum class DragLaw { ConstantK, ConstantTs, Epstein, Stokes, PowerLaw };
 
 struct DustParams {
   DustMethod method = DustMethod::None;
@@ -16,7 +16,10 @@ struct DustParams {
   Real K = 1;                 // constant drag coefficient (DragLaw::ConstantK)
   Real ts = Real(0.1);        // constant stopping time (DragLaw::ConstantTs)
   Real grain_size = 1;        // Epstein: grain radius s (code units)
-  Real grain_density = 1;     // Epstein: intrinsic grain density (code units)
+  Real grain_density = 1;     // Epstein, Stokes: intrinsic grain density (code units)
+  bool kwok = true;           // Epstein: supersonic correction sqrt(1 + 9 pi dv^2/(128 c_s^2)) (Kwok 1975)
+  Real mean_free_path = 1;    // Stokes: gas mean free path lambda (kinematic viscosity lambda v_th / 2)
+  Real power = 1;             // PowerLaw: K = K0 |dv|^power (test law with a closed-form dusty box)
   bool sqrt_rho_eps = true;   // TVA: evolve s = sqrt(eps rho) (eps >= 0 by construction), else eps
   Real c_drag = Real(0.9);    // two-fluid explicit drag: dt < c_drag min t_s
   Real c_diff = Real(0.2);    // TVA time step: dt < c_diff h^2 / (eps t_s c_s^2); 0.5 (ndspmhd) is unstable

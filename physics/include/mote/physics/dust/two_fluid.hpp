@@ -42,7 +42,6 @@ struct TwoFluidDragFunctor {
   const Real* h;
   const Real* rho;
   const Real* cs;
-  const Real* u;               // gas energy (null when not evolved): the heating goes to the gas
   const std::int8_t* type;     // 1 gas, 7 dust
   const std::uint64_t* off;
   const LocalIndex* nbr;
@@ -78,10 +77,14 @@ struct TwoFluidDragFunctor {
       const Real Dk = sigma_d * hinvd * q * q * K::f(q);
       const Real rhog = rho[g], rhod = gas_a ? rho[b] : rho[a];
       const Real rhomix = rhog + rhod;
-      const Real ts = dust::stopping_time(dust, rhomix, rhod / rhomix, cs[g]);
+      Real vdotr = 0, dv2 = 0;
+      for (int d = 0; d < D; ++d) {
+        const Real dvd = v[d][a] - v[d][b];
+        vdotr += dvd * dx[d];
+        dv2 += dvd * dvd;
+      }
+      const Real ts = dust::stopping_time(dust, rhomix, rhod / rhomix, cs[g], std::sqrt(dv2));
       tmin = ts < tmin ? ts : tmin;
-      Real vdotr = 0;
-      for (int d = 0; d < D; ++d) vdotr += (v[d][a] - v[d][b]) * dx[d];
       vdotr *= rinv;
       const Real coef = Real(D) * m[b] * Dk / (rhomix * ts);
       for (int d = 0; d < D; ++d) fa[d] -= coef * vdotr * dx[d] * rinv;
