@@ -182,6 +182,25 @@ class HydroSolver final : public Solver {
       dg.ekin_dust = sum("diag::sums", [&](std::size_t i) { return ty[i] == 7 ? ke(i) : 0.0; });
     }
     if (eps) {
+      // gas and dust kinetic energy with v_g = v - eps Dv, v_d = v + (1 - eps) Dv (Dv = 0 unless full)
+      const Real* dv[D] = {};
+      const bool full = f_.deltav.valid();
+      if (full)
+        for (int d = 0; d < D; ++d) dv[d] = ps_.data(f_.deltav, d);
+      auto vphase = [&](std::size_t i, int d, bool dust) {
+        const double dvi = full ? double(dv[d][i]) : 0.0;
+        return double(v[d][i]) + (dust ? (1 - eps[i]) * dvi : -eps[i] * dvi);
+      };
+      dg.ekin_gas = sum("diag::sums", [&](std::size_t i) {
+        double v2 = 0;
+        for (int d = 0; d < D; ++d) v2 += vphase(i, d, false) * vphase(i, d, false);
+        return 0.5 * m[i] * (1 - eps[i]) * v2;
+      });
+      dg.ekin_dust = sum("diag::sums", [&](std::size_t i) {
+        double v2 = 0;
+        for (int d = 0; d < D; ++d) v2 += vphase(i, d, true) * vphase(i, d, true);
+        return 0.5 * m[i] * eps[i] * v2;
+      });
       dg.dust_mass = sum("diag::sums", [&](std::size_t i) { return double(m[i]) * eps[i]; });
       dg.eps_min = parallel_reduce<Min<double>>(ex_, "diag::sums", n, [&](std::size_t i, double& s) { s = std::min(s, double(eps[i])); });
       dg.eps_max = parallel_reduce<Max<double>>(ex_, "diag::sums", n, [&](std::size_t i, double& s) { s = std::max(s, double(eps[i])); });

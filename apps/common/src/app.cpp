@@ -196,7 +196,7 @@ class EvLog {
     if (!append || !exists) {
       std::vector<const char*> cols = {"time", "ekin", "etherm", "epot", "etot", "totmom", "angmom",
                                        "rhomax", "rhomean", "dt", "alphamax", "mass"};
-      if (dust_) cols.insert(cols.end(), {"dustmass", "epsmin", "epsmax"});
+      if (dust_) cols.insert(cols.end(), {"dustmass", "epsmin", "epsmax", "ekin_gas", "ekin_dust"});
       os_ << "#";
       int k = 1;
       for (const char* c : cols)
@@ -209,7 +209,7 @@ class EvLog {
     const double v[] = {d.time, d.ekin, d.etherm, d.epot, d.etot, d.totmom, d.angmom, d.rhomax, d.rhomean, d.dt, d.alphamax, d.mass};
     for (double x : v) os_ << " " << std::setw(17) << x;
     if (dust_)
-      for (double x : {d.dust_mass, d.eps_min, d.eps_max}) os_ << " " << std::setw(17) << x;
+      for (double x : {d.dust_mass, d.eps_min, d.eps_max, d.ekin_gas, d.ekin_dust}) os_ << " " << std::setw(17) << x;
     os_ << "\n";
   }
   void flush() { os_.flush(); }
@@ -350,7 +350,7 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
       if (format == "phantom" || format == "both") io::write_phantom_native(snapshot_name(cl.out_dir, prefix, k, ""), snap);
       solver->force_rebuild();
     };
-    EvLog ev(cl.out_dir + "/" + prefix + ".ev", !cl.restart_from.empty(), solver->dust().one_fluid());
+    EvLog ev(cl.out_dir + "/" + prefix + ".ev", !cl.restart_from.empty(), solver->dust().method != DustMethod::None);
     if (cl.restart_from.empty()) {
       write_snap(isnap++);
       ev.write(solver->diagnostics());

@@ -35,6 +35,15 @@ io::Snapshot make_snapshot(const Solver& solver, const std::string& scene_toml) 
   snap.header_int["nstep"] = solver.nsteps();
   snap.header_int["isink"] = 0;
   snap.header_int["ieos"] = p.eos == Eos::Adiabatic ? 2 : (p.eos == Eos::Isothermal ? 1 : 3);
+  const DustParams& dp = solver.dust();
+  if (dp.method != DustMethod::None) {
+    // grain properties (Phantom's header names), the method and the drag law
+    snap.header_real["grainsize"] = dp.grain_size;
+    snap.header_real["graindens"] = dp.grain_density;
+    snap.header_string["dust_method"] = dust_method_name(dp.method);
+    snap.header_int["ndustsmall"] = dp.one_fluid() ? 1 : 0;
+    snap.header_int["ndustlarge"] = dp.two_fluid() ? 1 : 0;
+  }
   {
     std::vector<double> lo = solver.box_lo(), hi = solver.box_hi();
     std::vector<bool> per = solver.box_periodic();
