@@ -10,7 +10,9 @@ function(mote_gtest name label)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main mote_flags)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+  # passive OpenMP waits: the x4 spaces oversubscribe CI's two cores (busy-waiting threads slow
+  # tiny problems by 10-100x); results are the same bits either way
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=passive)
 endfunction()
 
 mote_gtest(test_config unit test_config.cpp)

@@ -188,6 +188,57 @@ TEST_P(DustTest, DustyBoxOneFluid) {
   }
 }
 
+// Implicit two-fluid drag: the time step is free of t_s (K = 100 reaches t_s in one step,
+// K = 1e4 runs 100 t_s in a few steps) and Delta v follows the closed form within 5e-4 of Delta v0
+// (M6; measured 6.8e-5 at K = 1, 3e-4 with one step of dt = t_s at K = 100); K = 1e4 relaxes to
+// zero without overshoot.
+TEST_P(DustTest, DustyBoxTwoFluidImplicit) {
+  for (double K : {1.0, 100.0, 1e4}) {
+    const auto spec = problems::dustybox_spec();
+    const auto sc = config::Scene::load(app::make_schema(spec), "",
+                                        {"dust.drag_integration=implicit", "dust.K=" + std::to_string(K), "kernel.type=M6"});
+    auto s = make_solver(spec.configure(sc), ex);
+    spec.setup(*s, sc);
+    s->initialise();
+    const exact::DustyBox box = problems::dustybox_exact(sc);
+    const double ts = 0.5 / K;
+    double worst = 0;
+    for (double frac : {0.5, 1.0, 100.0}) {
+      if (K < 10 && frac > 10) break;  // the long relaxation only where t_s is below the Courant step
+      while (s->time() < frac * ts - 1e-12 * ts) {
+        s->step(frac * ts - s->time());
+        ASSERT_GE(problems::dustybox_delta_v(*s), -1e-9);  // never overshoots past zero (beyond round-off)
+      }
+      worst = std::max(worst, std::fabs(problems::dustybox_delta_v(*s) - exact::dustybox_delta_v(box, s->time())));
+    }
+    std::printf("dustybox two-fluid implicit K=%g: max |dv - exact|/dv0 %.2e in %lld steps\n", K, worst, s->nsteps());
+    EXPECT_LT(worst, 5e-4) << "K = " << K;
+    if (K > 1) {
+      EXPECT_LT(s->nsteps(), 120);
+    }
+  }
+}
+
+// Implicit drag on the dusty wave at K = 1000 (t_s = 5e-4, 256 particles per wavelength): stable
+// at the Courant step (3x fewer steps than explicit), and no more damped than the explicit
+// scheme (kinetic energy at t = 1 measured 0.79 of exact, explicit 0.64: both still over-damped,
+// as the implicit update lifts the time-step limit, not the resolution limit h < c_s t_s).
+TEST_P(DustTest, DustyWaveTwoFluidImplicit) {
+  auto run = [&](const char* integ) {
+    auto r = app::run_in_memory(problems::dustywave_spec(),
+                                {"dust.method=two_fluid", "dust.K=1000", "setup.nx=256", std::string("dust.drag_integration=") + integ}, ex);
+    const problems::DustyWaveNorms e = problems::dustywave_errors(*r.solver, r.scene);
+    std::printf("dustywave two-fluid %s K=1000: E/E_exact %.3f, v_gas %.4f, %lld steps\n", integ, e.ekin / e.ekin_exact,
+                e.v_gas, r.solver->nsteps());
+    return std::make_pair(e, r.solver->nsteps());
+  };
+  const auto [ex_e, ex_n] = run("explicit");
+  const auto [im_e, im_n] = run("implicit");
+  EXPECT_LT(im_n * 2, ex_n);
+  EXPECT_GE(im_e.ekin / im_e.ekin_exact, ex_e.ekin / ex_e.ekin_exact - 0.02);
+  EXPECT_LT(im_e.v_gas, 0.1);
+}
+
 // Velocity-dependent drag laws in the dusty box against their closed forms (PHYSICS.md section 7):
 // the power law K = K0 |dv| and Epstein with the Kwok supersonic correction (dv0 = 3 c_s), at
 // t = 0.25, 0.5, 1 and 2 times rho_*/K0. Full one fluid with M6: within 1e-4 of dv0 (measured

@@ -27,12 +27,14 @@ std::string num(double x) {
 }
 
 TEST_P(DustExtremesTest, DustyBox) {
-  for (const char* method : {"two_fluid", "one_fluid"})
+  for (const char* method : {"two_fluid", "two_fluid_implicit", "one_fluid"})
   for (double K : {1e-6, 1e-3, 1.0, 1e3, 1e6})
     for (double eps : {1e-6, 0.5, 0.99}) {
       SCOPED_TRACE(std::string(method) + ", K = " + num(K) + ", eps = " + num(eps));
       auto run = app::run_in_memory(problems::dustybox_spec(),
-                                    {std::string("dust.method=") + method, "dust.K=" + num(K), "setup.rho_g=" + num(1 - eps),
+                                    {std::string("dust.method=") + (std::string(method) == "one_fluid" ? "one_fluid" : "two_fluid"),
+                                     std::string("dust.drag_integration=") + (std::string(method) == "two_fluid_implicit" ? "implicit" : "explicit"),
+                                     "dust.K=" + num(K), "setup.rho_g=" + num(1 - eps),
                                      "setup.rho_d=" + num(eps), "setup.nx=16", "run.nmax=30", "run.tmax=1e30"},
                                     ex);
       const Diagnostics d = run.solver->diagnostics();

@@ -13,4 +13,4 @@ if(TARGET mote_flags)
 endif()
 gtest_discover_tests(mote_unit_tests
   DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS unit)
+  PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=passive)

@@ -64,6 +64,7 @@ class HydroSolver final : public Solver {
     }
     if (dust_.two_fluid()) {
       f_.tstop = ps_.add_field({"tstop", 1, true, false});  // smallest pair stopping time
+      if (dust_.implicit_drag) drag_rate_ = ps_.add_field({"dragrate", 1, false, false});
       sigma_drag_ = visit_kernel(p_.kernel, [](auto kern) { return Real(double_hump_norm<decltype(kern)>(D)); });
     }
   }
@@ -279,6 +280,7 @@ class HydroSolver final : public Solver {
       parallel_for(ex_, "step::kick", n, [=](std::size_t i) {
         for (int d = 0; d < D; ++d) v[d][i] += hdt * a[d][i];
       });
+      if (drag_rate_.valid()) implicit_drag(hdt);
     }
     if (f_.u.valid()) {
       Real* u = ps_.data(f_.u);
@@ -600,6 +602,39 @@ class HydroSolver final : public Solver {
     });
   }
 
+  // Implicit two-fluid drag over tau (ImplicitDragFunctor): rates, then the update into vpred
+  // (free during a kick), copied back into v.
+  void implicit_drag(Real tau) {
+    const std::size_t n = ps_.size();
+    visit_kernel(p_.kernel, [&](auto kern) {
+      ImplicitDragFunctor<D, decltype(kern)> fn;
+      for (int d = 0; d < D; ++d) {
+        fn.x[d] = ps_.data(f_.x, d);
+        fn.v[d] = ps_.data(f_.v, d);
+        fn.vnew[d] = ps_.data(f_.vpred, d);
+      }
+      fn.m = ps_.data(f_.m);
+      fn.h = ps_.data(f_.h);
+      fn.rho = ps_.data(f_.rho);
+      fn.cs = ps_.data(f_.cs);
+      fn.type = ps_.itype.data();
+      fn.off = list_.offsets();
+      fn.nbr = list_.indices();
+      fn.box = box_;
+      fn.dust = dust_;
+      fn.sigma_d = sigma_drag_;
+      fn.tau = tau;
+      fn.rate = ps_.data(drag_rate_);
+      fn.u = f_.u.valid() ? ps_.data(f_.u) : nullptr;
+      fn.tsmin = ps_.data(f_.tstop);
+      fn.rate_pass = true;
+      parallel_for(ex_, "dust::drag_implicit", n, fn);
+      fn.rate_pass = false;
+      parallel_for(ex_, "dust::drag_implicit", n, fn);
+    });
+    for (int d = 0; d < D; ++d) std::copy(ps_.data(f_.vpred, d), ps_.data(f_.vpred, d) + n, ps_.data(f_.v, d));
+  }
+
   // Two-fluid drag between gas and dust particles, added to the hydro accelerations.
   void drag_loop() {
     visit_kernel(p_.kernel, [&](auto kern) {
@@ -631,7 +666,7 @@ class HydroSolver final : public Solver {
       case DustMethod::None: force_loop<DustTerms::None>(); break;
       case DustMethod::TwoFluid:
         force_loop<DustTerms::None>();
-        drag_loop();
+        if (!dust_.implicit_drag) drag_loop();  // implicit: applied in the kicks instead
         break;
       case DustMethod::HeavyFluid: force_loop<DustTerms::HeavyFluid>(); break;
       case DustMethod::OneFluid: force_loop<DustTerms::Full>(); break;
@@ -702,7 +737,7 @@ class HydroSolver final : public Solver {
       }
       s = std::min(s, dti);
     });
-    if (dust_.two_fluid()) {
+    if (dust_.two_fluid() && !dust_.implicit_drag) {
       const Real* ts = ps_.data(f_.tstop);
       const double tsmin = parallel_reduce<Min<double>>(ex_, "dust::timestep", n,
                                                         [=](std::size_t i, double& s) { s = std::min(s, double(ts[i])); });
@@ -748,6 +783,7 @@ class HydroSolver final : public Solver {
   HydroParams p_;
   DustParams dust_;
   Real sigma_drag_ = 0;  // double-hump normalisation (two-fluid)
+  FieldRef drag_rate_;   // implicit two-fluid drag: relaxation rate per particle
   ExternalForces ext_;
   ExecutionSpace ex_;
   bool fixed_;

@@ -55,6 +55,8 @@ void add_common_keys(config::Schema& s, const CommonDefaults& df) {
   s.add_string("dust.method", df.dust_method,
                "dust method: none, two_fluid (dust particles, explicit drag), one_fluid (full, with Delta v), tva (terminal-velocity approximation), heavy (zeroth order, eps advected)",
                {"none", "two_fluid", "one_fluid", "tva", "heavy"});
+  s.add_string("dust.drag_integration", "explicit", "two_fluid: explicit drag (dt < c_drag t_s) or implicit (any dt)",
+               {"explicit", "implicit"});
   s.add_real("dust.c_drag", 0.9, "", "two_fluid explicit drag time step: dt < c_drag min t_s", above(0.0), at_most(1.0));
   s.add_string("dust.variable", "sqrt_rho_eps", "tva: evolve s = sqrt(eps rho) (eps >= 0 by construction) or eps", {"sqrt_rho_eps", "eps"});
   s.add_string("dust.drag", df.drag, "drag law", {"constant_K", "constant_ts", "epstein", "stokes", "power_law"});
@@ -107,6 +109,7 @@ SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
                   : dm == "one_fluid" ? DustMethod::OneFluid
                                       : DustMethod::None;
   c.dust.c_drag = sc.get_real("dust.c_drag");
+  c.dust.implicit_drag = sc.get_string("dust.drag_integration") == "implicit";
   c.dust.sqrt_rho_eps = sc.get_string("dust.variable") == "sqrt_rho_eps";
   const std::string dl = sc.get_string("dust.drag");
   c.dust.drag = dl == "constant_K"  ? DragLaw::ConstantK

@@ -1,6 +1,6 @@
 // Parameters of the dust module: the method chosen per scene (none, two-fluid with explicit drag,
-// full one fluid with Delta v, terminal-velocity approximation, heavy fluid; implicit two-fluid
-// drag is a later piece), the drag law and
+// full one fluid with Delta v, terminal-velocity approximation, heavy fluid; two-fluid drag
+// explicit or implicit), the drag law and
 // the grain properties (PHYSICS.md sections 2-5).
 #pragma once
 #include "mote/core/types.hpp"
@@ -22,6 +22,7 @@ struct DustParams {
   Real power = 1;             // PowerLaw: K = K0 |dv|^power (test law with a closed-form dusty box)
   bool sqrt_rho_eps = true;   // TVA: evolve s = sqrt(eps rho) (eps >= 0 by construction), else eps
   Real c_drag = Real(0.9);    // two-fluid explicit drag: dt < c_drag min t_s
+  bool implicit_drag = false; // two-fluid: drag as an implicit operator in the kicks (no dt < t_s)
   Real c_diff = Real(0.2);    // TVA time step: dt < c_diff h^2 / (eps t_s c_s^2); 0.5 (ndspmhd) is unstable
                               // with the kick-drift-kick update on the 1D dusty wave at K = 1
 

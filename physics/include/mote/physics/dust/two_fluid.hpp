@@ -97,3 +97,129 @@ struct TwoFluidDragFunctor {
 };
 
 }  // namespace mote
+
+namespace mote {
+
+namespace detail {
+// Largest eigenvalue of a symmetric D x D matrix given by its upper triangle
+// (1D: a00; 2D: a00 a01 a11; 3D: a00 a01 a02 a11 a12 a22), closed form (Smith 1961 in 3D).
+template <int D>
+MOTE_INLINE Real max_eigenvalue(const Real* m) {
+  if constexpr (D == 1) {
+    return m[0];
+  } else if constexpr (D == 2) {
+    const Real h = Real(0.5) * (m[0] - m[2]);
+    return Real(0.5) * (m[0] + m[2]) + std::sqrt(h * h + m[1] * m[1]);
+  } else {
+    const Real a00 = m[0], a01 = m[1], a02 = m[2], a11 = m[3], a12 = m[4], a22 = m[5];
+    const Real p1 = a01 * a01 + a02 * a02 + a12 * a12;
+    const Real q = (a00 + a11 + a22) / 3;
+    if (p1 <= 0) return std::fmax(a00, std::fmax(a11, a22));
+    const Real b00 = a00 - q, b11 = a11 - q, b22 = a22 - q;
+    const Real p = std::sqrt((b00 * b00 + b11 * b11 + b22 * b22 + 2 * p1) / 6);
+    const Real det = b00 * (b11 * b22 - a12 * a12) - a01 * (a01 * b22 - a12 * a02) + a02 * (a01 * a12 - b11 * a02);
+    Real r = det / (2 * p * p * p);
+    r = r < -1 ? Real(-1) : (r > 1 ? Real(1) : r);
+    return q + 2 * p * std::cos(std::acos(r) / 3);
+  }
+}
+}  // namespace detail
+
+// Implicit two-fluid drag, applied as an operator over each half kick tau (PHYSICS.md section 2,
+// in the spirit of Lorén-Aguilar & Bate 2014): every pair's explicit change is multiplied by
+// phi(Lambda tau) = (1 - e^{-Lambda tau}) / (Lambda tau), with Lambda the larger of the two
+// particles' relaxation rates (the largest eigenvalue of sum_b w_ab (m_a + m_b) r r^T). The
+// factor is symmetric in the pair, so momentum is conserved pairwise; the relative velocity of a
+// uniform mixture decays exactly as e^{-tau/t_s}; and no pair can overshoot, so any tau >> t_s is
+// stable. Pass 1 (rate) computes Lambda_a, pass 2 (update) the new velocities and the heating.
+template <int D, class K>
+struct ImplicitDragFunctor {
+  const Real* x[D];
+  const Real* v[D];            // velocities before the drag operator
+  const Real* m;
+  const Real* h;
+  const Real* rho;
+  const Real* cs;
+  const std::int8_t* type;
+  const std::uint64_t* off;
+  const LocalIndex* nbr;
+  Box<D> box;
+  DustParams dust;
+  Real sigma_d;
+  Real tau;
+  bool rate_pass;              // true: write rate[a]; false: write vnew, add to u
+  Real* rate;                  // Lambda_a (written in pass 1, read in pass 2)
+  Real* vnew[D];
+  Real* u;                     // gas energy, may be null
+  Real* tsmin;
+
+  // w_ab = nu D_ab / ((rho_a + rho_b) t_s): the explicit pair acceleration of a is -w m_b (v_ab.r) r
+  MOTE_INLINE bool pair(std::size_t a, LocalIndex b, Real* rhat, Real& w, Real& vdotr, Real& ts) const {
+    const bool gas_a = type[a] == 1;
+    const LocalIndex g = gas_a ? static_cast<LocalIndex>(a) : b;
+    const Real hg = h[g];
+    Real r2 = 0;
+    for (int d = 0; d < D; ++d) {
+      rhat[d] = box.wrap_dx(d, x[d][a] - x[d][b]);
+      r2 += rhat[d] * rhat[d];
+    }
+    const Real rmax = K::radius * hg;
+    if (r2 >= rmax * rmax || r2 <= 0) return false;
+    const Real r = std::sqrt(r2), rinv = 1 / r, q = r / hg;
+    Real hinvd = 1 / hg;
+    for (int d = 1; d < D; ++d) hinvd /= hg;
+    const Real Dk = sigma_d * hinvd * q * q * K::f(q);
+    const Real rhog = rho[g], rhod = gas_a ? rho[b] : rho[a], rhomix = rhog + rhod;
+    Real dv2 = 0;
+    vdotr = 0;
+    for (int d = 0; d < D; ++d) {
+      rhat[d] *= rinv;
+      const Real dvd = v[d][a] - v[d][b];
+      vdotr += dvd * rhat[d];
+      dv2 += dvd * dvd;
+    }
+    ts = dust::stopping_time(dust, rhomix, rhod / rhomix, cs[g], std::sqrt(dv2));
+    w = Real(D) * Dk / (rhomix * ts);
+    return true;
+  }
+
+  MOTE_INLINE static Real phi(Real x) { return x < Real(1e-6) ? 1 - Real(0.5) * x : (1 - std::exp(-x)) / x; }
+
+  MOTE_INLINE void operator()(std::size_t a) const {
+    const bool gas_a = type[a] == 1;
+    Real mat[D * (D + 1) / 2] = {};
+    Real dva[D] = {};
+    Real heat = 0, tmin = std::numeric_limits<Real>::max();
+    for (std::uint64_t k = off[a]; k < off[a + 1]; ++k) {
+      const LocalIndex b = nbr[k];
+      if ((type[b] == 1) == gas_a) continue;
+      Real rhat[D], w, vdotr, ts;
+      if (!pair(a, b, rhat, w, vdotr, ts)) continue;
+      if (rate_pass) {
+        const Real c = w * (m[a] + m[b]);
+        int idx = 0;
+        for (int i = 0; i < D; ++i)
+          for (int j = i; j < D; ++j) mat[idx++] += c * rhat[i] * rhat[j];
+        tmin = ts < tmin ? ts : tmin;
+      } else {
+        const Real lam = rate[a] > rate[b] ? rate[a] : rate[b];
+        const Real f = phi(lam * tau);
+        const Real dv = -tau * w * m[b] * vdotr * f;
+        for (int d = 0; d < D; ++d) dva[d] += dv * rhat[d];
+        if (gas_a) {
+          const Real s = tau * w * (m[a] + m[b]) * f;  // fraction of the pair's relative speed removed
+          heat += tau * w * m[b] * vdotr * vdotr * f * (1 - Real(0.5) * s);
+        }
+      }
+    }
+    if (rate_pass) {
+      rate[a] = detail::max_eigenvalue<D>(mat);
+      tsmin[a] = tmin;
+    } else {
+      for (int d = 0; d < D; ++d) vnew[d][a] = v[d][a] + dva[d];
+      if (u && gas_a) u[a] += heat;
+    }
+  }
+};
+
+}  // namespace mote
