@@ -55,18 +55,7 @@ int main(int argc, char** argv) {
       auto s = make_solver(spec.configure(sc), ex);
       spec.setup(*s, sc);
       s->initialise();
-      const exact::DustyWaveSolution exsol = exact::solve_dustywave([&] {
-        exact::DustyWave w;
-        w.rho_g0 = sc.get_real("setup.rho_g");
-        w.rho_d0 = sc.get_real("setup.rho_d");
-        w.cs = sc.get_real("hydro.cs");
-        w.K = sc.get_real("dust.K");
-        const double A = sc.get_real("setup.amplitude");
-        w.amp_vg = w.amp_vd = A;
-        w.amp_rhog = A * w.rho_g0;
-        w.amp_rhod = A * w.rho_d0;
-        return w;
-      }());
+      const exact::DustyWaveSolution exsol = exact::solve_dustywave(problems::dustywave_exact(sc));
       const double tmax = sc.get_real("run.tmax");
       const int nsample = 100;
       const auto t0 = std::chrono::steady_clock::now();

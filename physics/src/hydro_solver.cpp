@@ -602,31 +602,37 @@ class HydroSolver final : public Solver {
     });
   }
 
+  // The inputs both two-fluid drag functors share (same member names), with velocities v.
+  template <class F>
+  void fill_drag_inputs(F& fn, FieldRef v) {
+    for (int d = 0; d < D; ++d) {
+      fn.x[d] = ps_.data(f_.x, d);
+      fn.v[d] = ps_.data(v, d);
+    }
+    fn.m = ps_.data(f_.m);
+    fn.h = ps_.data(f_.h);
+    fn.rho = ps_.data(f_.rho);
+    fn.cs = ps_.data(f_.cs);
+    fn.type = ps_.itype.data();
+    fn.off = list_.offsets();
+    fn.nbr = list_.indices();
+    fn.box = box_;
+    fn.dust = dust_;
+    fn.sigma_d = sigma_drag_;
+    fn.tsmin = ps_.data(f_.tstop);
+  }
+
   // Implicit two-fluid drag over tau (ImplicitDragFunctor): rates, then the update into vpred
   // (free during a kick), copied back into v.
   void implicit_drag(Real tau) {
     const std::size_t n = ps_.size();
     visit_kernel(p_.kernel, [&](auto kern) {
       ImplicitDragFunctor<D, decltype(kern)> fn;
-      for (int d = 0; d < D; ++d) {
-        fn.x[d] = ps_.data(f_.x, d);
-        fn.v[d] = ps_.data(f_.v, d);
-        fn.vnew[d] = ps_.data(f_.vpred, d);
-      }
-      fn.m = ps_.data(f_.m);
-      fn.h = ps_.data(f_.h);
-      fn.rho = ps_.data(f_.rho);
-      fn.cs = ps_.data(f_.cs);
-      fn.type = ps_.itype.data();
-      fn.off = list_.offsets();
-      fn.nbr = list_.indices();
-      fn.box = box_;
-      fn.dust = dust_;
-      fn.sigma_d = sigma_drag_;
+      fill_drag_inputs(fn, f_.v);
+      for (int d = 0; d < D; ++d) fn.vnew[d] = ps_.data(f_.vpred, d);
       fn.tau = tau;
       fn.rate = ps_.data(drag_rate_);
       fn.u = f_.u.valid() ? ps_.data(f_.u) : nullptr;
-      fn.tsmin = ps_.data(f_.tstop);
       fn.rate_pass = true;
       parallel_for(ex_, "dust::drag_implicit", n, fn);
       fn.rate_pass = false;
@@ -639,23 +645,9 @@ class HydroSolver final : public Solver {
   void drag_loop() {
     visit_kernel(p_.kernel, [&](auto kern) {
       TwoFluidDragFunctor<D, decltype(kern)> fn;
-      for (int d = 0; d < D; ++d) {
-        fn.x[d] = ps_.data(f_.x, d);
-        fn.v[d] = ps_.data(f_.vpred, d);
-        fn.acc[d] = ps_.data(f_.a, d);
-      }
-      fn.m = ps_.data(f_.m);
-      fn.h = ps_.data(f_.h);
-      fn.rho = ps_.data(f_.rho);
-      fn.cs = ps_.data(f_.cs);
-      fn.type = ps_.itype.data();
-      fn.off = list_.offsets();
-      fn.nbr = list_.indices();
-      fn.box = box_;
-      fn.dust = dust_;
-      fn.sigma_d = sigma_drag_;
+      fill_drag_inputs(fn, f_.vpred);
+      for (int d = 0; d < D; ++d) fn.acc[d] = ps_.data(f_.a, d);
       fn.dudt = f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr;
-      fn.tsmin = ps_.data(f_.tstop);
       parallel_for(ex_, "dust::drag", ps_.size(), fn);
     });
   }

@@ -173,6 +173,26 @@ void add_particles(Solver& s, const std::vector<std::vector<double>>& points, do
   }
 }
 
+void add_dust_lattice(Solver& s, const std::vector<double>& lo, const std::vector<double>& hi, double dx,
+                      double mass, double h) {
+  std::vector<double> l = lo, u = hi;
+  for (int d = 0; d < s.dim(); ++d) {
+    l[d] += 0.5 * dx;
+    u[d] += 0.5 * dx;
+  }
+  ParticleSet& ps = s.particles();
+  const std::size_t first = ps.size();
+  add_particles(s, cubic_lattice(s.dim(), l, u, dx), mass, h);
+  const std::vector<double> blo = s.box_lo(), bhi = s.box_hi();
+  for (std::size_t i = first; i < ps.size(); ++i) {
+    ps.itype[i] = 7;
+    for (int d = 0; d < s.dim(); ++d) {
+      Real& x = ps.data(s.fields().x, d)[i];
+      if (x >= bhi[d]) x -= static_cast<Real>(bhi[d] - blo[d]);
+    }
+  }
+}
+
 std::string source_dir() { return MOTE_SOURCE_DIR; }
 
 void plot_profile(const std::string& csv, const std::string& png, const std::string& title,

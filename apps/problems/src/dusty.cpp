@@ -14,8 +14,9 @@ using config::above;
 
 namespace {
 constexpr double two_pi = 6.283185307179586;
+}  // namespace
 
-exact::DustyWave dustywave_of(const config::Scene& sc) {
+exact::DustyWave dustywave_exact(const config::Scene& sc) {
   exact::DustyWave w;
   w.rho_g0 = sc.get_real("setup.rho_g");
   w.rho_d0 = sc.get_real("setup.rho_d");
@@ -27,7 +28,6 @@ exact::DustyWave dustywave_of(const config::Scene& sc) {
   w.amp_rhod = A * w.rho_d0;
   return w;
 }
-}  // namespace
 
 app::AppSpec dustywave_spec() {
   app::AppSpec spec;
@@ -78,13 +78,7 @@ app::AppSpec dustywave_spec() {
     };
     if (s.dust().two_fluid()) {
       app::add_particles(s, app::cubic_lattice(1, {0.0}, {1.0}, dx), rg * dx, hfact * dx);
-      const std::size_t ngas = ps.size();
-      // dust lattice offset by half a spacing
-      app::add_particles(s, app::cubic_lattice(1, {0.5 * dx}, {1.0 + 0.5 * dx}, dx), rd * dx, hfact * dx);
-      for (std::size_t i = ngas; i < ps.size(); ++i) {
-        ps.itype[i] = 7;
-        if (ps.data(f.x, 0)[i] >= 1) ps.data(f.x, 0)[i] -= 1;
-      }
+      app::add_dust_lattice(s, {0.0}, {1.0}, dx, rd * dx, hfact * dx);
       perturb(0);
     } else {
       const double rho0 = rg + rd;
@@ -109,7 +103,7 @@ DustyWaveNorms dustywave_errors(const Solver& solver, const config::Scene& sc, c
   Solver& s = const_cast<Solver&>(solver);
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
-  const exact::DustyWaveSolution ex = exact::solve_dustywave(dustywave_of(sc));
+  const exact::DustyWaveSolution ex = exact::solve_dustywave(dustywave_exact(sc));
   const double t = s.time(), A = sc.get_real("setup.amplitude");
   const double rg0 = ex.wave.rho_g0, rd0 = ex.wave.rho_d0;
   const bool two = s.dust().two_fluid(), full = s.dust().full_one_fluid();
@@ -331,20 +325,8 @@ app::AppSpec dustybox_spec() {
       return;
     }
     app::add_particles(s, app::cubic_lattice(dim, s.box_lo(), s.box_hi(), dx), rg * vol, hfact * dx);
-    const std::size_t ngas = ps.size();
-    std::vector<double> lo = s.box_lo(), hi = s.box_hi();
-    for (int d = 0; d < dim; ++d) {
-      lo[d] += 0.5 * dx;
-      hi[d] += 0.5 * dx;
-    }
-    app::add_particles(s, app::cubic_lattice(dim, lo, hi, dx), rd * vol, hfact * dx);
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      const bool dust = i >= ngas;
-      ps.itype[i] = dust ? 7 : 1;
-      for (int d = 0; d < dim; ++d)
-        if (ps.data(f.x, d)[i] >= 1) ps.data(f.x, d)[i] -= 1;
-      ps.data(f.v, 0)[i] = static_cast<Real>(dust ? vd0 : vg0);
-    }
+    app::add_dust_lattice(s, s.box_lo(), s.box_hi(), dx, rd * vol, hfact * dx);
+    for (std::size_t i = 0; i < ps.size(); ++i) ps.data(f.v, 0)[i] = static_cast<Real>(ps.itype[i] == 7 ? vd0 : vg0);
   };
   spec.analyse = [](Solver& s, const config::Scene& sc, const std::string&) {
     const exact::DustyBox box = dustybox_exact(sc);
@@ -450,13 +432,8 @@ app::AppSpec dustyshock_spec() {
     app::add_particles(s, app::cubic_lattice(1, {-1.0}, {0.0}, dxl), mgas, hfact * dxl);
     app::add_particles(s, app::cubic_lattice(1, {0.0}, {1.0}, dxr), mgas, hfact * dxr);
     if (two) {
-      const std::size_t ngas = ps.size();
-      app::add_particles(s, app::cubic_lattice(1, {-1.0 + 0.5 * dxl}, {0.5 * dxl}, dxl), d2g * rl * dxl, hfact * dxl);
-      app::add_particles(s, app::cubic_lattice(1, {0.5 * dxr}, {1.0 + 0.5 * dxr}, dxr), d2g * rl * dxl, hfact * dxr);
-      for (std::size_t i = ngas; i < ps.size(); ++i) {
-        ps.itype[i] = 7;
-        if (ps.data(f.x, 0)[i] >= 1) ps.data(f.x, 0)[i] -= 2;
-      }
+      app::add_dust_lattice(s, {-1.0}, {0.0}, dxl, d2g * rl * dxl, hfact * dxl);
+      app::add_dust_lattice(s, {0.0}, {1.0}, dxr, d2g * rl * dxl, hfact * dxr);
     } else {
       for (std::size_t i = 0; i < ps.size(); ++i) ps.data(f.eps)[i] = static_cast<Real>(d2g / (1 + d2g));
     }

@@ -138,20 +138,7 @@ app::AppSpec box_spec() {
     const HydroFields& f = s.fields();
     if (one)
       for (std::size_t i = 0; i < ps.size(); ++i) ps.data(f.eps)[i] = static_cast<Real>(d2g / (1 + d2g));
-    if (two && d2g > 0) {
-      const std::size_t ngas = ps.size();
-      std::vector<double> lo = s.box_lo(), hi = s.box_hi();
-      for (int d = 0; d < 3; ++d) {
-        lo[d] += 0.5 * dx;
-        hi[d] += 0.5 * dx;
-      }
-      app::add_particles(s, app::cubic_lattice(3, lo, hi, dx), d2g * dx * dx * dx, s.params().hfact * dx);
-      for (std::size_t i = ngas; i < ps.size(); ++i) {
-        ps.itype[i] = 7;
-        for (int d = 0; d < 3; ++d)
-          if (ps.data(f.x, d)[i] >= 1) ps.data(f.x, d)[i] -= 1;
-      }
-    }
+    if (two && d2g > 0) app::add_dust_lattice(s, s.box_lo(), s.box_hi(), dx, d2g * dx * dx * dx, s.params().hfact * dx);
     const double amp = sc.get_real("setup.vrandom");
     std::uint64_t state = static_cast<std::uint64_t>(sc.get_int("setup.seed")) * 0x9E3779B97F4A7C15ULL + 1;
     auto uniform = [&] {  // splitmix64: reproducible on every platform

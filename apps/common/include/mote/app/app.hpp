@@ -63,6 +63,10 @@ std::vector<std::vector<double>> cubic_lattice(int dim, const std::vector<double
                                                const std::vector<double>& hi, double dx);
 // Appends particles at the given points with the given mass, h from hfact and dx, type 1 (gas).
 void add_particles(Solver& s, const std::vector<std::vector<double>>& points, double mass, double h);
+// Two-fluid dust: a cubic lattice of dust particles (type 7) filling [lo, hi) offset by half a
+// spacing in every dimension, wrapped back into the periodic box.
+void add_dust_lattice(Solver& s, const std::vector<double>& lo, const std::vector<double>& hi, double dx,
+                      double mass, double h);
 
 // --- output helpers -------------------------------------------------------------------------
 // Runs /usr/bin/python3 scripts/plot_profile.py CSV PNG; prints a note (not an error) if missing.

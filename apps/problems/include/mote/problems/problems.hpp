@@ -6,6 +6,7 @@
 #include "mote/app/app.hpp"
 #include "mote/exact/dustybox.hpp"
 #include "mote/exact/dustyshock.hpp"
+#include "mote/exact/dustywave.hpp"
 
 namespace mote::problems {
 
@@ -39,6 +40,7 @@ struct DustyWaveNorms {
   double ekin = 0, ekin_exact = 0;                        // perturbation kinetic energy per wavelength
 };
 app::AppSpec dustywave_spec();
+exact::DustyWave dustywave_exact(const config::Scene& sc);  // the scene's exact problem
 DustyWaveNorms dustywave_errors(const Solver& s, const config::Scene& sc, const std::string& csv_path = "");
 
 // DUSTYBOX (1D-3D, two_fluid): mass-weighted mean dust minus gas velocity, and the exact problem.
