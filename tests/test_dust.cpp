@@ -318,6 +318,24 @@ TEST_P(DustTest, DustyShock) {
   EXPECT_GT(tf.v_gas, 3 * 0.019);  // over-damped at h >> c_s t_s
 }
 
+// DUSTYSETTLE (1D disc column, H = Omega = 1, Epstein drag with St = 0.01 at the midplane, 400 gas
+// particles, t = 0.3): the dust settles relative to the gas at the terminal velocity
+// -Omega^2 z t_s over 0.3 H < |z| < 1.5 H (St <= 0.03 there). Measured ratios: one fluid 1.0008,
+// terminal velocity 1.0002, two-fluid 1.0088; the heavy fluid, valid only as t_s -> 0, does not
+// settle (0).
+TEST_P(DustTest, DustySettleAtTerminalVelocity) {
+  std::vector<double> ratios;
+  for (const char* m : {"one_fluid", "tva", "two_fluid"}) {
+    auto run = app::run_in_memory(problems::dustysettle_spec(), {std::string("dust.method=") + m, "dust.grain_size=0.016"}, ex);
+    ratios.push_back(problems::dustysettle_ratio(*run.solver, run.scene));
+    std::printf("dustysettle %s: (v_d - v_g)/(-Omega^2 z t_s) = %.4f\n", m, ratios.back());
+    EXPECT_NEAR(ratios.back(), 1.0, 0.03) << m;
+  }
+  for (double r : ratios) EXPECT_NEAR(r, ratios[0], 0.02);
+  auto heavy = app::run_in_memory(problems::dustysettle_spec(), {"dust.method=heavy", "dust.grain_size=0.016"}, ex);
+  EXPECT_EQ(problems::dustysettle_ratio(*heavy.solver, heavy.scene), 0.0);
+}
+
 MOTE_INSTANTIATE_EVERY_SPACE(DustTest);
 
 // Drag laws (PHYSICS.md section 5): the linear limits, Epstein = Stokes at s = 9 lambda/4, the

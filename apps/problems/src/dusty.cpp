@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "mote/exact/exact.hpp"
+#include "mote/physics/dust/drag.hpp"
 #include "mote/problems/problems.hpp"
 
 namespace mote::problems {
@@ -511,6 +512,142 @@ DustyShockNorms dustyshock_errors(const Solver& solver, const config::Scene& sc,
                    {"x", "rho_g", "v_g", "rho_d", "v_d", "rho_g_exact", "v_g_exact", "rho_d_exact", "v_d_exact"}, rows);
   }
   return e;
+}
+
+}  // namespace mote::problems
+
+namespace mote::problems {
+
+namespace {
+// z with erf(z / sqrt(2)) = y (Newton on the error function), for equal-mass Gaussian columns.
+double gauss_quantile(double y) {
+  double z = 0;
+  for (int it = 0; it < 60; ++it) {
+    const double f = std::erf(z / std::sqrt(2.0)) - y;
+    const double fp = std::sqrt(2.0 / 3.14159265358979323846) * std::exp(-0.5 * z * z);
+    const double dz = f / fp;
+    z -= dz;
+    if (std::fabs(dz) < 1e-14) break;
+  }
+  return z;
+}
+}  // namespace
+
+// DUSTYSETTLE (1D vertical column of a disc; PHYSICS.md section 7): isothermal gas (c_s = H Omega)
+// in hydrostatic balance rho_g = rho0 exp(-z^2/2H^2) under -Omega^2 z, dust-to-gas 0.01, Epstein
+// drag with t_s = rho_grain s / (rho v_th). In the terminal regime (St = t_s Omega << 1) the dust
+// settles at v_z = -Omega^2 z t_s(z).
+app::AppSpec dustysettle_spec() {
+  app::AppSpec spec;
+  spec.name = "mote-dustysettle";
+  spec.description = "dust settling in a vertical disc column (1D) against the terminal velocity";
+  spec.defaults.tmax = 0.3;
+  spec.defaults.dtout = 0.1;
+  spec.defaults.eos = "isothermal";
+  spec.defaults.dust_method = "one_fluid";
+  spec.defaults.drag = "epstein";
+  spec.add_keys = [](config::Schema& s) {
+    s.add_int("setup.nx", 400, "particles", "gas particles in the column", 16);
+    s.add_real("setup.zmax", 3.0, "H", "column half-height", above(0.0));
+    s.add_real("setup.dust_to_gas", 0.01, "", "dust-to-gas ratio", above(0.0));
+  };
+  spec.configure = [](const config::Scene& sc) {
+    SolverConfig c = app::solver_config_from_scene(sc, 1);
+    if (c.dust.method == DustMethod::None)
+      throw config::ConfigError(sc.source() + ": key 'dust.method' must name a dust method for mote-dustysettle");
+    c.external.vertical_omega = 1;  // Omega = 1, H = c_s / Omega = hydro.cs
+    const double zmax = sc.get_real("setup.zmax") * sc.get_real("hydro.cs");
+    c.box_lo = {-2 * zmax};
+    c.box_hi = {2 * zmax};
+    c.periodic = {false};
+    return c;
+  };
+  spec.setup = [](Solver& s, const config::Scene& sc) {
+    const int n = static_cast<int>(sc.get_int("setup.nx"));
+    const double H = sc.get_real("hydro.cs"), zmax = sc.get_real("setup.zmax");
+    const double d2g = sc.get_real("setup.dust_to_gas");
+    const double ymax = std::erf(zmax / std::sqrt(2.0));
+    const double rho0 = 1, mtot = rho0 * H * std::sqrt(2 * 3.14159265358979323846) * ymax;
+    const bool two = s.dust().two_fluid();
+    const double mgas = mtot / n * (two ? 1.0 : 1.0 + d2g);
+    auto column = [&](double shift) {
+      std::vector<std::vector<double>> pts;
+      for (int k = 0; k < n; ++k) pts.push_back({H * gauss_quantile(ymax * (2 * (k + 0.5 + shift) / n - 1))});
+      return pts;
+    };
+    const double hfact = s.params().hfact;
+    app::add_particles(s, column(0), mgas, hfact * mtot / n / rho0);
+    ParticleSet& ps = s.particles();
+    const HydroFields& f = s.fields();
+    if (two) {
+      const std::size_t ngas = ps.size();
+      auto pts = column(0.5);
+      pts.pop_back();
+      app::add_particles(s, pts, mtot / n * d2g, hfact * mtot / n / rho0);
+      for (std::size_t i = ngas; i < ps.size(); ++i) ps.itype[i] = 7;
+    } else {
+      for (std::size_t i = 0; i < ps.size(); ++i) ps.data(f.eps)[i] = static_cast<Real>(d2g / (1 + d2g));
+    }
+  };
+  spec.analyse = [](Solver& s, const config::Scene& sc, const std::string&) {
+    const double r = dustysettle_ratio(s, sc);
+    std::cout << "dustysettle (" << dust_method_name(s.dust().method) << "): mean (v_d - v_g) / (-Omega^2 z t_s) = " << r
+              << " over 0.3 H < |z| < 1.5 H\n";
+    return 0;
+  };
+  return spec;
+}
+
+// Mean over 0.3 H < |z| < 1.5 H of the dust velocity relative to the gas, v_d - v_g, over the
+// terminal velocity -Omega^2 z t_s (t_s from the drag law at the local mixture density). The
+// relative velocity is used because the SPH column itself slowly readjusts (its free surfaces are
+// not exactly in balance), which moves gas and dust together.
+double dustysettle_ratio(const Solver& solver, const config::Scene& sc) {
+  Solver& s = const_cast<Solver&>(solver);
+  const ParticleSet& ps = s.particles();
+  const HydroFields& f = s.fields();
+  const DustParams& dp = s.dust();
+  const double H = sc.get_real("hydro.cs");
+  // two-fluid: the gas velocity at a dust particle, interpolated linearly between gas particles
+  std::vector<std::pair<double, double>> gas;
+  if (dp.two_fluid()) {
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.itype[i] == 1) gas.emplace_back(ps.data(f.x, 0)[i], ps.data(f.v, 0)[i]);
+    std::sort(gas.begin(), gas.end());
+  }
+  auto vgas_at = [&](double z) {
+    auto it = std::lower_bound(gas.begin(), gas.end(), std::make_pair(z, -1e300));
+    if (it == gas.begin() || it == gas.end()) return it == gas.end() ? gas.back().second : it->second;
+    const auto lo = *(it - 1), hi = *it;
+    return lo.second + (hi.second - lo.second) * (z - lo.first) / (hi.first - lo.first);
+  };
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const double z = ps.data(f.x, 0)[i];
+    if (std::fabs(z) < 0.3 * H || std::fabs(z) > 1.5 * H) continue;
+    double rel, rho_mix;
+    if (dp.two_fluid()) {
+      if (ps.itype[i] != 7) continue;
+      rel = ps.data(f.v, 0)[i] - vgas_at(z);
+      rho_mix = ps.data(f.rho)[i] * (1 + 1 / sc.get_real("setup.dust_to_gas"));  // local gas + dust
+    } else {
+      const double eps = ps.data(f.eps)[i];
+      rel = 0;
+      if (dp.full_one_fluid()) {
+        rel = ps.data(f.deltav, 0)[i];
+      } else if (dp.diffuses()) {
+        // terminal velocity: Delta v = t_s grad P / rho_g = -(rho/rho_g) t_s a_pressure
+        const double apress = ps.data(f.a, 0)[i] + z;  // a minus the external -Omega^2 z
+        rel = -apress * ps.data(f.tstop)[i] / (1 - eps);
+      }
+      rho_mix = ps.data(f.rho)[i];
+    }
+    const double ts = dust::stopping_time(dp, static_cast<Real>(rho_mix), 0, static_cast<Real>(H));
+    sum += rel / (-z * ts);
+    ++n;
+  }
+  return sum / n;
 }
 
 }  // namespace mote::problems

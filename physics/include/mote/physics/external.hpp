@@ -1,4 +1,5 @@
-// External forces: uniform gravity and a softened point mass at a fixed position.
+// External forces: uniform gravity, a softened point mass at a fixed position, and the vertical
+// gravity -Omega^2 z of a thin disc (local approximation, on the last coordinate axis).
 #pragma once
 #include <cmath>
 
@@ -13,7 +14,8 @@ struct ExternalForces {
   Real gm = 1;                    // G M of the point mass
   Real softening = 0;             // Plummer softening length
   Real centre[3] = {0, 0, 0};
-  bool any() const { return uniform || point_mass; }
+  Real vertical_omega = 0;        // vertical gravity of a thin disc, -Omega^2 z on the last axis
+  bool any() const { return uniform || point_mass || vertical_omega > 0; }
 };
 
 // Adds the external acceleration at position x (D components) to acc and returns the potential.
@@ -37,6 +39,11 @@ MOTE_INLINE Real external_accel(const ExternalForces& ext, const Real* x, Real* 
     const Real f = -ext.gm * rinv * rinv * rinv;
     for (int d = 0; d < D; ++d) acc[d] += f * dx[d];
     phi -= ext.gm * rinv;
+  }
+  if (ext.vertical_omega > 0) {
+    const Real w2 = ext.vertical_omega * ext.vertical_omega;
+    acc[D - 1] -= w2 * x[D - 1];
+    phi += Real(0.5) * w2 * x[D - 1] * x[D - 1];
   }
   return phi;
 }

@@ -56,6 +56,11 @@ struct DustyShockNorms {
 app::AppSpec dustyshock_spec();
 DustyShockNorms dustyshock_errors(const Solver& s, const config::Scene& sc, const std::string& csv_path = "");
 
+// DUSTYSETTLE (1D column, Epstein drag, any dust method): mean dust settling velocity over the
+// terminal velocity -Omega^2 z t_s in 0.3 H < |z| < 1.5 H.
+app::AppSpec dustysettle_spec();
+double dustysettle_ratio(const Solver& s, const config::Scene& sc);
+
 // DUSTYDIFFUSE (3D, particles fixed, tva): L1 (l1_rho) and L2 (l2_rho) errors of eps.
 app::AppSpec dustydiffuse_spec();
 Norms dustydiffuse_errors(const Solver& s, const config::Scene& sc, const std::string& csv_path = "");

@@ -1,0 +1,4 @@
+// mote-dustysettle: thin app over problems::dustysettle_spec() (set-up, run loop and analysis live there).
+#include "mote/problems/problems.hpp"
+
+int main(int argc, char** argv) { return mote::app::run_app(mote::problems::dustysettle_spec(), argc, argv); }
