@@ -10,6 +10,7 @@
 #include "harness.hpp"
 #include "mote/exact/dustybox.hpp"
 #include "mote/physics/dust/drag.hpp"
+#include "mote/app/snapshot_io.hpp"
 #include "mote/problems/problems.hpp"
 
 namespace mote {
@@ -334,6 +335,12 @@ TEST_P(DustTest, DustySettleAtTerminalVelocity) {
   for (double r : ratios) EXPECT_NEAR(r, ratios[0], 0.02);
   auto heavy = app::run_in_memory(problems::dustysettle_spec(), {"dust.method=heavy", "dust.grain_size=0.016"}, ex);
   EXPECT_EQ(problems::dustysettle_ratio(*heavy.solver, heavy.scene), 0.0);
+  // snapshots carry the stopping time and the Stokes number St = t_s Omega (Omega = 1 here)
+  const io::Snapshot snap = app::make_snapshot(*heavy.solver, "");
+  const auto* st = snap.find_real("St");
+  const auto* ts = snap.find_real("tstop");
+  ASSERT_TRUE(st && ts);
+  for (std::size_t i = 0; i < snap.npart(); ++i) EXPECT_DOUBLE_EQ(st->data[i], ts->data[i]);
 }
 
 MOTE_INSTANTIATE_EVERY_SPACE(DustTest);

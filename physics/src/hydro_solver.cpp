@@ -74,6 +74,7 @@ class HydroSolver final : public Solver {
   const HydroFields& fields() const override { return f_; }
   const HydroParams& params() const override { return p_; }
   const DustParams& dust() const override { return dust_; }
+  const ExternalForces& external() const override { return ext_; }
   const ExecutionSpace& exec() const override { return ex_; }
   std::vector<double> box_lo() const override { return std::vector<double>(box_.lo, box_.lo + D); }
   std::vector<double> box_hi() const override { return std::vector<double>(box_.hi, box_.hi + D); }

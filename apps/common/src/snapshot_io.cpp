@@ -1,6 +1,8 @@
 // Solver <-> io::Snapshot (see snapshot_io.hpp).
 #include "mote/app/snapshot_io.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <sstream>
 
@@ -83,6 +85,26 @@ io::Snapshot make_snapshot(const Solver& solver, const std::string& scene_toml) 
       for (std::size_t i = 0; i < n; ++i) arr.data[i * arr.ncomp + c] = a[i];
     }
     snap.particle_real.push_back(std::move(arr));
+  }
+  // Stokes number St = t_s Omega where the scene defines an orbital frequency: the vertical disc
+  // gravity's Omega, or the Keplerian sqrt(GM/R^3) of the point mass (R cylindrical in 3D)
+  const ExternalForces& ext = solver.external();
+  if (f.tstop.valid() && (ext.vertical_omega > 0 || ext.point_mass)) {
+    io::Snapshot::RealArray st{"St", 1, std::vector<double>(n)};
+    const Real* ts = ps.data(f.tstop);
+    for (std::size_t i = 0; i < n; ++i) {
+      double omega = ext.vertical_omega;
+      if (ext.point_mass) {
+        double R2 = 0;
+        for (int d = 0; d < std::min(D, 2); ++d) {
+          const double dx = ps.data(f.x, d)[i] - ext.centre[d];
+          R2 += dx * dx;
+        }
+        omega = std::sqrt(ext.gm / std::pow(R2 + ext.softening * ext.softening, 1.5));
+      }
+      st.data[i] = ts[i] * omega;
+    }
+    snap.particle_real.push_back(std::move(st));
   }
   snap.particle_int8.emplace_back("itype", ps.itype);
   snap.particle_int64.emplace_back("iorig", ps.id);

@@ -69,6 +69,7 @@ class Solver {
   virtual const HydroFields& fields() const = 0;
   virtual const HydroParams& params() const = 0;
   virtual const DustParams& dust() const = 0;
+  virtual const ExternalForces& external() const = 0;
   const DustValidity& dust_validity() const { return validity_; }
   virtual const ExecutionSpace& exec() const = 0;
   virtual std::vector<double> box_lo() const = 0;
