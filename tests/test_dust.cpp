@@ -103,6 +103,13 @@ TEST_P(DustTest, DustyWaveTwoFluidConvergesAtWeakDrag) {
   const double order = std::log(err.front() / err.back()) / std::log(nx.back() / nx.front());
   std::printf("two-fluid K=0.01 order of v_gas: %.3f\n", order);
   EXPECT_GE(order, 1.8);
+  // K = 1 (t_s = 0.5, resolved at 100 per wavelength): measured v_g 0.0062, v_d 0.0004
+  auto run = app::run_in_memory(problems::dustywave_spec(), {"dust.method=two_fluid", "dust.K=1"}, ex);
+  const problems::DustyWaveNorms e = problems::dustywave_errors(*run.solver, run.scene);
+  EXPECT_LT(e.v_gas, 0.012);
+  EXPECT_LT(e.v_dust, 0.012);
+  EXPECT_LT(e.rho_gas, 0.012);
+  EXPECT_LT(e.rho_dust, 0.012);
 }
 
 // Laibe & Price (2012a) Figs. 8-9 at the sizes that fit CI: dusty wave at K = 100, dust-to-gas 1
