@@ -47,7 +47,9 @@ State capture(Solver& s) {
   ParticleSet& ps = s.particles();
   st.id = ps.id;
   const HydroFields& f = s.fields();
-  const std::pair<const char*, FieldRef> wanted[] = {{"xyz", f.x}, {"vxyz", f.v}, {"u", f.u}, {"h", f.h}};
+  const std::pair<const char*, FieldRef> wanted[] = {{"xyz", f.x},          {"vxyz", f.v},   {"u", f.u},
+                                                     {"h", f.h},            {"dustfrac", f.eps},
+                                                     {"deltavxyz", f.deltav}, {"dustevol", f.dustevol}};
   for (const auto& [name, h] : wanted) {
     if (!h.valid()) continue;
     auto& comps = st.fields[name];
@@ -107,6 +109,20 @@ TEST_P(BitReproducible, Box3DMatchesSerial) {
   ASSERT_EQ(ref.id.size(), 12u * 12 * 12);
   app::InMemoryRun r = app::run_in_memory(problems::box_spec(), box_overrides, ex);
   expect_bit_identical(ref, capture(*r.solver));
+}
+
+// Dusty boxes: every dust method gives the serial bits on every space.
+TEST_P(BitReproducible, DustyBox3DMatchesSerialEveryMethod) {
+  for (const std::string m : {"one_fluid", "tva", "heavy", "two_fluid", "two_fluid_implicit"}) {
+    SCOPED_TRACE(m);
+    std::vector<std::string> ov = box_overrides;
+    ov.insert(ov.end(), {"setup.nx=8", "setup.dust_to_gas=1", "dust.ts=0.01", "setup.vrandom=0.1",
+                         "dust.method=" + (m == "two_fluid_implicit" ? std::string("two_fluid") : m),
+                         std::string("dust.drag_integration=") + (m == "two_fluid_implicit" ? "implicit" : "explicit")});
+    app::InMemoryRun ref = app::run_in_memory(problems::box_spec(), ov, ExecutionSpace::serial());
+    app::InMemoryRun r = app::run_in_memory(problems::box_spec(), ov, ex);
+    expect_bit_identical(capture(*ref.solver), capture(*r.solver));
+  }
 }
 
 TEST_P(BitReproducible, Sod1DMatchesSerial) {
@@ -211,6 +227,26 @@ TEST_F(Restart, Box3DCullenDehnenBitIdentical) {
   if (!backend_enabled(Backend::Threads)) GTEST_SKIP() << "threads backend not built";
   check(MOTE_BOX_BIN, {"setup.nx=10", "run.tmax=0.2", "run.dtout=0.1", "visc.switch=cullen_dehnen"},
         {"--backend", "threads", "--threads", "2"});
+}
+
+// Dust runs: every method's restart fields (dustevol and its rate, deltavxyz and its rate, the
+// stopping time of the Delta v update; for two-fluid the dust particles) continue bit-identically.
+TEST_F(Restart, DustyBox3DEveryMethodBitIdentical) {
+  for (const char* m : {"one_fluid", "tva", "heavy", "two_fluid"}) {
+    SCOPED_TRACE(m);
+    fs::remove_all(dir_ / "full");
+    fs::remove_all(dir_ / "restarted");
+    check(MOTE_BOX_BIN,
+          {"setup.nx=8", "run.tmax=0.1", "run.dtout=0.05", std::string("dust.method=") + m, "setup.dust_to_gas=1",
+           "dust.ts=0.01", "setup.vrandom=0.1"},
+          {"--backend", "serial"});
+  }
+  fs::remove_all(dir_ / "full");
+  fs::remove_all(dir_ / "restarted");
+  check(MOTE_BOX_BIN,
+        {"setup.nx=8", "run.tmax=0.1", "run.dtout=0.05", "dust.method=two_fluid", "dust.drag_integration=implicit",
+         "setup.dust_to_gas=1", "dust.ts=0.001", "setup.vrandom=0.1"},
+        {"--backend", "serial"});
 }
 
 }  // namespace

@@ -79,7 +79,18 @@ class HydroSolver final : public Solver {
   std::vector<double> box_lo() const override { return std::vector<double>(box_.lo, box_.lo + D); }
   std::vector<double> box_hi() const override { return std::vector<double>(box_.hi, box_.hi + D); }
   std::vector<bool> box_periodic() const override { return std::vector<bool>(box_.periodic, box_.periodic + D); }
-  void force_rebuild() override { rebuild_next_ = true; }
+  // After a snapshot (and after a restart from one) the next neighbour search starts afresh. The
+  // implicit two-fluid drag acts in the first kick, before any search, on densities, sound speeds
+  // and the list: those are rebuilt here from the snapshot's state, the same way in both runs.
+  void force_rebuild() override {
+    rebuild_next_ = true;
+    if (drag_rate_.valid()) {
+      copy_predictor(0);
+      rebuild();
+      density();
+      eos();
+    }
+  }
 
   void initialise() override {
     const std::size_t n = ps_.size();
