@@ -170,6 +170,29 @@ TEST_P(DustTest, DustyBoxTwoFluid) {
   }
 }
 
+// The same box with M6 (lattice density within 2e-5 of rho0) and dt < 0.02 t_s: explicit
+// two-fluid drag within the 1e-4 of Delta v0 (measured at t = t_s: 2.8e-5, 8.7e-5 and
+// 4.9e-5 for K = 0.01, 1, 100).
+TEST_P(DustTest, DustyBoxTwoFluidWithin1em4) {
+  for (double K : {0.01, 1.0, 100.0}) {
+    const auto spec = problems::dustybox_spec();
+    const auto sc = config::Scene::load(app::make_schema(spec), "",
+                                        {"dust.K=" + std::to_string(K), "dust.c_drag=0.02", "kernel.type=M6"});
+    auto s = make_solver(spec.configure(sc), ex);
+    spec.setup(*s, sc);
+    s->initialise();
+    const exact::DustyBox box = problems::dustybox_exact(sc);
+    const double ts = 0.5 / K;
+    double worst = 0;
+    for (double frac : {0.25, 0.5, 1.0}) {
+      while (s->time() < frac * ts - 1e-12 * ts) s->step(frac * ts - s->time());
+      worst = std::max(worst, std::fabs(problems::dustybox_delta_v(*s) - exact::dustybox_delta_v(box, s->time())));
+    }
+    std::printf("dustybox two-fluid M6 K=%g: max |dv - exact|/dv0 %.2e in %lld steps\n", K, worst, s->nsteps());
+    EXPECT_LT(worst, 1e-4) << "K = " << K;
+  }
+}
+
 // Full one fluid (Laibe & Price 2014b) dusty box: Delta v decays with the exact exponential over
 // each half kick, so the time step is free of t_s (K = 100 takes 2 steps to t = t_s) and the
 // error is the SPH density on the lattice entering t_s = eps (1 - eps) rho / K. With M6 and
@@ -249,8 +272,9 @@ TEST_P(DustTest, DustyWaveTwoFluidImplicit) {
 
 // Velocity-dependent drag laws in the dusty box against their closed forms (PHYSICS.md section 7):
 // the power law K = K0 |dv| and Epstein with the Kwok supersonic correction (dv0 = 3 c_s), at
-// t = 0.25, 0.5, 1 and 2 times rho_*/K0. Full one fluid with M6: within 1e-4 of dv0 (measured
-// 2.8e-5 for the power law); two-fluid: within 1e-3.
+// t = 0.25, 0.5, 1 and 2 times rho_*/K0, with M6 (two-fluid: dt < 0.02 t_s). Full one fluid
+// within 1e-4 of dv0 (measured 1.4e-5 power law, 1.1e-5 Epstein-Kwok); two-fluid within 1.5e-4
+// (measured 1.2e-4 power law, 9.4e-5 Epstein-Kwok: the discrete double-hump sum on the lattice).
 TEST_P(DustTest, DustyBoxVelocityDependentDrag) {
   struct Law {
     std::vector<std::string> keys;
@@ -262,7 +286,7 @@ TEST_P(DustTest, DustyBoxVelocityDependentDrag) {
   for (const Law& law : laws)
     for (const char* method : {"one_fluid", "two_fluid"}) {
       std::vector<std::string> ov = law.keys;
-      ov.insert(ov.end(), {std::string("dust.method=") + method, "kernel.type=M6", "dust.c_drag=0.1"});
+      ov.insert(ov.end(), {std::string("dust.method=") + method, "kernel.type=M6", "dust.c_drag=0.02"});
       const auto spec = problems::dustybox_spec();
       const auto sc = config::Scene::load(app::make_schema(spec), "", ov);
       auto s = make_solver(spec.configure(sc), ex);
@@ -276,7 +300,7 @@ TEST_P(DustTest, DustyBoxVelocityDependentDrag) {
         worst = std::max(worst, std::fabs(problems::dustybox_delta_v(*s) - exact::dustybox_delta_v(box, s->time())) / dv0);
       }
       std::printf("dustybox %s %s: max |dv - exact|/dv0 %.2e\n", method, law.keys[0].c_str(), worst);
-      EXPECT_LT(worst, std::string(method) == "one_fluid" ? 1e-4 : 1e-3) << method << " " << law.keys[0];
+      EXPECT_LT(worst, std::string(method) == "one_fluid" ? 1e-4 : 1.5e-4) << method << " " << law.keys[0];
     }
 }
 
