@@ -20,6 +20,30 @@ using test::EverySpace;
 
 class DustTest : public EverySpace {};
 
+// Runs the dusty box with the given overrides to each fraction of t_s and returns the largest
+// |Delta v - exact| / Delta v0 met at those times.
+struct DustyBoxResult {
+  double worst = 0;
+  long long steps = 0;
+};
+DustyBoxResult dustybox_run(const ExecutionSpace& ex, const std::vector<std::string>& overrides, double ts,
+                            std::initializer_list<double> fractions) {
+  const auto spec = problems::dustybox_spec();
+  const auto sc = config::Scene::load(app::make_schema(spec), "", overrides);
+  auto s = make_solver(spec.configure(sc), ex);
+  spec.setup(*s, sc);
+  s->initialise();
+  const exact::DustyBox box = problems::dustybox_exact(sc);
+  DustyBoxResult r;
+  for (double frac : fractions) {
+    while (s->time() < frac * ts - 1e-12 * ts) s->step(frac * ts - s->time());
+    r.worst = std::max(r.worst, std::fabs(problems::dustybox_delta_v(*s) - exact::dustybox_delta_v(box, s->time())));
+  }
+  r.steps = s->nsteps();
+  return r;
+}
+
+
 // 1D dusty wave, rho_g = rho_d = 1, c_s = 1, amplitude 1e-4, 100 particles per wavelength, t = 1.
 // Errors of v, rho_g, rho_d relative to the amplitude. Measured (TVA, s variable): K = 100:
 // 0.0059 / 0.0059 / 0.0051; K = 1000: 0.0071 / 0.0067 / 0.0065. Bound: 0.012 for each.
@@ -175,21 +199,10 @@ TEST_P(DustTest, DustyBoxTwoFluid) {
 // 4.9e-5 for K = 0.01, 1, 100).
 TEST_P(DustTest, DustyBoxTwoFluidWithin1em4) {
   for (double K : {0.01, 1.0, 100.0}) {
-    const auto spec = problems::dustybox_spec();
-    const auto sc = config::Scene::load(app::make_schema(spec), "",
-                                        {"dust.K=" + std::to_string(K), "dust.c_drag=0.02", "kernel.type=M6"});
-    auto s = make_solver(spec.configure(sc), ex);
-    spec.setup(*s, sc);
-    s->initialise();
-    const exact::DustyBox box = problems::dustybox_exact(sc);
-    const double ts = 0.5 / K;
-    double worst = 0;
-    for (double frac : {0.25, 0.5, 1.0}) {
-      while (s->time() < frac * ts - 1e-12 * ts) s->step(frac * ts - s->time());
-      worst = std::max(worst, std::fabs(problems::dustybox_delta_v(*s) - exact::dustybox_delta_v(box, s->time())));
-    }
-    std::printf("dustybox two-fluid M6 K=%g: max |dv - exact|/dv0 %.2e in %lld steps\n", K, worst, s->nsteps());
-    EXPECT_LT(worst, 1e-4) << "K = " << K;
+    const auto r = dustybox_run(ex, {"dust.K=" + std::to_string(K), "dust.c_drag=0.02", "kernel.type=M6"}, 0.5 / K,
+                                {0.25, 0.5, 1.0});
+    std::printf("dustybox two-fluid M6 K=%g: max |dv - exact|/dv0 %.2e in %lld steps\n", K, r.worst, r.steps);
+    EXPECT_LT(r.worst, 1e-4) << "K = " << K;
   }
 }
 
@@ -200,22 +213,10 @@ TEST_P(DustTest, DustyBoxTwoFluidWithin1em4) {
 // (measured 1.4e-5 of Delta v0 at t_s/4, t_s/2 and t_s for K = 0.01, 1, 100).
 TEST_P(DustTest, DustyBoxOneFluid) {
   for (double K : {0.01, 1.0, 100.0}) {
-    const auto spec = problems::dustybox_spec();
-    const auto sc = config::Scene::load(app::make_schema(spec), "",
-                                        {"dust.method=one_fluid", "dust.K=" + std::to_string(K), "kernel.type=M6"});
-    auto s = make_solver(spec.configure(sc), ex);
-    spec.setup(*s, sc);
-    s->initialise();
-    const exact::DustyBox box = problems::dustybox_exact(sc);
-    const double ts = 0.5 / K;
-    double worst = 0;
-    for (double frac : {0.25, 0.5, 1.0}) {
-      while (s->time() < frac * ts - 1e-12 * ts) s->step(frac * ts - s->time());
-      const double dv = problems::dustybox_delta_v(*s), dvx = exact::dustybox_delta_v(box, s->time());
-      worst = std::max(worst, std::fabs(dv - dvx));
-    }
-    std::printf("dustybox one-fluid K=%g: max |dv - exact|/dv0 %.2e in %lld steps\n", K, worst, s->nsteps());
-    EXPECT_LT(worst, 1e-4) << "K = " << K;
+    const auto r = dustybox_run(ex, {"dust.method=one_fluid", "dust.K=" + std::to_string(K), "kernel.type=M6"}, 0.5 / K,
+                                {0.25, 0.5, 1.0});
+    std::printf("dustybox one-fluid K=%g: max |dv - exact|/dv0 %.2e in %lld steps\n", K, r.worst, r.steps);
+    EXPECT_LT(r.worst, 1e-4) << "K = " << K;
   }
 }
 
