@@ -1,6 +1,6 @@
-// Dust test problems for the one-fluid methods (PHYSICS.md section 7): DUSTYWAVE, the linear
-// gas-dust wave (Laibe & Price 2011) against the four-mode exact solution, and DUSTYDIFFUSE, dust
-// diffusing through fixed particles (Price & Laibe 2015) against the Barenblatt solution.
+// The dust test problems (PHYSICS.md section 7), each for every dust method where it is valid:
+// DUSTYWAVE (four-mode exact solution), DUSTYDIFFUSE (Barenblatt), DUSTYBOX (closed forms),
+// DUSTYSHOCK (decoupled and strong-coupling limits) and DUSTYSETTLE (terminal settling velocity).
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -274,9 +274,6 @@ Norms dustydiffuse_errors(const Solver& solver, const config::Scene& sc, const s
   return n;
 }
 
-}  // namespace mote::problems
-
-namespace mote::problems {
 
 app::AppSpec dustybox_spec() {
   app::AppSpec spec;
@@ -387,9 +384,6 @@ double dustybox_delta_v(const Solver& solver) {
   return pd / md - pg / mg;
 }
 
-}  // namespace mote::problems
-
-namespace mote::problems {
 
 // DUSTYSHOCK (Laibe & Price 2012a,b; PHYSICS.md section 7): a 1D isothermal shock tube with
 // rho_g = 1 | 0.125 and the same dust-to-gas ratio on both sides; periodic on [-1, 1] (the
@@ -514,9 +508,6 @@ DustyShockNorms dustyshock_errors(const Solver& solver, const config::Scene& sc,
   return e;
 }
 
-}  // namespace mote::problems
-
-namespace mote::problems {
 
 namespace {
 // z with erf(z / sqrt(2)) = y (Newton on the error function), for equal-mass Gaussian columns.
