@@ -24,6 +24,7 @@ class DustTest : public EverySpace {};
 // |Delta v - exact| / Delta v0 met at those times.
 struct DustyBoxResult {
   double worst = 0;
+  double worst_rel = 0;
   long long steps = 0;
 };
 DustyBoxResult dustybox_run(const ExecutionSpace& ex, const std::vector<std::string>& overrides, double ts,
@@ -37,7 +38,9 @@ DustyBoxResult dustybox_run(const ExecutionSpace& ex, const std::vector<std::str
   DustyBoxResult r;
   for (double frac : fractions) {
     while (s->time() < frac * ts - 1e-12 * ts) s->step(frac * ts - s->time());
-    r.worst = std::max(r.worst, std::fabs(problems::dustybox_delta_v(*s) - exact::dustybox_delta_v(box, s->time())));
+    const double dvx = exact::dustybox_delta_v(box, s->time());
+    r.worst = std::max(r.worst, std::fabs(problems::dustybox_delta_v(*s) - dvx));
+    r.worst_rel = std::max(r.worst_rel, std::fabs(problems::dustybox_delta_v(*s) - dvx) / std::fabs(dvx));
   }
   r.steps = s->nsteps();
   return r;
@@ -194,30 +197,48 @@ TEST_P(DustTest, DustyBoxTwoFluid) {
   }
 }
 
-// The same box with M6 (lattice density within 2e-5 of rho0) and dt < 0.02 t_s: explicit
-// two-fluid drag within the 1e-4 of Delta v0 (measured at t = t_s: 2.8e-5, 8.7e-5 and
-// 4.9e-5 for K = 0.01, 1, 100).
-TEST_P(DustTest, DustyBoxTwoFluidWithin1em4) {
-  for (double K : {0.01, 1.0, 100.0}) {
-    const auto r = dustybox_run(ex, {"dust.K=" + std::to_string(K), "dust.c_drag=0.02", "kernel.type=M6"}, 0.5 / K,
-                                {0.25, 0.5, 1.0});
-    std::printf("dustybox two-fluid M6 K=%g: max |dv - exact|/dv0 %.2e in %lld steps\n", K, r.worst, r.steps);
-    EXPECT_LT(r.worst, 1e-4) << "K = " << K;
-  }
-}
-
-// Full one fluid (Laibe & Price 2014b) dusty box: Delta v decays with the exact exponential over
-// each half kick, so the time step is free of t_s (K = 100 takes 2 steps to t = t_s) and the
-// error is the SPH density on the lattice entering t_s = eps (1 - eps) rho / K. With M6 and
-// hfact 1.2 (density within 2e-5 of rho0) Delta v is within 1e-4 of the closed form
-// (measured 1.4e-5 of Delta v0 at t_s/4, t_s/2 and t_s for K = 0.01, 1, 100).
-TEST_P(DustTest, DustyBoxOneFluid) {
-  for (double K : {0.01, 1.0, 100.0}) {
-    const auto r = dustybox_run(ex, {"dust.method=one_fluid", "dust.K=" + std::to_string(K), "kernel.type=M6"}, 0.5 / K,
-                                {0.25, 0.5, 1.0});
-    std::printf("dustybox one-fluid K=%g: max |dv - exact|/dv0 %.2e in %lld steps\n", K, r.worst, r.steps);
-    EXPECT_LT(r.worst, 1e-4) << "K = " << K;
-  }
+// Dusty box against the closed forms (PHYSICS.md section 7) for both methods that evolve Delta v,
+// linear drag at K = 0.01, 1, 100 (to t = t_s/4, t_s/2, t_s) and the power-law (K = K0 |dv|) and
+// Epstein-Kwok (dv0 = 3 c_s) laws (to 1/4, 1/2, 1 and 2 times rho_*/K0); the error is relative to
+// the exact Delta v(t) at each time. M6, two-fluid explicit drag with dt < 0.005 t_s.
+//  - hfact 1.0: the B-spline kernels at h = dx reproduce polynomials on the lattice, so the SPH
+//    density and the double-hump sums are exact for any offset of the dust lattice, and what is
+//    left is the time integration (two-fluid, second order in dt/t_s) and h round-off. Bound 1e-4,
+//    measured: one-fluid <= 7.2e-6 (linear K >= 1 to round-off), two-fluid <= 2.9e-5.
+//  - hfact 1.2 (the default): the lattice sums carry an error that depends on where the dust
+//    lattice sits between gas particles; it shows most at K = 100, where the lattices barely move
+//    relative to each other within t_s. Bound 5e-4, measured: one-fluid <= 7.6e-5, two-fluid
+//    <= 2.9e-4 (K = 100; 7.8e-5 elsewhere).
+TEST_P(DustTest, DustyBoxAgainstClosedForms) {
+  const double pi = 3.14159265358979323846;
+  struct Case {
+    std::vector<std::string> keys;
+    double tau;  // t_s for linear drag, rho_*/K0 otherwise
+    std::initializer_list<double> fractions;
+  };
+  const std::initializer_list<double> linear_times{0.25, 0.5, 1.0}, law_times{0.25, 0.5, 1.0, 2.0};
+  // (K = 0.01 runs to t = 50 on the Courant step; 8 particles per unit length keep that to ~1000
+  // steps, and the lattice sums do not depend on the spacing.)
+  const Case cases[] = {{{"dust.K=0.01", "setup.nx=8"}, 50.0, linear_times},
+                        {{"dust.K=1"}, 0.5, linear_times},
+                        {{"dust.K=100"}, 0.005, linear_times},
+                        {{"dust.drag=power_law", "dust.K=1", "dust.power=1"}, 0.5, law_times},
+                        {{"dust.drag=epstein", "dust.grain_size=2", "dust.grain_density=1", "setup.vd0=3"},
+                         0.5 / (std::sqrt(8 / pi) / 2), law_times}};
+  for (const char* hfact : {"1.0", "1.2"})
+    for (const char* method : {"one_fluid", "two_fluid"}) {
+      double worst = 0;
+      for (const Case& c : cases) {
+        std::vector<std::string> ov = c.keys;
+        ov.insert(ov.end(), {std::string("dust.method=") + method, "kernel.type=M6", "dust.c_drag=0.005",
+                             std::string("hydro.hfact=") + hfact});
+        const auto r = dustybox_run(ex, ov, c.tau, c.fractions);
+        std::printf("dustybox %s hfact %s %s %s: max |dv - exact|/|exact| %.2e in %lld steps\n", method, hfact,
+                    c.keys[0].c_str(), c.keys.size() > 1 ? c.keys[1].c_str() : "", r.worst_rel, r.steps);
+        worst = std::max(worst, r.worst_rel);
+      }
+      EXPECT_LT(worst, std::string(hfact) == "1.0" ? 1e-4 : 5e-4) << method << " hfact " << hfact;
+    }
 }
 
 // Implicit two-fluid drag: the time step is free of t_s (K = 100 reaches t_s in one step,
@@ -269,40 +290,6 @@ TEST_P(DustTest, DustyWaveTwoFluidImplicit) {
   EXPECT_LT(im_n * 2, ex_n);
   EXPECT_GE(im_e.ekin / im_e.ekin_exact, ex_e.ekin / ex_e.ekin_exact - 0.02);
   EXPECT_LT(im_e.v_gas, 0.1);
-}
-
-// Velocity-dependent drag laws in the dusty box against their closed forms (PHYSICS.md section 7):
-// the power law K = K0 |dv| and Epstein with the Kwok supersonic correction (dv0 = 3 c_s), at
-// t = 0.25, 0.5, 1 and 2 times rho_*/K0, with M6 (two-fluid: dt < 0.02 t_s). Full one fluid
-// within 1e-4 of dv0 (measured 1.4e-5 power law, 1.1e-5 Epstein-Kwok); two-fluid within 1.5e-4
-// (measured 1.2e-4 power law, 9.4e-5 Epstein-Kwok: the discrete double-hump sum on the lattice).
-TEST_P(DustTest, DustyBoxVelocityDependentDrag) {
-  struct Law {
-    std::vector<std::string> keys;
-    double K0;
-  };
-  const Law laws[] = {{{"dust.drag=power_law", "dust.K=1", "dust.power=1"}, 1.0},
-                      {{"dust.drag=epstein", "dust.grain_size=2", "dust.grain_density=1", "setup.vd0=3"},
-                       std::sqrt(8 / 3.14159265358979323846) / 2}};
-  for (const Law& law : laws)
-    for (const char* method : {"one_fluid", "two_fluid"}) {
-      std::vector<std::string> ov = law.keys;
-      ov.insert(ov.end(), {std::string("dust.method=") + method, "kernel.type=M6", "dust.c_drag=0.02"});
-      const auto spec = problems::dustybox_spec();
-      const auto sc = config::Scene::load(app::make_schema(spec), "", ov);
-      auto s = make_solver(spec.configure(sc), ex);
-      spec.setup(*s, sc);
-      s->initialise();
-      const exact::DustyBox box = problems::dustybox_exact(sc);
-      const double tau = 0.5 / law.K0, dv0 = box.v_d0 - box.v_g0;
-      double worst = 0;
-      for (double frac : {0.25, 0.5, 1.0, 2.0}) {
-        while (s->time() < frac * tau - 1e-12 * tau) s->step(frac * tau - s->time());
-        worst = std::max(worst, std::fabs(problems::dustybox_delta_v(*s) - exact::dustybox_delta_v(box, s->time())) / dv0);
-      }
-      std::printf("dustybox %s %s: max |dv - exact|/dv0 %.2e\n", method, law.keys[0].c_str(), worst);
-      EXPECT_LT(worst, std::string(method) == "one_fluid" ? 1e-4 : 1.5e-4) << method << " " << law.keys[0];
-    }
 }
 
 // Full one fluid on the dusty wave, K = 0.01 ... 1000 at 100 particles per wavelength: gas and
