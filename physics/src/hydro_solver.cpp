@@ -610,6 +610,15 @@ class HydroSolver final : public Solver {
             fn.ddv[d] = ps_.data(f_.ddeltav, d);
           }
       }
+#if MOTE_HAVE_SIMD
+      if constexpr (Dust != DustTerms::Full) {
+        // the SIMD pair loop reads packed neighbour records (one per particle, rebuilt here)
+        pack_.resize(n * fn.stride);
+        Real* out = pack_.data();
+        parallel_for(ex_, "hydro::pack", n, [fn, out](std::size_t a) { fn.pack(a, out); });
+        fn.rec = out;
+      }
+#endif
       parallel_for(ex_, Dust == DustTerms::None ? "hydro::force" : "hydro+dust::force", n, fn);
     });
   }
@@ -796,6 +805,7 @@ class HydroSolver final : public Solver {
   HydroFields f_;
   NeighbourList<D> list_;
   aligned_vector<Real> divv_new_;
+  aligned_vector<Real> pack_;  // packed neighbour records of the SIMD force loop
   bool rebuild_next_ = true;
 };
 

@@ -176,6 +176,14 @@ struct KernelND {
   MOTE_INLINE static T gradv(const T& r, Real hinv) {
     return (norm * hinv_d(hinv) * hinv) * K::df(T(r * hinv));
   }
+  // F for a vector of separations with a smoothing length per lane (the neighbour's h).
+  template <class T>
+  MOTE_INLINE static T gradvh(const T& r, const T& hinv) {
+    T hd = hinv * hinv;
+    if constexpr (D >= 2) hd *= hinv;
+    if constexpr (D == 3) hd *= hinv;
+    return norm * hd * K::df(T(r * hinv));
+  }
   template <class T>
   MOTE_INLINE static T dwdhv(const T& r, Real hinv) {
     const T q = r * hinv;

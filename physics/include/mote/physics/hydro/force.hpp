@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "mote/backends/build_config.hpp"
 #include "mote/core/box.hpp"
 #include "mote/core/types.hpp"
 #include "mote/physics/kernels.hpp"
@@ -17,7 +18,8 @@ namespace mote {
 
 namespace hydro {
 // Signal speed of an approaching pair, v_sig = 1/2 (c_a + c_b - beta v_ab.r_ab) (PHYSICS.md 1.3).
-MOTE_INLINE Real signal_speed(Real ca, Real cb, Real beta, Real vdotr) {
+template <class T, class U>
+MOTE_INLINE T signal_speed(Real ca, const T& cb, Real beta, const U& vdotr) {
   return Real(0.5) * (ca + cb - beta * vdotr);
 }
 }  // namespace hydro
@@ -89,6 +91,11 @@ struct HydroForceFunctor {
       for (int d = 0; d < D; ++d) dva2 += dv[d][a] * dv[d][a];
     }
     const bool active = !type || type[a] == 1;
+#if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
+    if (!full && rec) {
+      if (active) simd_pairs(a, fa, du_p, du_diss, vsig_a, dd, du_dust);
+    } else
+#endif
     for (std::uint64_t k = off[a]; k < off[a + 1] && active; ++k) {
       const LocalIndex b = nbr[k];
       if (type && type[b] != 1) continue;
@@ -171,6 +178,14 @@ struct HydroForceFunctor {
         }
       }
     }
+    finish(a, fa, du_p, du_diss, vsig_a, dd, du_dust, fstress, fdv, du_g, du_e, eps_a, dva2);
+  }
+
+  MOTE_INLINE void finish(std::size_t a, const Real* fa, Real du_p, Real du_diss, Real vsig_a, Real dd, Real du_dust,
+                          [[maybe_unused]] const Real* fstress, [[maybe_unused]] const Real* fdv,
+                          [[maybe_unused]] Real du_g, [[maybe_unused]] Real du_e, [[maybe_unused]] Real eps_a,
+                          [[maybe_unused]] Real dva2) const {
+    const Real pa = P[a] / (omega[a] * rho[a] * rho[a]);
     if constexpr (full) {
       // Delta v feels the gas-only force: -(rho/rho_g) times the pressure + viscous acceleration
       const Real gas = 1 - eps_a;
@@ -200,6 +215,145 @@ struct HydroForceFunctor {
     }
     vsigmax[a] = vsig_a;
   }
+
+  // Packed neighbour record (CPU SIMD path): what the pair loop reads of particle b, in one
+  // contiguous record per particle, built once per force evaluation by pack(). Gathering from one
+  // record instead of a dozen arrays keeps the neighbour data in a few cache lines per neighbour.
+  enum Slot : int { sx = 0, sv = 3, sm = 6, shinv, spr, scs, srho, sP, su, salpha, sD, ss, sDs, nslots };
+  static constexpr int stride = diffuse ? 20 : 16;  // doubles per record (a multiple of 4)
+  static_assert(nslots - (diffuse ? 0 : 3) <= stride, "record layout");
+  const Real* rec = nullptr;  // n * stride, or null: the array path
+
+  // Fills the record of particle a (x, v and the per-particle factors of the pair terms).
+  MOTE_INLINE void pack(std::size_t a, Real* out) const {
+    Real* r = out + a * stride;
+    for (int d = 0; d < 3; ++d) {
+      r[sx + d] = d < D ? x[d][a] : Real(0);
+      r[sv + d] = d < D ? v[d][a] : Real(0);
+    }
+    // two-fluid: only gas particles exert the hydro force (dust records carry m = 0)
+    r[sm] = (!type || type[a] == 1) ? m[a] : Real(0);
+    r[shinv] = 1 / h[a];
+    r[spr] = P[a] / (omega[a] * rho[a] * rho[a]);
+    r[scs] = cs[a];
+    r[srho] = rho[a];
+    r[sP] = P[a];
+    r[su] = u ? u[a] : Real(0);
+    r[salpha] = alpha ? alpha[a] : alpha_const;
+    if constexpr (diffuse) {
+      r[sD] = eps[a] * tstop[a];
+      r[ss] = Dust == DustTerms::DiffuseSqrt ? sdust[a] : Real(0);
+      r[sDs] = r[ss] * tstop[a] / rho[a];
+    }
+  }
+
+#if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
+  // The pair sums of every form but the full one fluid, across neighbours: the neighbour records
+  // are gathered into short aligned buffers, the pair terms are evaluated a SIMD vector at a time
+  // (pairs outside both supports, and padding, get m_b = 0), and the lanes are summed in a fixed
+  // order, so every CPU backend and thread count gets the same bits.
+  MOTE_INLINE void simd_pairs(std::size_t a, Real* fa, Real& du_p, Real& du_diss, Real& vsig_a, Real& dd,
+                              Real& du_dust) const {
+    constexpr int chunk = 32;
+    constexpr int nbuf = diffuse ? nslots : nslots - 3;
+    alignas(64) Real buf[nbuf][chunk];
+    const Real* ra = rec + a * stride;
+    const Real ha = h[a], hainv = ra[shinv];
+    const Real rad2 = Kern::radius * Kern::radius;
+    const Real pa = ra[spr], ca = ra[scs], Pa = ra[sP], rhoa = ra[srho], ua = ra[su], alpha_a = ra[salpha];
+    const bool cond = u && alpha_u > 0;
+    [[maybe_unused]] Real Da = 0, Dsa = 0;
+    if constexpr (diffuse) {
+      Da = eps[a] * tstop[a];
+      Dsa = tstop[a] / rho[a];
+    }
+    RealV vfa[D], vdup(Real(0)), vdiss(Real(0)), vvsig(ca), vdd(Real(0)), vdudust(Real(0));
+    for (int d = 0; d < D; ++d) vfa[d] = RealV(Real(0));
+    RealV xa[D], va[D], Lv[D], halfL[D];
+    for (int d = 0; d < D; ++d) {
+      xa[d] = RealV(ra[sx + d]);
+      va[d] = RealV(ra[sv + d]);
+      Lv[d] = RealV(box.hi[d] - box.lo[d]);
+      halfL[d] = Real(0.5) * Lv[d];
+    }
+    for (std::uint64_t k0 = off[a]; k0 < off[a + 1]; k0 += chunk) {
+      const int nk = static_cast<int>(off[a + 1] - k0 < chunk ? off[a + 1] - k0 : chunk);
+      for (int k = 0; k < nk; ++k) {
+        const Real* rb = rec + static_cast<std::size_t>(nbr[k0 + k]) * stride;
+        for (int j = 0; j < nbuf; ++j) buf[j][k] = rb[j];
+      }
+      const int npad = (nk + simd_width - 1) / simd_width * simd_width;
+      for (int k = nk; k < npad; ++k) {
+        for (int j = 0; j < nbuf; ++j) buf[j][k] = Real(1);
+        buf[sm][k] = 0;
+      }
+      for (int k = 0; k < npad; k += simd_width) {
+        RealV dxv[D], r2(Real(0)), vdotr(Real(0));
+        for (int d = 0; d < D; ++d) {
+          dxv[d] = xa[d] - load_aligned(buf[sx + d] + k);
+          if (box.periodic[d]) {
+            stdx::where(dxv[d] > halfL[d], dxv[d]) -= Lv[d];
+            stdx::where(dxv[d] < -halfL[d], dxv[d]) += Lv[d];
+          }
+          r2 += dxv[d] * dxv[d];
+          vdotr += (va[d] - load_aligned(buf[sv + d] + k)) * dxv[d];
+        }
+        const RealV hbinv = load_aligned(buf[shinv] + k);
+        // in either support (the list is built with a skin), and not the particle itself
+        const auto in = (r2 > Real(0)) && ((r2 * (hainv * hainv) < rad2) || (r2 * (hbinv * hbinv) < rad2));
+        RealV mb = load_aligned(buf[sm] + k);
+        stdx::where(!in, mb) = Real(0);
+        stdx::where(!in, r2) = Real(1);
+        const RealV r = stdx::sqrt(r2);
+        const RealV rinv = Real(1) / r;
+        const RealV rhob = load_aligned(buf[srho] + k);
+        const RealV Pb = load_aligned(buf[sP] + k);
+        const RealV Fa = Kern::gradv(r, hainv);
+        const RealV Fb = Kern::gradvh(r, hbinv);
+        vdotr *= rinv;
+        RealV fr = -mb * (pa * Fa + load_aligned(buf[spr] + k) * Fb);
+        vdup += mb * vdotr * Fa;
+        const RealV cb = load_aligned(buf[scs] + k);
+        const RealV vs_dt = Real(0.5) * (ca + cb + beta * stdx::abs(vdotr));
+        stdx::where(mb > Real(0), vvsig) = stdx::max(vvsig, vs_dt);
+        const RealV Fbar = Real(0.5) * (Fa + Fb);
+        const RealV rhobar_inv = Real(2) / (rhoa + rhob);
+        // viscosity on approaching pairs only: with vneg = min(v.r, 0) the term vanishes otherwise
+        const RealV vneg = stdx::min(vdotr, RealV(Real(0)));
+        const RealV alpha_ab = Real(0.5) * (alpha_a + load_aligned(buf[salpha] + k));
+        const RealV visc = mb * alpha_ab * hydro::signal_speed(ca, cb, beta, vneg) * vneg * Fbar * rhobar_inv;
+        fr += visc;
+        vdiss -= Real(0.5) * visc * vneg;
+        if (cond) {
+          const RealV vsigu = stdx::sqrt(stdx::abs(Pa - Pb) * rhobar_inv);
+          vdiss += mb * alpha_u * vsigu * (ua - load_aligned(buf[su] + k)) * Fbar * rhobar_inv;
+        }
+        fr *= rinv;
+        for (int d = 0; d < D; ++d) vfa[d] += fr * dxv[d];
+        if constexpr (diffuse) {
+          const RealV grad2 = (Pa - Pb) * (Real(-2) * Fbar * rinv) * mb / rhob;
+          const RealV deps_ab = Real(0.5) * (Da + load_aligned(buf[sD] + k)) * grad2 / rhoa;
+          if (u) vdudust += (ua - load_aligned(buf[su] + k)) * deps_ab;
+          if constexpr (Dust == DustTerms::DiffuseEps) {
+            vdd += deps_ab;
+          } else {
+            // 1/4 s_b (D'_a + D'_b) grad2 with D' = t_s/rho: the record holds s_b and s_b D'_b
+            vdd += Real(0.25) * (load_aligned(buf[ss] + k) * Dsa + load_aligned(buf[sDs] + k)) * grad2;
+          }
+        }
+      }
+    }
+    (void)ha;
+    for (int l = 0; l < simd_width; ++l) {
+      for (int d = 0; d < D; ++d) fa[d] += vfa[d][l];
+      du_p += vdup[l];
+      du_diss += vdiss[l];
+      vsig_a = vvsig[l] > vsig_a ? vvsig[l] : vsig_a;
+      dd += vdd[l];
+      du_dust += vdudust[l];
+    }
+  }
+#endif
 };
 
 }  // namespace mote
