@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "mote/backends/build_config.hpp"
+#include "mote/core/aligned.hpp"
 #include "mote/core/box.hpp"
 #include "mote/core/types.hpp"
 #include "mote/physics/kernels.hpp"
@@ -34,44 +36,6 @@ struct DensityFunctor {
     const Real hinv = 1 / ha;
     rsum = m[a] * Kern::w(0, hinv);
     dsum = m[a] * Kern::dwdh(0, hinv);
-#if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
-    // SIMD path: separations gathered into a short aligned buffer, kernels evaluated across
-    // neighbours (pairs beyond the support give W = 0 by construction). Lanes are summed in a
-    // fixed order, so every CPU backend gets the same bits.
-    constexpr int chunk = 64;
-    alignas(64) Real r2buf[chunk];
-    alignas(64) Real mbuf[chunk];
-    RealV racc(Real(0)), dacc(Real(0));
-    const Real rmax2 = (Kern::radius * ha) * (Kern::radius * ha);
-    for (std::uint64_t k0 = off[a]; k0 < off[a + 1]; k0 += chunk) {
-      const int nk = static_cast<int>(off[a + 1] - k0 < chunk ? off[a + 1] - k0 : chunk);
-      for (int k = 0; k < nk; ++k) {
-        const LocalIndex b = nbr[k0 + k];
-        Real r2 = 0;
-        for (int d = 0; d < D; ++d) {
-          const Real dx = box.wrap_dx(d, x[d][a] - x[d][b]);
-          r2 += dx * dx;
-        }
-        r2buf[k] = r2 < rmax2 ? r2 : rmax2;
-        mbuf[k] = (!type || type[b] == type[a]) ? m[b] : Real(0);
-      }
-      const int npad = (nk + simd_width - 1) / simd_width * simd_width;
-      for (int k = nk; k < npad; ++k) {
-        r2buf[k] = rmax2;
-        mbuf[k] = 0;
-      }
-      for (int k = 0; k < npad; k += simd_width) {
-        const RealV r = stdx::sqrt(load_aligned(r2buf + k));
-        const RealV mb = load_aligned(mbuf + k);
-        racc += mb * Kern::wv(r, hinv);
-        dacc += mb * Kern::dwdhv(r, hinv);
-      }
-    }
-    for (int l = 0; l < simd_width; ++l) {
-      rsum += racc[l];
-      dsum += dacc[l];
-    }
-#else
     const Real rmax2 = (Kern::radius * ha) * (Kern::radius * ha);
     for (std::uint64_t k = off[a]; k < off[a + 1]; ++k) {
       const LocalIndex b = nbr[k];
@@ -85,20 +49,87 @@ struct DensityFunctor {
       rsum += m[b] * Kern::w(r, hinv);
       dsum += m[b] * Kern::dwdh(r, hinv);
     }
-#endif
   }
+
+#if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
+  // SIMD path: the separations r_ab and masses of a's list are gathered once per particle into a
+  // per-thread aligned buffer (padding and the other phase get m = 0), so every h iteration is a
+  // pure streaming pass over that buffer with the kernels evaluated across neighbours (pairs
+  // beyond the support give W = 0 by construction). Lanes are summed in a fixed order, so every
+  // CPU backend and thread count gets the same bits.
+  struct Scratch {
+    aligned_vector<Real> r, m;
+  };
+  static Scratch& scratch() {
+    thread_local Scratch s;
+    return s;
+  }
+  MOTE_INLINE int gather(std::size_t a, Scratch& sc) const {
+    const std::uint64_t k0 = off[a];
+    const int nk = static_cast<int>(off[a + 1] - k0);
+    const int npad = (nk + simd_width - 1) / simd_width * simd_width;
+    if (sc.r.size() < static_cast<std::size_t>(npad)) {
+      sc.r.resize(2 * npad);
+      sc.m.resize(2 * npad);
+    }
+    Real* rb = sc.r.data();
+    Real* mb = sc.m.data();
+    for (int k = 0; k < nk; ++k) {
+      const LocalIndex b = nbr[k0 + k];
+      Real r2 = 0;
+      for (int d = 0; d < D; ++d) {
+        const Real dx = box.wrap_dx(d, x[d][a] - x[d][b]);
+        r2 += dx * dx;
+      }
+      rb[k] = r2;
+      mb[k] = (!type || type[b] == type[a]) ? m[b] : Real(0);
+    }
+    for (int k = nk; k < npad; ++k) {
+      rb[k] = 0;
+      mb[k] = 0;
+    }
+    for (int k = 0; k < npad; k += simd_width) stdx::sqrt(load_aligned(rb + k)).copy_to(rb + k, stdx::vector_aligned);
+    return npad;
+  }
+  MOTE_INLINE void sums_cached(std::size_t a, const Scratch& sc, int npad, Real ha, Real& rsum, Real& dsum) const {
+    const Real hinv = 1 / ha;
+    rsum = m[a] * Kern::w(0, hinv);
+    dsum = m[a] * Kern::dwdh(0, hinv);
+    const Real* rb = sc.r.data();
+    const Real* mb = sc.m.data();
+    RealV racc(Real(0)), dacc(Real(0));
+    for (int k = 0; k < npad; k += simd_width) {
+      const RealV r = load_aligned(rb + k);
+      const RealV mk = load_aligned(mb + k);
+      racc += mk * Kern::wv(r, hinv);
+      dacc += mk * Kern::dwdhv(r, hinv);
+    }
+    for (int l = 0; l < simd_width; ++l) {
+      rsum += racc[l];
+      dsum += dacc[l];
+    }
+  }
+#endif
 
   MOTE_INLINE void operator()(std::size_t a) const {
     Real ha = h[a];
     Real lo = 0, hi = 0;  // bisection bracket (hi == 0: none yet)
     std::uint8_t st = 2;
     Real rsum = 0, dsum = 0;
+#if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
+    Scratch& sc = scratch();
+    const int npad = gather(a, sc);
+#endif
     for (int it = 0; it < maxit; ++it) {
       if (Kern::radius * ha > rlist[a]) {
         st = 1;
         break;
       }
+#if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
+      sums_cached(a, sc, npad, ha, rsum, dsum);
+#else
       sums(a, ha, rsum, dsum);
+#endif
       Real hd = hfact / ha;
       Real rho_h = m[a];
       for (int d = 0; d < D; ++d) rho_h *= hd;
