@@ -135,7 +135,10 @@ struct DensityFunctor {
       for (int d = 0; d < D; ++d) rho_h *= hd;
       const Real g = rsum - rho_h;
       const Real gp = dsum + D * rho_h / ha;
-      if (g == 0) {
+      // converged when g is at the rounding level of the density sum itself (what single
+      // precision reaches before a relative step of tol does)
+      constexpr Real eps_real = sizeof(Real) == 4 ? Real(1.1920929e-7) : Real(2.220446049250313e-16);
+      if (std::fabs(g) <= 64 * eps_real * rsum) {
         st = 0;
         break;
       }
