@@ -5,6 +5,7 @@
 // every space; morton_order is a permutation.
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <set>
 #include <vector>
 
@@ -156,6 +157,33 @@ TEST_P(NeighbourTest, LatticeWithExactCounts) {
   const auto xp = p.ptrs();
   list.build(ex, xp.data(), rad.data(), p.size(), box);
   for (std::size_t i = 0; i < p.size(); ++i) ASSERT_EQ(list.count(i), 18u) << i;  // 6 + 12
+}
+
+// Radius equal to the lattice spacing 0.1 (not a binary fraction) in a periodic box: pairs sit on
+// the search boundary, where r_ij rounds differently seen from i (and its periodic image shift) and
+// from j. The list must still be symmetric, free of duplicates and the same on every space.
+TEST_P(NeighbourTest, PairsOnTheSearchBoundaryStaySymmetric) {
+  const Box<3> box = test::cube_box<3>(1.0, true);
+  const auto p = test::lattice<3>(10, box);
+  std::vector<Real> rad(p.size(), Real(0.1));
+  for (std::size_t i = 0; i < rad.size(); i += 3) rad[i] = Real(0.1) * (1 + 4 * std::numeric_limits<Real>::epsilon());
+  NeighbourList<3> list;
+  const auto xp = p.ptrs();
+  list.build(ex, xp.data(), rad.data(), p.size(), box);
+  std::set<std::pair<LocalIndex, LocalIndex>> pairs;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (auto k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k) {
+      EXPECT_TRUE(pairs.insert({LocalIndex(i), list.indices()[k]}).second) << "duplicate in the list of " << i;
+      if (k > list.offsets()[i]) {
+        EXPECT_LT(list.indices()[k - 1], list.indices()[k]) << "unsorted list of " << i;
+      }
+    }
+  }
+  for (const auto& ij : pairs) EXPECT_TRUE(pairs.count({ij.second, ij.first})) << ij.first << "," << ij.second;
+  NeighbourList<3> ser;
+  ser.build(reference(), xp.data(), rad.data(), p.size(), box);
+  ASSERT_EQ(ser.total(), list.total());
+  EXPECT_EQ(std::memcmp(ser.indices(), list.indices(), list.total() * sizeof(LocalIndex)), 0);
 }
 
 // Sparse open domain (two distant clusters): the grid is coarsened to keep cells ~ n.

@@ -171,6 +171,7 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     thread_local std::vector<Span> spans;
     thread_local std::vector<Real> bx[3];
     thread_local std::vector<LocalIndex> bj;
+    thread_local std::vector<Real> brad2;  // candidates' own squared radii
     Real rc = 0;
     for (LocalIndex k = cb; k < ce; ++k) rc = rs[k] > rc ? rs[k] : rc;
     int cc[3] = {0, 0, 0};
@@ -228,10 +229,12 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
                 [&](const Span& a, const Span& b) { return cparts[a.begin] < cparts[b.begin]; });
     for (int d = 0; d < D; ++d) bx[d].clear();
     bj.clear();
+    brad2.clear();
     for (const Span& sp : spans)
       for (LocalIndex k = sp.begin; k < sp.end; ++k) {
         for (int d = 0; d < D; ++d) bx[d].push_back(xs[d][k] + sp.shift[d]);
         bj.push_back(cparts[k]);
+        brad2.push_back(rs[k] * rs[k]);
       }
     const std::size_t nb = bj.size();
     bool any_whole = false;
@@ -239,6 +242,7 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     const Real* bxp[D];
     for (int d = 0; d < D; ++d) bxp[d] = bx[d].data();
     const LocalIndex* bjp = bj.data();
+    const Real* brp = brad2.data();
     for (LocalIndex k = cb; k < ce; ++k) {
       const LocalIndex i = cparts[k];
       const Real r2max = rs[k] * rs[k];
@@ -253,7 +257,8 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
               const Real dx = xi[d] - bxp[d][m];
               r2 += dx * dx;
             }
-            take(m, r2 < r2max && bjp[m] != i);
+            const bool in = (r2 < r2max) & (bjp[m] != i);  // bitwise: no branches, vectorisable
+            take(m, in, in & (r2 >= brp[m]));
           }
         });
       } else {
@@ -265,24 +270,40 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
               if (whole[d]) dx = box.wrap_dx(d, dx);
               r2 += dx * dx;
             }
-            take(m, r2 < r2max && bjp[m] != i);
+            const bool in = (r2 < r2max) & (bjp[m] != i);  // bitwise: no branches, vectorisable
+            take(m, in, in & (r2 >= brp[m]));
           }
         });
       }
     }
   };
 
-  // 1. Gather lists G_i = {j : r_ij < rad_i}, each sorted by index.
+  // The symmetric list L_i = {j : r_ij < max(rad_i, rad_j)} is the gather list
+  // G_i = {j : r_ij < rad_i} plus the extras E_i = {j : i in G_j, r_ij >= rad_i}, the pairs that
+  // only the larger radius reaches. Extras are found while gathering (j's radius is known there),
+  // so no transposed copy of the whole list is needed: the gather lists are written straight
+  // into the final array and the (usually few) extras are merged in place afterwards.
+
+  // 1. Count |G_i| per particle and the extras each cell's particles hand to others.
   counts_.assign(n, 0);
   LocalIndex* counts = counts_.data();
-  // emit(i, cand, scan) is called once per particle; scan(take) calls take(m, inside) for every
-  // candidate m of the buffer, whose particle index is cand[m].
+  std::vector<std::uint64_t> cell_extra(nc + 1, 0);
+  std::uint64_t* cex = cell_extra.data();
+  // emit(i, cand, scan) is called once per particle; scan(take) calls take(m, inside, extra) for
+  // every candidate m of the buffer, whose particle index is cand[m]; extra: inside G_i but
+  // beyond the candidate's own radius (so i belongs to E_cand).
   parallel_for(ex, "neigh::count", nc, [&](std::size_t c) {
+    std::uint64_t ecnt = 0;
     gather_cell(c, [&](LocalIndex i, const LocalIndex*, auto&& scan) {
-      LocalIndex cnt = 0;
-      scan([&](std::size_t, bool in) { cnt += in ? 1 : 0; });
+      LocalIndex cnt = 0, ext = 0;
+      scan([&](std::size_t, bool in, bool extra) {
+        cnt += static_cast<LocalIndex>(in);
+        ext += static_cast<LocalIndex>(extra);
+      });
       counts[i] = cnt;
+      ecnt += ext;
     });
+    cex[c + 1] = ecnt;
   });
   std::vector<std::uint64_t> goff(n + 1);
   std::uint64_t* go = goff.data();
@@ -292,74 +313,102 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
         partial += counts[i];
       });
   go[n] = gtotal;
-  std::vector<LocalIndex> gidx(gtotal);
-  LocalIndex* gi = gidx.data();
+  for (std::size_t c = 0; c < nc; ++c) cex[c + 1] += cex[c];
+  const std::uint64_t etotal = cex[nc];
+
+  // 2. Fill: G_i at go[i] of the final array (room for the extras at its end), and the extras
+  // as (owner, member) pairs in cell order.
+  index_.resize(gtotal + etotal);
+  LocalIndex* idx = index_.data();
+  std::vector<std::pair<LocalIndex, LocalIndex>> extras(etotal);
+  auto* ep = extras.data();
   parallel_for(ex, "neigh::fill", nc, [&](std::size_t c) {
-    thread_local std::vector<LocalIndex> tmp;
+    thread_local std::vector<LocalIndex> tmp, etmp;
+    std::uint64_t e = cex[c];
     gather_cell(c, [&](LocalIndex i, const LocalIndex* cand, auto&& scan) {
-      // branch-free compaction into a scratch row, then one copy into place
-      if (tmp.size() < n + 1) tmp.resize(n + 1);
+      // branch-free compaction into scratch rows, then one copy into place
+      if (tmp.size() < n + 1) {
+        tmp.resize(n + 1);
+        etmp.resize(n + 1);
+      }
       LocalIndex* t = tmp.data();
-      std::size_t cnt = 0;
-      scan([&](std::size_t m, bool in) {
+      LocalIndex* et = etmp.data();
+      std::size_t cnt = 0, ecnt = 0;
+      scan([&](std::size_t m, bool in, bool extra) {
         t[cnt] = cand[m];
-        cnt += in ? 1 : 0;
+        cnt += static_cast<std::size_t>(in);
+        et[ecnt] = cand[m];
+        ecnt += static_cast<std::size_t>(extra);
       });
-      std::copy(t, t + cnt, gi + go[i]);
+      std::copy(t, t + cnt, idx + go[i]);
+      for (std::size_t k = 0; k < ecnt; ++k) ep[e++] = {et[k], i};
     });
     if (!contiguous)
       for (LocalIndex k = cstart[c]; k < cstart[c + 1]; ++k) {
         const LocalIndex i = cparts[k];
-        std::sort(gi + go[i], gi + go[i + 1]);
+        std::sort(idx + go[i], idx + go[i + 1]);
       }
   });
 
-  // 2. Transpose T_j = {i : j in G_i} (sorted by i, built in index order).
-  std::vector<std::uint64_t> toff(n + 1, 0);
-  std::vector<LocalIndex> tidx(gtotal);
+  // 3. Extras grouped by owner, each group sorted by member ((owner, member) pairs are unique).
+  std::vector<std::uint64_t> eoff(n + 1, 0);
   {
-    ScopedTimer t(ex.profiler(), "neigh::transpose");
-    for (std::uint64_t k = 0; k < gtotal; ++k) ++toff[gi[k] + 1];
-    for (std::size_t i = 0; i < n; ++i) toff[i + 1] += toff[i];
-    std::vector<std::uint64_t> fill(toff.begin(), toff.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::uint64_t k = go[i]; k < go[i + 1]; ++k) tidx[fill[gi[k]]++] = static_cast<LocalIndex>(i);
+    ScopedTimer t(ex.profiler(), "neigh::extras");
+    std::sort(extras.begin(), extras.end());
+    for (const auto& pr : extras) ++eoff[pr.first + 1];
+    for (std::size_t i = 0; i < n; ++i) eoff[i + 1] += eoff[i];
   }
-  const std::uint64_t* to = toff.data();
-  const LocalIndex* ti = tidx.data();
 
-  // 3. Symmetric list L_i = G_i U T_i: every j with r_ij < max(rad_i, rad_j), sorted by index.
-  auto merge = [=](std::size_t i, auto&& out) {
-    std::uint64_t a = go[i], ae = go[i + 1], b = to[i], be = to[i + 1];
-    while (a < ae || b < be) {
-      if (b == be || (a < ae && gi[a] < ti[b])) out(gi[a++]);
-      else if (a == ae || ti[b] < gi[a]) out(ti[b++]);
-      else {
-        out(gi[a]);
-        ++a;
-        ++b;
-      }
-    }
-  };
-  parallel_for(ex, "neigh::merge", n, [&](std::size_t i) {
-    LocalIndex c = 0;
-    merge(i, [&](LocalIndex) { ++c; });
-    counts[i] = c;
-  });
+  // 4. Merge E_i into G_i in place, from the last particle backwards: L_i goes to
+  // [go[i] + eoff[i], go[i + 1] + eoff[i + 1]), never below where G_i sits, so nothing unread is
+  // overwritten. A pair seen from both sides through different rounding of r_ij is kept once;
+  // the slots so freed are closed up by a forward pass (rare).
   offset_.resize(n + 1);
   std::uint64_t* off = offset_.data();
-  const std::uint64_t total = parallel_scan<std::uint64_t>(
-      ex, "neigh::scan", n, [&](std::size_t i, std::uint64_t& partial, bool final) {
-        if (final) off[i] = partial;
-        partial += counts[i];
-      });
-  off[n] = total;
-  index_.resize(total);
-  LocalIndex* idx = index_.data();
-  parallel_for(ex, "neigh::merge", n, [&](std::size_t i) {
-    std::uint64_t p = off[i];
-    merge(i, [&](LocalIndex j) { idx[p++] = j; });
-  });
+  {
+    ScopedTimer t(ex.profiler(), "neigh::merge");
+    bool holes = false;
+    for (std::size_t i = 0; i <= n; ++i) off[i] = go[i] + eoff[i];
+    if (etotal > 0) {
+      for (std::size_t ii = n; ii-- > 0;) {
+        std::uint64_t ga = go[ii], gb = go[ii + 1], ea = eoff[ii], eb = eoff[ii + 1];
+        if (ea == eb) {  // no extras: G_i moves up as a block
+          if (off[ii] != ga) std::copy_backward(idx + ga, idx + gb, idx + off[ii + 1]);
+          counts[ii] = static_cast<LocalIndex>(gb - ga);
+          continue;
+        }
+        std::uint64_t w = off[ii + 1];
+        while (ga < gb || ea < eb) {
+          LocalIndex v;
+          if (ea == eb || (ga < gb && idx[gb - 1] > extras[eb - 1].second)) v = idx[--gb];
+          else if (ga == gb || extras[eb - 1].second > idx[gb - 1]) v = extras[--eb].second;
+          else {
+            v = idx[--gb];
+            --eb;
+          }
+          idx[--w] = v;
+        }
+        if (w != off[ii]) {
+          holes = true;
+          // L_i now starts at w > off[ii]: record its true start for the closing pass
+          counts[ii] = static_cast<LocalIndex>(off[ii + 1] - w);
+        } else {
+          counts[ii] = static_cast<LocalIndex>(off[ii + 1] - off[ii]);
+        }
+      }
+    }
+    if (holes) {
+      std::uint64_t p = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint64_t end = off[i + 1], len = counts[i];
+        std::copy(idx + end - len, idx + end, idx + p);
+        off[i] = p;
+        p += len;
+      }
+      off[n] = p;
+      index_.resize(p);
+    }
+  }
 }
 
 template class NeighbourList<1>;

@@ -1,8 +1,10 @@
-// Neighbour search: a cell-linked list (cells no smaller than the largest search radius, periodic
-// images by minimum image) used to build a cached compressed-sparse-row neighbour list. A pair (i, j)
-// is listed when r_ij < max(rad_i, rad_j), so the list serves both gather loops over h_i (density)
-// and symmetric loops over max(h_i, h_j) (forces). Lists are built in parallel in two passes (count,
-// scan, fill); each particle's neighbours come in a fixed order, so every backend sees the same list.
+// Neighbour search: a cell-linked list (cells no smaller than max(rmin/2, rmax/8); each particle
+// searches the cells its own radius reaches, periodic images as pre-shifted copies) used to build a
+// cached compressed-sparse-row neighbour list. A pair (i, j) is listed when r_ij < max(rad_i, rad_j),
+// so the list serves both gather loops over h_i (density) and symmetric loops over max(h_i, h_j)
+// (forces). Lists are built in parallel in two passes (count, scan, fill) straight into the final
+// array; the pairs that only the larger radius reaches are found in the same passes and merged in
+// place. Each particle's neighbours are sorted by index, so every backend sees the same list.
 #pragma once
 #include <cstdint>
 #include <stdexcept>
