@@ -57,23 +57,30 @@ struct TwoFluidDragFunctor {
     Real fa[D];
     for (int d = 0; d < D; ++d) fa[d] = 0;
     Real heat = 0, tmin = std::numeric_limits<Real>::max();
+    // |v_a - v_b| enters only the velocity-dependent laws
+    const bool need_dv = dust.drag == DragLaw::PowerLaw || dust.drag == DragLaw::Stokes ||
+                         (dust.drag == DragLaw::Epstein && dust.kwok);
+    // a gas particle's pairs all use its own h: hoist 1/h and h^-d
+    Real hinv_a = 1 / h[a], hinvd_a = hinv_a;
+    for (int d = 1; d < D; ++d) hinvd_a *= hinv_a;
     for (std::uint64_t k = off[a]; k < off[a + 1]; ++k) {
       const LocalIndex b = nbr[k];
       if ((type[b] == 1) == gas_a) continue;  // drag couples the two phases only
       const LocalIndex g = gas_a ? static_cast<LocalIndex>(a) : b;  // the pair's gas particle
-      const Real hg = h[g];
       Real dx[D], r2 = 0;
       for (int d = 0; d < D; ++d) {
         dx[d] = box.wrap_dx(d, x[d][a] - x[d][b]);
         r2 += dx[d] * dx[d];
       }
-      const Real rmax = K::radius * hg;
-      if (r2 >= rmax * rmax || r2 <= 0) continue;
+      Real hinv = hinv_a, hinvd = hinvd_a;
+      if (!gas_a) {
+        hinv = 1 / h[g];
+        hinvd = hinv;
+        for (int d = 1; d < D; ++d) hinvd *= hinv;
+      }
+      if (r2 * (hinv * hinv) >= K::radius * K::radius || r2 <= 0) continue;
       const Real r = std::sqrt(r2), rinv = 1 / r;
-      const Real q = r / hg;
-      Real hd = 1 / hg;
-      Real hinvd = hd;
-      for (int d = 1; d < D; ++d) hinvd *= hd;
+      const Real q = r * hinv;
       const Real Dk = sigma_d * hinvd * q * q * K::f(q);
       const Real rhog = rho[g], rhod = gas_a ? rho[b] : rho[a];
       const Real rhomix = rhog + rhod;
@@ -83,7 +90,7 @@ struct TwoFluidDragFunctor {
         vdotr += dvd * dx[d];
         dv2 += dvd * dvd;
       }
-      const Real ts = dust::stopping_time(dust, rhomix, rhod / rhomix, cs[g], std::sqrt(dv2));
+      const Real ts = dust::stopping_time(dust, rhomix, rhod / rhomix, cs[g], need_dv ? std::sqrt(dv2) : Real(0));
       tmin = ts < tmin ? ts : tmin;
       vdotr *= rinv;
       const Real coef = Real(D) * m[b] * Dk / (rhomix * ts);
