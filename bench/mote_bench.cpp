@@ -73,7 +73,7 @@ const char* usage =
     "  --kernel NAME|all    M4 M5 M6 WendlandC2 WendlandC4 WendlandC6 (default M4; lists allowed)\n"
     "  --hfact X            smoothing-length factor (default 1.2, 1.0 for M5 and M6)\n"
     "  --n N[,M...]         approximate particle count (default 32768 = 32^3)\n"
-    "  --large              3D sizes 1e4, 1e5, 48^3, 1e6, 1e7 (1e7 peaks at ~13 GB with M4, ~27 GB with M6)\n"
+    "  --large              3D sizes 1e4, 1e5, 48^3, 1e6, 1e7 (1e7 peaks at ~8 GB with M4, ~17 GB with M6)\n"
     "  --steps S            timed steps per repeat, after one warm-up step (default 5)\n"
     "  --repeats R          repeats; the median is reported (default 3)\n"
     "  --set key=value      extra scene override (repeatable), e.g. --set neighbours.skin=0.2\n"
@@ -600,8 +600,8 @@ int main(int argc, char** argv) {
   if (o.threads.empty()) o.threads = {hardware_threads()};
   for (long long n : o.sizes)
     if (n >= 5000000)
-      std::cerr << "mote-bench: warning: N = " << n << " needs about " << std::llround(n * 1.3e-6)
-                << " GB of memory at the list-build peak (about 1.3 kB per particle with M4, 2.7 kB with M6)\n";
+      std::cerr << "mote-bench: warning: N = " << n << " needs about " << std::llround(n * 0.8e-6)
+                << " GB of memory at its peak (about 0.8 kB per particle with M4, 1.7 kB with M6)\n";
 
   std::vector<Config> configs;
   for (Backend b : o.backends) {
