@@ -1,5 +1,5 @@
 # apps/: the shared driver (common/), the test problems (problems/) and one thin binary per problem.
-add_library(mote_app STATIC common/src/app.cpp common/src/snapshot_io.cpp)
+add_library(mote_app STATIC common/src/app.cpp common/src/snapshot_io.cpp common/src/dust_auto.cpp)
 add_library(mote::app ALIAS mote_app)
 target_include_directories(mote_app PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common/include>)
 target_link_libraries(mote_app PUBLIC mote_physics mote_config mote_io PRIVATE $<BUILD_INTERFACE:mote_flags>)

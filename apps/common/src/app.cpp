@@ -1,5 +1,6 @@
 // The shared app driver (see app.hpp).
 #include "mote/app/app.hpp"
+#include "mote/app/dust_auto.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -53,8 +54,8 @@ void add_common_keys(config::Schema& s, const CommonDefaults& df) {
   s.add_real("neighbours.skin", 0.1, "", "neighbour-list skin (fraction of the search radius)", at_least(0.0), at_most(1.0));
   s.add_bool("neighbours.cache", true, "reuse neighbour lists across steps while the skin allows");
   s.add_string("dust.method", df.dust_method,
-               "dust method: none, two_fluid (dust particles, explicit drag), one_fluid (full, with Delta v), tva (terminal-velocity approximation), heavy (zeroth order, eps advected)",
-               {"none", "two_fluid", "one_fluid", "tva", "heavy"});
+               "dust method: none, two_fluid (dust particles, explicit drag), one_fluid (full, with Delta v), tva (terminal-velocity approximation), heavy (zeroth order, eps advected), auto (the cheapest valid for the scene's stopping times, printed at start-up)",
+               {"none", "two_fluid", "one_fluid", "tva", "heavy", "auto"});
   s.add_string("dust.drag_integration", "explicit", "two_fluid: explicit drag (dt < c_drag t_s) or implicit (any dt)",
                {"explicit", "implicit"});
   s.add_real("dust.c_drag", 0.9, "", "two_fluid explicit drag time step: dt < c_drag min t_s", above(0.0), at_most(1.0));
@@ -104,6 +105,9 @@ SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
   if (p.visc_switch != ViscositySwitch::None && p.alpha_min > p.alpha_max)
     throw config::ConfigError(sc.source() + ": key 'visc.alpha_min' must be <= visc.alpha_max");
   const std::string dm = sc.get_string("dust.method");
+  if (dm == "auto")
+    throw config::ConfigError(sc.source() + ": key 'dust.method' = auto must be resolved before the solver is "
+                              "configured (app::resolve_dust_method)");
   c.dust.method = dm == "tva"         ? DustMethod::TerminalVelocity
                   : dm == "heavy"     ? DustMethod::HeavyFluid
                   : dm == "two_fluid" ? DustMethod::TwoFluid
@@ -279,7 +283,7 @@ InMemoryRun run_in_memory(const AppSpec& spec, const std::vector<std::string>& o
                           const ExecutionSpace& ex) {
   InMemoryRun r;
   const config::Schema schema = make_schema(spec);
-  r.scene = config::Scene::load(schema, "", overrides);
+  r.scene = resolve_dust_method(spec, config::Scene::load(schema, "", overrides), ex, false);
   r.solver = make_solver(spec.configure(r.scene), ex);
   spec.setup(*r.solver, r.scene);
   r.solver->initialise();
@@ -332,6 +336,7 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
   try {
     const Backend backend = parse_backend(cl.backend);
     ExecutionSpace ex = ExecutionSpace::create(backend, cl.threads);
+    scene = resolve_dust_method(spec, scene, ex);  // dust.method = auto: choose and say why
     SolverConfig cfg = spec.configure(scene);
     std::unique_ptr<Solver> solver = make_solver(cfg, ex);
     std::ostringstream scene_toml;

@@ -51,7 +51,7 @@ app::AppSpec dustywave_spec() {
   spec.configure = [](const config::Scene& sc) {
     SolverConfig c = app::solver_config_from_scene(sc, 1);
     if (c.dust.method == DustMethod::None)
-      throw config::ConfigError(sc.source() + ": key 'dust.method' must be two_fluid, tva or heavy for mote-dustywave");
+      throw config::ConfigError(sc.source() + ": key 'dust.method' must name a dust method (two_fluid, one_fluid, tva, heavy or auto) for mote-dustywave");
     if (c.hydro.eos != Eos::Isothermal)
       throw config::ConfigError(sc.source() + ": key 'hydro.eos' must be isothermal for the dusty wave");
     if (c.dust.drag != DragLaw::ConstantK)

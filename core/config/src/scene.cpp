@@ -322,6 +322,18 @@ Scene Scene::load(const Schema& schema, const std::string& path,
   return scene;
 }
 
+Scene Scene::with(const std::vector<std::string>& overrides) const {
+  Scene scene = *this;
+  detail::Loader loader(scene.schema_, scene.values_, scene.set_keys_);
+  for (const std::string& o : overrides) loader.apply_override(o);
+  if (!loader.problems.empty()) {
+    std::string msg;
+    for (const auto& p : loader.problems) msg += (msg.empty() ? "" : "\n") + p.message;
+    throw ConfigError(msg);
+  }
+  return scene;
+}
+
 const Value& Scene::value_of(const std::string& key, KeyType wanted) const {
   const KeySpec* s = schema_.find(key);
   if (!s) {

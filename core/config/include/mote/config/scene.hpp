@@ -31,6 +31,9 @@ class Scene {
   std::string get_string(const std::string& key) const;
   std::vector<double> get_real_list(const std::string& key) const;
 
+  // A copy with further key=value overrides applied (checked as in load); the source is kept.
+  Scene with(const std::vector<std::string>& overrides) const;
+
   bool is_set(const std::string& key) const;  // given in the file or on the command line
   std::string source() const;                 // the scene file path or "<defaults>"
   const Schema& schema() const { return schema_; }

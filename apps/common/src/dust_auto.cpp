@@ -1,0 +1,160 @@
+#include "mote/app/dust_auto.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+namespace mote::app {
+
+std::vector<std::string> DustChoice::overrides() const {
+  std::vector<std::string> ov{"dust.method=" + method};
+  if (method == "two_fluid") ov.push_back("dust.drag_integration=" + drag_integration);
+  return ov;
+}
+
+std::string DustChoice::report() const {
+  std::ostringstream os;
+  os.precision(3);
+  os << "dust.method = auto -> " << method;
+  if (method == "two_fluid") os << " (" << drag_integration << " drag)";
+  os << ": " << reason << "\n";
+  os << "  t_s in [" << ts_min << ", " << ts_max << "], Courant step " << dt_courant << ", max St = t_s/t_dyn "
+     << stokes_max << " (t_dyn >= " << t_dyn_min << "), max h/(c_s t_s) " << h_over_cs_ts_max
+     << ", min diffusion step " << dt_diffusion_min << ", max sqrt(eps t_s c_s^2 t_run)/h " << diffusion_over_h_max
+     << ", eps in [" << eps_min << ", " << eps_max << "]";
+  return os.str();
+}
+
+namespace {
+
+// The spec's configure() accepts the method (some problems support only some methods).
+bool accepts(const AppSpec& spec, const config::Scene& scene, const std::string& method) {
+  try {
+    spec.configure(scene.with({"dust.method=" + method}));
+    return true;
+  } catch (const config::ConfigError&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+DustChoice decide_dust_method(DustChoice c, double c_drag, const std::function<bool(const std::string&)>& accepted,
+                              const std::string& context) {
+  std::ostringstream why;
+  why.precision(3);
+  // candidates in order of cost, each with whether it is valid here
+  std::vector<std::pair<std::string, std::string>> valid;  // (method, reason)
+  if (c.stokes_max <= 1) {
+    if (c.diffusion_over_h_max < 0.1) {
+      why << "the dust diffuses less than 0.1 h over the run (" << c.diffusion_over_h_max << " h), so Delta v = 0 holds";
+      valid.push_back({"heavy", why.str()});
+      why.str("");
+    }
+    if (c.ts_max < c.dt_courant && c.dt_diffusion_min >= c.dt_courant) {
+      why << "t_s < Courant step everywhere (" << c.ts_max << " < " << c.dt_courant
+          << ") and the diffusion step does not set dt (" << c.dt_diffusion_min << ")";
+      valid.push_back({"tva", why.str()});
+      why.str("");
+    }
+    why << "St <= 1 everywhere (" << c.stokes_max << ") but ";
+    if (c.ts_max >= c.dt_courant) why << "t_s reaches the Courant step (" << c.ts_max << " >= " << c.dt_courant << ")";
+    else if (c.dt_diffusion_min < c.dt_courant)
+      why << "the diffusion step would set dt (" << c.dt_diffusion_min << " < " << c.dt_courant << ")";
+    else why << "this problem does not offer the cheaper methods";
+    valid.push_back({"one_fluid", why.str()});
+    why.str("");
+  }
+  why << "St = t_s/t_dyn reaches " << c.stokes_max
+      << (c.stokes_max > 1 ? " > 1: the dust decouples and needs its own particles"
+                           : ": two-fluid as the fallback");
+  if (c.h_over_cs_ts_max > 1)
+    why << " (warning: h > c_s t_s on some particles, max " << c.h_over_cs_ts_max << ": over-damped there)";
+  valid.push_back({"two_fluid", why.str()});
+
+  for (const auto& [method, reason] : valid) {
+    if (accepted && !accepted(method)) continue;
+    c.method = method;
+    c.reason = reason;
+    if (method == "two_fluid") {
+      c.drag_integration = c_drag * c.ts_min < c.dt_courant ? "implicit" : "explicit";
+      if (c.drag_integration == "implicit") c.reason += "; implicit drag as c_drag min t_s < Courant step";
+    }
+    return c;
+  }
+  throw config::ConfigError(context + " accepts none of heavy, tva, one_fluid, two_fluid for this scene");
+}
+
+
+DustChoice choose_dust_method(const AppSpec& spec, const config::Scene& scene, const ExecutionSpace& ex) {
+  // Probe: the full one fluid carries eps, t_s and h on every particle of the mixture; a problem
+  // that accepts only the terminal-velocity form is probed with that.
+  std::string probe_method = accepts(spec, scene, "one_fluid") ? "one_fluid" : "tva";
+  const config::Scene probe_scene = scene.with({"dust.method=" + probe_method});
+  const SolverConfig cfg = spec.configure(probe_scene);
+  auto probe = make_solver(cfg, ex);
+  spec.setup(*probe, probe_scene);
+  probe->initialise();
+
+  ParticleSet& ps = probe->particles();
+  const HydroFields& f = probe->fields();
+  const std::size_t n = ps.size();
+  const int dim = probe->dim();
+  const Real* ts = ps.data(f.tstop);
+  const Real* h = ps.data(f.h);
+  const Real* cs = ps.data(f.cs);
+  const Real* eps = ps.data(f.eps);
+  const Real* x[3] = {nullptr, nullptr, nullptr};
+  for (int d = 0; d < dim; ++d) x[d] = ps.data(f.x, d);
+  const ExternalForces& ext = probe->external();
+  const DustParams& dp = probe->dust();
+  const double t_run = scene.get_real("run.tmax");
+  const auto lo = probe->box_lo(), hi = probe->box_hi();
+  double L = 0;
+  for (int d = 0; d < dim; ++d) L = std::max(L, hi[d] - lo[d]);
+
+  DustChoice c;
+  c.dt_courant = probe->dt();
+  c.ts_min = std::numeric_limits<double>::max();
+  c.t_dyn_min = std::numeric_limits<double>::max();
+  c.dt_diffusion_min = std::numeric_limits<double>::max();
+  c.eps_min = 1;
+  for (std::size_t a = 0; a < n; ++a) {
+    const double t = ts[a], e = eps[a], ha = h[a], ca = cs[a];
+    // dynamical time: the orbit under gravity, else the sound crossing of the box
+    double tdyn = std::numeric_limits<double>::max();
+    if (std::isfinite(L) && L > 0) tdyn = L / ca;
+    if (ext.vertical_omega > 0) tdyn = std::min(tdyn, 1.0 / ext.vertical_omega);
+    if (ext.point_mass) {
+      double r2 = double(ext.softening) * ext.softening;
+      for (int d = 0; d < dim; ++d) r2 += (x[d][a] - ext.centre[d]) * (x[d][a] - ext.centre[d]);
+      tdyn = std::min(tdyn, std::sqrt(r2 * std::sqrt(r2) / ext.gm));
+    }
+    c.ts_min = std::min(c.ts_min, t);
+    c.ts_max = std::max(c.ts_max, t);
+    c.t_dyn_min = std::min(c.t_dyn_min, tdyn);
+    c.stokes_max = std::max(c.stokes_max, t / tdyn);
+    c.h_over_cs_ts_max = std::max(c.h_over_cs_ts_max, ha / (ca * t));
+    const double D = std::max(e, 1e-300) * t * ca * ca;  // dust diffusion coefficient eps t_s c_s^2
+    c.dt_diffusion_min = std::min(c.dt_diffusion_min, double(dp.c_diff) * ha * ha / D);
+    c.diffusion_over_h_max = std::max(c.diffusion_over_h_max, std::sqrt(D * t_run) / ha);
+    c.eps_min = std::min(c.eps_min, e);
+    c.eps_max = std::max(c.eps_max, e);
+  }
+
+  return decide_dust_method(c, dp.c_drag, [&](const std::string& m) { return accepts(spec, scene, m); },
+                            scene.source() + ": key 'dust.method' = auto: " + spec.name);
+}
+
+config::Scene resolve_dust_method(const AppSpec& spec, const config::Scene& scene, const ExecutionSpace& ex,
+                                  bool print) {
+  if (scene.get_string("dust.method") != "auto") return scene;
+  const DustChoice c = choose_dust_method(spec, scene, ex);
+  if (print) std::cout << spec.name << ": " << c.report() << "\n";
+  return scene.with(c.overrides());
+}
+
+}  // namespace mote::app
