@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 #include "mote/core/parallel.hpp"
 
@@ -95,19 +96,19 @@ CellGrid<D> NeighbourList<D>::make_grid(const ExecutionSpace& ex, const Real* co
 template <int D>
 std::vector<LocalIndex> NeighbourList<D>::morton_order(const ExecutionSpace& ex,
                                                        const Real* const x[D], std::size_t n,
-                                                       const CellGrid<D>& grid) {
-  std::vector<std::pair<std::uint64_t, LocalIndex>> keys(n);
+                                                       const CellGrid<D>& grid, const std::int8_t* group) {
+  std::vector<std::tuple<std::int8_t, std::uint64_t, LocalIndex>> keys(n);
   parallel_for(ex, "neigh::morton_keys", n, [&](std::size_t i) {
     int c[D];
     for (int d = 0; d < D; ++d) c[d] = grid.coord(d, x[d][i]);
-    keys[i] = {morton_key<D>(c), static_cast<LocalIndex>(i)};
+    keys[i] = {group ? group[i] : std::int8_t(0), morton_key<D>(c), static_cast<LocalIndex>(i)};
   });
   {
     ScopedTimer t(ex.profiler(), "neigh::sort");
-    std::sort(keys.begin(), keys.end());  // (key, index) pairs are unique: deterministic
+    std::sort(keys.begin(), keys.end());  // (group, key, index) are unique: deterministic
   }
   std::vector<LocalIndex> order(n);
-  for (std::size_t k = 0; k < n; ++k) order[k] = keys[k].second;
+  for (std::size_t k = 0; k < n; ++k) order[k] = std::get<2>(keys[k]);
   return order;
 }
 

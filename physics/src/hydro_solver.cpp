@@ -84,6 +84,7 @@ class HydroSolver final : public Solver {
   // and the list: those are rebuilt here from the snapshot's state, the same way in both runs.
   void force_rebuild() override {
     rebuild_next_ = true;
+    ngas_ = 0;  // until the rebuild orders the phases again
     if (drag_rate_.valid()) {
       copy_predictor(0);
       rebuild();
@@ -403,10 +404,16 @@ class HydroSolver final : public Solver {
     const Real* x[D];
     positions(x);
     const CellGrid<D> grid = NeighbourList<D>::make_grid(ex_, x, ps_.data(f_.rlist), n, box_);
-    const std::vector<LocalIndex> order = NeighbourList<D>::morton_order(ex_, x, n, grid);
+    // two-fluid: gas before dust, so each sorted list holds one phase after the other
+    const std::vector<LocalIndex> order = NeighbourList<D>::morton_order(ex_, x, n, grid, types());
     {
       ScopedTimer t(ex_.profiler(), "neigh::reorder");
       ps_.permute(order);
+    }
+    ngas_ = 0;
+    if (types()) {
+      const std::int8_t* ty = types();
+      while (ngas_ < n && ty[ngas_] == 1) ++ngas_;
     }
     positions(x);
     list_.build(ex_, x, ps_.data(f_.rlist), n, box_);
@@ -441,6 +448,7 @@ class HydroSolver final : public Solver {
         fn.omega = ps_.data(f_.omega);
         fn.status = status.data();
         fn.type = types();
+        fn.ngas = ngas_;
         parallel_for(ex_, "hydro::density", n, fn);
         const std::uint8_t* st = status.data();
         const std::uint8_t worst = parallel_reduce<Max<std::uint8_t>>(
@@ -488,6 +496,7 @@ class HydroSolver final : public Solver {
       fn.divv = divv_new_.data();
       fn.curlv = f_.curlv.valid() ? ps_.data(f_.curlv) : nullptr;
       fn.type = types();
+      fn.ngas = ngas_;
       parallel_for(ex_, "hydro::divv", n, fn);
     });
   }
@@ -598,6 +607,7 @@ class HydroSolver final : public Solver {
       fn.vsigmax = ps_.data(f_.vsig);
       fn.divv_out = f_.alpha.valid() ? nullptr : ps_.data(f_.divv);
       fn.type = types();
+      fn.ngas = ngas_;
       if constexpr (Dust != DustTerms::None) {
         fn.eps = ps_.data(f_.eps);
         fn.tstop = ps_.data(f_.tstop);
@@ -635,6 +645,7 @@ class HydroSolver final : public Solver {
     fn.rho = ps_.data(f_.rho);
     fn.cs = ps_.data(f_.cs);
     fn.type = ps_.itype.data();
+    fn.ngas = ngas_;
     fn.off = list_.offsets();
     fn.nbr = list_.indices();
     fn.box = box_;
@@ -806,6 +817,7 @@ class HydroSolver final : public Solver {
   NeighbourList<D> list_;
   aligned_vector<Real> divv_new_;
   aligned_vector<Real> pack_;  // packed neighbour records of the SIMD force loop
+  LocalIndex ngas_ = 0;        // two-fluid: particles [0, ngas_) are gas after each rebuild (0: no phases)
   bool rebuild_next_ = true;
 };
 

@@ -34,6 +34,24 @@ struct CellGrid {
   }
 };
 
+// Lists sorted by index over particles ordered gas first (indices < ngas): the entries of a's list
+// [off[a], off[a + 1]) that are gas ([kb, split)) or dust ([split, ke)). ngas == 0: no such
+// ordering, the whole list either way.
+MOTE_INLINE void phase_range(const std::uint64_t* off, const LocalIndex* nbr, std::size_t a, LocalIndex ngas,
+                             bool gas, std::uint64_t& kb, std::uint64_t& ke) {
+  kb = off[a];
+  ke = off[a + 1];
+  if (ngas == 0) return;
+  std::uint64_t lo = kb, hi = ke;  // first entry >= ngas
+  while (lo < hi) {
+    const std::uint64_t mid = lo + (hi - lo) / 2;
+    if (nbr[mid] < ngas) lo = mid + 1;
+    else hi = mid;
+  }
+  if (gas) ke = lo;
+  else kb = lo;
+}
+
 template <int D>
 class NeighbourList {
  public:
@@ -43,8 +61,12 @@ class NeighbourList {
                                std::size_t n, const Box<D>& box);
   // Order of particles along a Morton (Z-order) curve through the cells: new index k holds old
   // index order[k]. Ties keep their current order.
+  // With group (may be null), particles are ordered by group first, then along the curve: the
+  // two-fluid solver puts gas (type 1) before dust (type 7), so every sorted neighbour list holds
+  // its gas neighbours first (see phase_range).
   static std::vector<LocalIndex> morton_order(const ExecutionSpace& ex, const Real* const x[D],
-                                              std::size_t n, const CellGrid<D>& grid);
+                                              std::size_t n, const CellGrid<D>& grid,
+                                              const std::int8_t* group = nullptr);
 
   // Builds the CSR list of every j != i with r_ij < max(rad_i, rad_j).
   void build(const ExecutionSpace& ex, const Real* const x[D], const Real* rad, std::size_t n,

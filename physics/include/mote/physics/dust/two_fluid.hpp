@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "mote/core/box.hpp"
+#include "mote/core/neighbours.hpp"
 #include "mote/core/types.hpp"
 #include "mote/physics/dust/drag.hpp"
 #include "mote/physics/kernels.hpp"
@@ -43,6 +44,7 @@ struct TwoFluidDragFunctor {
   const Real* rho;
   const Real* cs;
   const std::int8_t* type;     // 1 gas, 7 dust
+  LocalIndex ngas = 0;         // gas ordered first: the other phase is one part of each list
   const std::uint64_t* off;
   const LocalIndex* nbr;
   Box<D> box;
@@ -63,7 +65,9 @@ struct TwoFluidDragFunctor {
     // a gas particle's pairs all use its own h: hoist 1/h and h^-d
     Real hinv_a = 1 / h[a], hinvd_a = hinv_a;
     for (int d = 1; d < D; ++d) hinvd_a *= hinv_a;
-    for (std::uint64_t k = off[a]; k < off[a + 1]; ++k) {
+    std::uint64_t kb, ke;
+    phase_range(off, nbr, a, ngas, !gas_a, kb, ke);  // the other phase's part of the list
+    for (std::uint64_t k = kb; k < ke; ++k) {
       const LocalIndex b = nbr[k];
       if ((type[b] == 1) == gas_a) continue;  // drag couples the two phases only
       const LocalIndex g = gas_a ? static_cast<LocalIndex>(a) : b;  // the pair's gas particle
@@ -148,6 +152,7 @@ struct ImplicitDragFunctor {
   const Real* rho;
   const Real* cs;
   const std::int8_t* type;
+  LocalIndex ngas = 0;         // gas ordered first: the other phase is one part of each list
   const std::uint64_t* off;
   const LocalIndex* nbr;
   Box<D> box;
@@ -197,7 +202,9 @@ struct ImplicitDragFunctor {
     Real mat[D * (D + 1) / 2] = {};
     Real dva[D] = {};
     Real heat = 0, tmin = std::numeric_limits<Real>::max();
-    for (std::uint64_t k = off[a]; k < off[a + 1]; ++k) {
+    std::uint64_t kb, ke;
+    phase_range(off, nbr, a, ngas, !gas_a, kb, ke);
+    for (std::uint64_t k = kb; k < ke; ++k) {
       const LocalIndex b = nbr[k];
       if ((type[b] == 1) == gas_a) continue;
       Real rhat[D], w, vdotr, ts;

@@ -9,6 +9,7 @@
 #include "mote/backends/build_config.hpp"
 #include "mote/core/aligned.hpp"
 #include "mote/core/box.hpp"
+#include "mote/core/neighbours.hpp"
 #include "mote/core/types.hpp"
 #include "mote/physics/kernels.hpp"
 
@@ -30,6 +31,7 @@ struct DensityFunctor {
   Real* omega;
   std::uint8_t* status;       // 0 converged, 1 list too short (rebuild), 2 no convergence
   const std::int8_t* type = nullptr;  // two-fluid: each phase sums over its own particles only
+  LocalIndex ngas = 0;                 // two-fluid: gas ordered first (phase_range), 0: not ordered
 
   // rho_a(h) = sum_b m_b W_ab(h) (self term included) and its h-derivative.
   MOTE_INLINE void sums(std::size_t a, Real ha, Real& rsum, Real& dsum) const {
@@ -37,7 +39,9 @@ struct DensityFunctor {
     rsum = m[a] * Kern::w(0, hinv);
     dsum = m[a] * Kern::dwdh(0, hinv);
     const Real rmax2 = (Kern::radius * ha) * (Kern::radius * ha);
-    for (std::uint64_t k = off[a]; k < off[a + 1]; ++k) {
+    std::uint64_t kb, ke;
+    phase_range(off, nbr, a, type ? ngas : 0, !type || type[a] == 1, kb, ke);
+    for (std::uint64_t k = kb; k < ke; ++k) {
       const LocalIndex b = nbr[k];
       Real r2 = 0;
       for (int d = 0; d < D; ++d) {
@@ -65,8 +69,9 @@ struct DensityFunctor {
     return s;
   }
   MOTE_INLINE int gather(std::size_t a, Scratch& sc) const {
-    const std::uint64_t k0 = off[a];
-    const int nk = static_cast<int>(off[a + 1] - k0);
+    std::uint64_t k0, ke;
+    phase_range(off, nbr, a, type ? ngas : 0, !type || type[a] == 1, k0, ke);
+    const int nk = static_cast<int>(ke - k0);
     const int npad = (nk + simd_width - 1) / simd_width * simd_width;
     if (sc.r.size() < static_cast<std::size_t>(npad)) {
       sc.r.resize(2 * npad);
@@ -181,12 +186,15 @@ struct VelocityDerivsFunctor {
   Real* divv;
   Real* curlv;   // may be null
   const std::int8_t* type = nullptr;  // two-fluid: own phase only
+  LocalIndex ngas = 0;                 // two-fluid: gas ordered first (phase_range)
 
   MOTE_INLINE void operator()(std::size_t a) const {
     const Real ha = h[a], hinv = 1 / ha;
     const Real rmax2 = (Kern::radius * ha) * (Kern::radius * ha);
     Real div = 0, c[3] = {0, 0, 0};
-    for (std::uint64_t k = off[a]; k < off[a + 1]; ++k) {
+    std::uint64_t kb, ke;
+    phase_range(off, nbr, a, type ? ngas : 0, !type || type[a] == 1, kb, ke);
+    for (std::uint64_t k = kb; k < ke; ++k) {
       const LocalIndex b = nbr[k];
       Real dx[D], r2 = 0;
       for (int d = 0; d < D; ++d) {

@@ -11,6 +11,7 @@
 
 #include "mote/backends/build_config.hpp"
 #include "mote/core/box.hpp"
+#include "mote/core/neighbours.hpp"
 #include "mote/core/types.hpp"
 #include "mote/physics/kernels.hpp"
 
@@ -58,6 +59,7 @@ struct HydroForceFunctor {
   Real* divv_out = nullptr;
   // two-fluid: the hydro force acts between gas particles only (dust is pressureless)
   const std::int8_t* type = nullptr;
+  LocalIndex ngas = 0;  // two-fluid: gas ordered first, so a gas particle's gas neighbours are [off, split)
   // one-fluid dust (unused when Dust == None)
   const Real* eps = nullptr;     // dust fraction
   const Real* tstop = nullptr;   // stopping time
@@ -91,12 +93,14 @@ struct HydroForceFunctor {
       for (int d = 0; d < D; ++d) dva2 += dv[d][a] * dv[d][a];
     }
     const bool active = !type || type[a] == 1;
+    std::uint64_t kbeg, kend;  // two-fluid: only the gas part of the list
+    phase_range(off, nbr, a, type ? ngas : 0, true, kbeg, kend);
 #if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
     if (!full && rec) {
       if (active) simd_pairs(a, fa, du_p, du_diss, vsig_a, dd, du_dust);
     } else
 #endif
-    for (std::uint64_t k = off[a]; k < off[a + 1] && active; ++k) {
+    for (std::uint64_t k = kbeg; k < kend && active; ++k) {
       const LocalIndex b = nbr[k];
       if (type && type[b] != 1) continue;
       const Real hb = h[b];
@@ -276,8 +280,10 @@ struct HydroForceFunctor {
       Lv[d] = RealV(box.hi[d] - box.lo[d]);
       halfL[d] = Real(0.5) * Lv[d];
     }
-    for (std::uint64_t k0 = off[a]; k0 < off[a + 1]; k0 += chunk) {
-      const int nk = static_cast<int>(off[a + 1] - k0 < chunk ? off[a + 1] - k0 : chunk);
+    std::uint64_t kbeg, kend;
+    phase_range(off, nbr, a, type ? ngas : 0, true, kbeg, kend);
+    for (std::uint64_t k0 = kbeg; k0 < kend; k0 += chunk) {
+      const int nk = static_cast<int>(kend - k0 < chunk ? kend - k0 : chunk);
       for (int k = 0; k < nk; ++k) {
         const Real* rb = rec + static_cast<std::size_t>(nbr[k0 + k]) * stride;
         for (int j = 0; j < nbuf; ++j) buf[j][k] = rb[j];
