@@ -680,6 +680,11 @@ class HydroSolver final : public Solver {
       fill_drag_inputs(fn, f_.vpred);
       for (int d = 0; d < D; ++d) fn.acc[d] = ps_.data(f_.a, d);
       fn.dudt = f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr;
+#if MOTE_HAVE_SIMD
+      // the records the force loop has just packed (same x, v*, h, rho, c_s)
+      using Rec = HydroForceFunctor<D, decltype(kern), DustTerms::None>;
+      if (pack_.size() == ps_.size() * Rec::stride) fn.rec = pack_.data();
+#endif
       parallel_for(ex_, "dust::drag", ps_.size(), fn);
     });
   }

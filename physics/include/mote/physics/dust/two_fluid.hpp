@@ -13,6 +13,7 @@
 #include "mote/core/neighbours.hpp"
 #include "mote/core/types.hpp"
 #include "mote/physics/dust/drag.hpp"
+#include "mote/physics/hydro/force.hpp"
 #include "mote/physics/kernels.hpp"
 
 namespace mote {
@@ -53,12 +54,30 @@ struct TwoFluidDragFunctor {
   Real* acc[D];                // added to
   Real* dudt;                  // added to (gas only), may be null
   Real* tsmin;                 // smallest pair stopping time of a (drag time step)
+  // CPU SIMD path: the force loop's packed records (HydroForceFunctor<D, K, None> layout), or null
+  const Real* rec = nullptr;
+
+  // The laws whose stopping time the SIMD path evaluates (Stokes and the power law stay scalar).
+  bool simd_law() const {
+    return dust.drag == DragLaw::ConstantTs || dust.drag == DragLaw::ConstantK || dust.drag == DragLaw::Epstein;
+  }
 
   MOTE_INLINE void operator()(std::size_t a) const {
     const bool gas_a = type[a] == 1;
     Real fa[D];
     for (int d = 0; d < D; ++d) fa[d] = 0;
     Real heat = 0, tmin = std::numeric_limits<Real>::max();
+#if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
+    if (rec && simd_law()) {
+      std::uint64_t kb, ke;
+      phase_range(off, nbr, a, ngas, !gas_a, kb, ke);
+      simd_pairs(a, kb, ke, gas_a, fa, heat, tmin);
+      for (int d = 0; d < D; ++d) acc[d][a] += fa[d];
+      if (dudt && gas_a) dudt[a] += heat;
+      tsmin[a] = tmin;
+      return;
+    }
+#endif
     // |v_a - v_b| enters only the velocity-dependent laws
     const bool need_dv = dust.drag == DragLaw::PowerLaw || dust.drag == DragLaw::Stokes ||
                          (dust.drag == DragLaw::Epstein && dust.kwok);
@@ -105,6 +124,104 @@ struct TwoFluidDragFunctor {
     if (dudt && gas_a) dudt[a] += heat;
     tsmin[a] = tmin;
   }
+
+#if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
+  // The pair sums across neighbours of the other phase, from the packed records: neighbours are
+  // gathered into short aligned buffers, the double-hump kernel, t_s and the projected drag are
+  // evaluated a vector at a time (pairs outside the gas particle's support, and padding, get
+  // m_b = 0), lanes are summed in a fixed order.
+  MOTE_INLINE void simd_pairs(std::size_t a, std::uint64_t kb, std::uint64_t ke, bool gas_a, Real* fa, Real& heat,
+                              Real& tmin) const {
+    using Rec = HydroForceFunctor<D, K, DustTerms::None>;
+    constexpr int S = Rec::stride, chunk = 32;
+    constexpr Real pi = Real(3.14159265358979323846);
+    alignas(64) Real bx[D][chunk], bv[D][chunk], bm[chunk], bhinv[chunk], brho[chunk], bcs[chunk];
+    const Real* ra = rec + a * S;
+    const Real hinv_a = ra[Rec::shinv], rho_a = ra[Rec::srho], cs_a = ra[Rec::scs];
+    const Real rad2 = K::radius * K::radius;
+    RealV vfa[D], vheat(Real(0)), vtmin(std::numeric_limits<Real>::max());
+    RealV xa[D], va[D], Lv[D], halfL[D];
+    for (int d = 0; d < D; ++d) {
+      vfa[d] = RealV(Real(0));
+      xa[d] = RealV(ra[Rec::sx + d]);
+      va[d] = RealV(ra[Rec::sv + d]);
+      Lv[d] = RealV(box.hi[d] - box.lo[d]);
+      halfL[d] = Real(0.5) * Lv[d];
+    }
+    for (std::uint64_t k0 = kb; k0 < ke; k0 += chunk) {
+      const int nk = static_cast<int>(ke - k0 < chunk ? ke - k0 : chunk);
+      for (int k = 0; k < nk; ++k) {
+        const LocalIndex b = nbr[k0 + k];
+        const Real* rb = rec + static_cast<std::size_t>(b) * S;
+        for (int d = 0; d < D; ++d) {
+          bx[d][k] = rb[Rec::sx + d];
+          bv[d][k] = rb[Rec::sv + d];
+        }
+        // drag couples the phases only (the range already is the other phase when ordered)
+        bm[k] = (type[b] == 1) != gas_a ? rb[Rec::smraw] : Real(0);
+        bhinv[k] = rb[Rec::shinv];
+        brho[k] = rb[Rec::srho];
+        bcs[k] = rb[Rec::scs];
+      }
+      const int npad = (nk + simd_width - 1) / simd_width * simd_width;
+      for (int k = nk; k < npad; ++k) {
+        for (int d = 0; d < D; ++d) {
+          bx[d][k] = ra[Rec::sx + d];
+          bv[d][k] = 0;
+        }
+        bm[k] = 0;
+        bhinv[k] = brho[k] = bcs[k] = Real(1);
+      }
+      for (int k = 0; k < npad; k += simd_width) {
+        RealV dx[D], r2(Real(0)), vdotr(Real(0)), dv2(Real(0));
+        for (int d = 0; d < D; ++d) {
+          dx[d] = xa[d] - load_aligned(bx[d] + k);
+          if (box.periodic[d]) {
+            stdx::where(dx[d] > halfL[d], dx[d]) -= Lv[d];
+            stdx::where(dx[d] < -halfL[d], dx[d]) += Lv[d];
+          }
+          r2 += dx[d] * dx[d];
+          const RealV dvd = va[d] - load_aligned(bv[d] + k);
+          vdotr += dvd * dx[d];
+          dv2 += dvd * dvd;
+        }
+        const RealV hb = load_aligned(bhinv + k), rhob = load_aligned(brho + k), csb = load_aligned(bcs + k);
+        const RealV hinv = gas_a ? RealV(hinv_a) : hb;  // the pair's gas particle sets the kernel
+        RealV mb = load_aligned(bm + k);
+        const auto in = (r2 > Real(0)) && (r2 * (hinv * hinv) < rad2) && (mb > Real(0));
+        stdx::where(!in, mb) = Real(0);
+        stdx::where(!in, r2) = Real(1);
+        const RealV r = stdx::sqrt(r2), rinv = Real(1) / r;
+        const RealV q = r * hinv;
+        RealV hd = hinv;
+        for (int d = 1; d < D; ++d) hd *= hinv;
+        const RealV Dk = sigma_d * hd * q * q * K::f(q);
+        const RealV rhog = gas_a ? RealV(rho_a) : rhob, rhod = gas_a ? rhob : RealV(rho_a);
+        const RealV csg = gas_a ? RealV(cs_a) : csb;
+        const RealV rhomix = rhog + rhod;
+        RealV ts;
+        if (dust.drag == DragLaw::ConstantTs) {
+          ts = RealV(dust.ts);
+        } else if (dust.drag == DragLaw::ConstantK) {
+          ts = rhog * rhod / (dust.K * rhomix);
+        } else {  // Epstein, with the Kwok (1975) supersonic correction
+          ts = (dust.grain_density * dust.grain_size) / (rhomix * (std::sqrt(Real(8) / pi) * csg));
+          if (dust.kwok) ts /= stdx::sqrt(Real(1) + (Real(9) * pi / Real(128)) * dv2 / (csg * csg));
+        }
+        stdx::where(in, vtmin) = stdx::min(vtmin, ts);
+        vdotr *= rinv;
+        const RealV coef = Real(D) * mb * Dk / (rhomix * ts);
+        for (int d = 0; d < D; ++d) vfa[d] -= coef * vdotr * dx[d] * rinv;
+        vheat += coef * vdotr * vdotr;
+      }
+    }
+    for (int l = 0; l < simd_width; ++l) {
+      for (int d = 0; d < D; ++d) fa[d] += vfa[d][l];
+      if (gas_a) heat += vheat[l];
+      tmin = vtmin[l] < tmin ? vtmin[l] : tmin;
+    }
+  }
+#endif
 };
 
 }  // namespace mote

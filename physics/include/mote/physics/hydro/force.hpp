@@ -225,7 +225,8 @@ struct HydroForceFunctor {
   // record instead of a dozen arrays keeps the neighbour data in a few cache lines per neighbour.
   enum Slot : int { sx = 0, sv = 3, sm = 6, shinv, spr, scs, srho, sP, su, salpha, sD, ss, sDs, nslots };
   static constexpr int stride = diffuse ? 20 : 16;  // doubles per record (a multiple of 4)
-  static_assert(nslots - (diffuse ? 0 : 3) <= stride, "record layout");
+  static constexpr int smraw = diffuse ? 17 : 14;    // the mass itself (two-fluid drag reads it)
+  static_assert(nslots - (diffuse ? 0 : 3) <= smraw && smraw < stride, "record layout");
   const Real* rec = nullptr;  // n * stride, or null: the array path
 
   // Fills the record of particle a (x, v and the per-particle factors of the pair terms).
@@ -237,6 +238,7 @@ struct HydroForceFunctor {
     }
     // two-fluid: only gas particles exert the hydro force (dust records carry m = 0)
     r[sm] = (!type || type[a] == 1) ? m[a] : Real(0);
+    r[smraw] = m[a];
     r[shinv] = 1 / h[a];
     r[spr] = P[a] / (omega[a] * rho[a] * rho[a]);
     r[scs] = cs[a];
