@@ -261,6 +261,14 @@ class Loader {
     }
   }
 
+  // Every problem found, one per line, as one ConfigError.
+  void throw_if_problems() const {
+    if (problems.empty()) return;
+    std::string msg;
+    for (const auto& p : problems) msg += (msg.empty() ? "" : "\n") + p.message;
+    throw ConfigError(msg);
+  }
+
   void apply_override(const std::string& text) {
     const std::string where = "command line";
     auto report = [&](const std::string& msg) { problems.push_back({0, 0, where + ": " + msg}); };
@@ -313,12 +321,7 @@ Scene Scene::load(const Schema& schema, const std::string& path,
                      });
   }
   for (const std::string& o : overrides) loader.apply_override(o);
-
-  if (!loader.problems.empty()) {
-    std::string msg;
-    for (const auto& p : loader.problems) msg += (msg.empty() ? "" : "\n") + p.message;
-    throw ConfigError(msg);
-  }
+  loader.throw_if_problems();
   return scene;
 }
 
@@ -326,11 +329,7 @@ Scene Scene::with(const std::vector<std::string>& overrides) const {
   Scene scene = *this;
   detail::Loader loader(scene.schema_, scene.values_, scene.set_keys_);
   for (const std::string& o : overrides) loader.apply_override(o);
-  if (!loader.problems.empty()) {
-    std::string msg;
-    for (const auto& p : loader.problems) msg += (msg.empty() ? "" : "\n") + p.message;
-    throw ConfigError(msg);
-  }
+  loader.throw_if_problems();
   return scene;
 }
 
