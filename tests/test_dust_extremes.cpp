@@ -1,5 +1,6 @@
-// Stability of the dust methods at the extremes (every space): drag coefficients from 1e-6 to 1e6
-// and dust fractions from 1e-6 to 0.99, for the dusty box (two-fluid, full one fluid) and the
+// Stability of the dust methods at the extremes (every space): drag coefficients from 1e-6 to 1e8
+// (t_s from 1e6 down to 1e-10: h >> c_s t_s and dt >> t_s for the implicit and one-fluid forms)
+// and dust fractions from 1e-8 to 0.999, for the dusty box (two-fluid, full one fluid) and the
 // one-fluid dusty wave (full; terminal-velocity approximation, both variables; heavy fluid). Each run (30 steps)
 // must stay finite with 0 <= eps <= 1, conserve the total momentum to 1e-13 of the natural scale
 // max(sum m|v|, M c_s) (pressure forces on a lattice are round-off of order M c_s / t), the
@@ -28,8 +29,8 @@ std::string num(double x) {
 
 TEST_P(DustExtremesTest, DustyBox) {
   for (const char* method : {"two_fluid", "two_fluid_implicit", "one_fluid"})
-  for (double K : {1e-6, 1e-3, 1.0, 1e3, 1e6})
-    for (double eps : {1e-6, 0.5, 0.99}) {
+  for (double K : {1e-6, 1e-3, 1.0, 1e3, 1e6, 1e8})
+    for (double eps : {1e-8, 1e-6, 0.5, 0.99, 0.999}) {
       SCOPED_TRACE(std::string(method) + ", K = " + num(K) + ", eps = " + num(eps));
       auto run = app::run_in_memory(problems::dustybox_spec(),
                                     {std::string("dust.method=") + (std::string(method) == "one_fluid" ? "one_fluid" : "two_fluid"),
@@ -49,8 +50,8 @@ TEST_P(DustExtremesTest, DustyBox) {
 TEST_P(DustExtremesTest, OneFluidDustyWave) {
   for (const char* method : {"one_fluid", "tva", "heavy"})
     for (const char* var : {"sqrt_rho_eps", "eps"})
-      for (double K : {1e-6, 1.0, 1e3, 1e6})
-        for (double eps : {1e-6, 0.5, 0.99}) {
+      for (double K : {1e-6, 1.0, 1e3, 1e6, 1e8})
+        for (double eps : {1e-8, 1e-6, 0.5, 0.99, 0.999}) {
           if (std::string(method) != "tva" && std::string(var) == "sqrt_rho_eps") continue;  // no variable choice
           SCOPED_TRACE(std::string(method) + " " + var + ", K = " + num(K) + ", eps = " + num(eps));
           const std::vector<std::string> ov = {std::string("dust.method=") + method, std::string("dust.variable=") + var,
