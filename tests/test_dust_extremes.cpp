@@ -74,6 +74,70 @@ TEST_P(DustExtremesTest, OneFluidDustyWave) {
         }
 }
 
+// Colliding dusty flows at Mach 50 (each state moving at 25 c_s towards x = 0, so a Mach-50
+// collision at the centre and a strong rarefaction at the periodic boundary), dust-to-gas 1, drag
+// from weak to extreme (h >> c_s t_s and dt >> t_s at K = 1e6). Two-fluid (explicit and implicit),
+// tva (both variables) and heavy: 150 steps stay finite with 0 <= eps <= 1, conserve momentum to
+// 1e-12 of sum m|v| and the dust mass to 1e-13 (s = sqrt(eps rho): 1e-3, measured <= 8.5e-5).
+// The full one fluid is refused before the first step wherever t_s is above the time step (it
+// fails mid-run there: eps left [-4, 3.7] at K = 1000, h collapsed at Mach 2 and K = 1), with a
+// message naming two_fluid; at K = 1e6 it runs, bounded.
+TEST_P(DustExtremesTest, Mach50DustyShock) {
+  const char* methods[] = {"two_fluid", "two_fluid_implicit", "one_fluid", "tva_eps", "tva", "heavy"};
+  for (const char* m : methods)
+    for (double K : {1e-3, 1.0, 1e3, 1e6}) {
+      const std::string method = m;
+      SCOPED_TRACE(method + ", K = " + num(K));
+      std::vector<std::string> ov = {"dust.K=" + num(K), "setup.nx=100", "setup.v_collide=25", "visc.alpha=1",
+                                     "run.nmax=150", "run.tmax=1e30"};
+      if (method == "two_fluid_implicit") {
+        ov.insert(ov.end(), {"dust.method=two_fluid", "dust.drag_integration=implicit"});
+      } else if (method == "tva_eps") {
+        ov.insert(ov.end(), {"dust.method=tva", "dust.variable=eps"});
+      } else {
+        ov.push_back("dust.method=" + method);
+      }
+      auto initial = [&] {
+        auto o = ov;
+        o.push_back("run.nmax=0");
+        return app::run_in_memory(problems::dustyshock_spec(), o, ex);
+      };
+      if (method == "one_fluid" && K < 1e6) {
+        try {
+          initial();
+          ADD_FAILURE() << "one_fluid through a Mach-50 shock with t_s above dt was not refused";
+        } catch (const DustValidityError& e) {
+          EXPECT_NE(std::string(e.what()).find("two_fluid"), std::string::npos) << e.what();
+          EXPECT_NE(std::string(e.what()).find("Mach"), std::string::npos) << e.what();
+        }
+        continue;
+      }
+      const Diagnostics d0 = initial().solver->diagnostics();
+      auto run = app::run_in_memory(problems::dustyshock_spec(), ov, ex);
+      EXPECT_NO_THROW(run.solver->check_finite());
+      const Diagnostics d = run.solver->diagnostics();
+      EXPECT_GE(d.eps_min, 0.0);
+      EXPECT_LE(d.eps_max, 1.0);
+      EXPECT_NEAR(d.mom[0], d0.mom[0], 1e-12 * d0.mom_scale);
+      const double tol = method == "tva" ? 1e-3 : 1e-13;
+      EXPECT_NEAR(d.dust_mass, d0.dust_mass, tol * d0.dust_mass);
+      std::printf("mach 50 %s K=%g: %lld steps to t = %.3g, eps in [%.3g, %.3g], dust mass %.2e\n", m, K,
+                  run.solver->nsteps(), run.solver->time(), d.eps_min, d.eps_max,
+                  std::fabs(d.dust_mass - d0.dust_mass) / d0.dust_mass);
+    }
+}
+
+// dust.method = auto on the same collision at K = 1 (St = 0.125 would otherwise pick the full one
+// fluid): the one fluid refuses, and auto takes two-fluid, which runs bounded.
+TEST_P(DustExtremesTest, AutoAvoidsOneFluidThroughStrongShocks) {
+  auto run = app::run_in_memory(problems::dustyshock_spec(),
+                                {"dust.method=auto", "dust.K=1", "setup.nx=100", "setup.v_collide=25", "run.nmax=50",
+                                 "run.tmax=1e30"},
+                                ex);
+  EXPECT_EQ(run.solver->dust().method, DustMethod::TwoFluid);
+  EXPECT_NO_THROW(run.solver->check_finite());
+}
+
 MOTE_INSTANTIATE_EVERY_SPACE(DustExtremesTest);
 
 }  // namespace

@@ -120,6 +120,55 @@ class HydroSolver final : public Solver {
     derivs(0);
     dt_next_ = timestep();
     check_dust_validity(dt_next_);
+    if (dust_.full_one_fluid()) refuse_one_fluid_through_shocks();
+  }
+
+  // The full one fluid carries one velocity for the mixture: where a flow converges supersonically
+  // (a shock forms) while the dust is not in terminal velocity (t_s above the time step), dust
+  // from both sides would have to interpenetrate, and the dust fraction leaves [0, 1] or h
+  // collapses within the first steps (tests/test_dust_extremes.cpp: Mach 2 already). Refused
+  // before the first step, naming the numbers.
+  void refuse_one_fluid_through_shocks() const {
+    const std::size_t n = ps_.size();
+    const Real* x[D];
+    const Real* v[D];
+    for (int d = 0; d < D; ++d) {
+      x[d] = ps_.data(f_.x, d);
+      v[d] = ps_.data(f_.v, d);
+    }
+    const Real* h = ps_.data(f_.h);
+    const Real* cs = ps_.data(f_.cs);
+    const std::uint64_t* off = list_.offsets();
+    const LocalIndex* nbr = list_.indices();
+    const Box<D> box = box_;
+    const Real radius = kernel_radius(p_.kernel);
+    // largest approach speed over the pair's sound speed, -v_ab . r_hat / max(c_a, c_b)
+    const Real mach = parallel_reduce<Max<Real>>(ex_, "dust::validity", n, [=](std::size_t a, Real& mx) {
+      for (std::uint64_t k = off[a]; k < off[a + 1]; ++k) {
+        const LocalIndex b = nbr[k];
+        Real dx[D], r2 = 0, vr = 0;
+        for (int d = 0; d < D; ++d) {
+          dx[d] = box.wrap_dx(d, x[d][a] - x[d][b]);
+          r2 += dx[d] * dx[d];
+        }
+        if (r2 <= 0 || r2 >= radius * radius * h[a] * h[a]) continue;
+        for (int d = 0; d < D; ++d) vr += (v[d][a] - v[d][b]) * dx[d];
+        const Real m = -vr / (std::sqrt(r2) * std::max(cs[a], cs[b]));
+        mx = m > mx ? m : mx;
+      }
+    });
+    if (mach <= 1) return;
+    const Real* ts = ps_.data(f_.tstop);
+    const Real dt = Real(dt_next_);
+    const std::size_t slow = parallel_reduce<Sum<std::size_t>>(
+        ex_, "dust::validity", n, [=](std::size_t a, std::size_t& c) { c += ts[a] > dt ? 1 : 0; });
+    if (slow == 0) return;
+    std::ostringstream os;
+    os << "dust.method = one_fluid: the flow converges at Mach " << mach
+       << " (> 1: a shock forms at t = 0) while t_s exceeds the time step " << dt << " on " << slow << " of " << n
+       << " particles; one velocity for the mixture cannot carry dust through such a shock (eps would leave [0, 1]). "
+          "Use dust.method = two_fluid (dust particles), or tva where t_s is below the time step";
+    throw DustValidityError(os.str());
   }
 
   void step(double dt_max) override {

@@ -437,6 +437,9 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
   } catch (const config::ConfigError& e) {
     std::cerr << spec.name << ": error: " << e.what() << "\n";
     return 2;
+  } catch (const DustValidityError& e) {
+    std::cerr << spec.name << ": refused before the first step: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << spec.name << ": error: " << e.what() << "\n";
     return 1;

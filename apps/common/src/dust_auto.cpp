@@ -97,7 +97,14 @@ DustChoice choose_dust_method(const AppSpec& spec, const config::Scene& scene, c
   const SolverConfig cfg = spec.configure(probe_scene);
   auto probe = make_solver(cfg, ex);
   spec.setup(*probe, probe_scene);
-  probe->initialise();
+  // the full one fluid refuses supersonically converging flows with t_s above the time step; the
+  // probe's fields are complete by then, and the one fluid drops out of the candidates
+  std::string one_fluid_refusal;
+  try {
+    probe->initialise();
+  } catch (const DustValidityError& e) {
+    one_fluid_refusal = e.what();
+  }
 
   ParticleSet& ps = probe->particles();
   const HydroFields& f = probe->fields();
@@ -145,8 +152,13 @@ DustChoice choose_dust_method(const AppSpec& spec, const config::Scene& scene, c
     c.eps_max = std::max(c.eps_max, e);
   }
 
-  return decide_dust_method(c, dp.c_drag, [&](const std::string& m) { return accepts(spec, scene, m); },
-                            scene.source() + ": key 'dust.method' = auto: " + spec.name);
+  DustChoice chosen = decide_dust_method(
+      c, dp.c_drag,
+      [&](const std::string& m) { return !(m == "one_fluid" && !one_fluid_refusal.empty()) && accepts(spec, scene, m); },
+      scene.source() + ": key 'dust.method' = auto: " + spec.name);
+  if (!one_fluid_refusal.empty() && chosen.method == "two_fluid")
+    chosen.reason += "; one_fluid refused: supersonic convergence with t_s above the time step";
+  return chosen;
 }
 
 config::Scene resolve_dust_method(const AppSpec& spec, const config::Scene& scene, const ExecutionSpace& ex,

@@ -403,6 +403,8 @@ app::AppSpec dustyshock_spec() {
     s.add_real("setup.rho_left", 1.0, "code density", "left gas density", above(0.0));
     s.add_real("setup.rho_right", 0.125, "code density", "right gas density", above(0.0));
     s.add_real("setup.dust_to_gas", 1.0, "", "dust-to-gas ratio on both sides", above(0.0));
+    s.add_real("setup.v_collide", 0.0, "code velocity",
+               "both states (gas and dust) move towards x = 0 at this speed (Mach 2 v/c_s collision)", config::at_least(0.0));
   };
   spec.configure = [](const config::Scene& sc) {
     SolverConfig c = app::solver_config_from_scene(sc, 1);
@@ -432,6 +434,8 @@ app::AppSpec dustyshock_spec() {
     } else {
       for (std::size_t i = 0; i < ps.size(); ++i) ps.data(f.eps)[i] = static_cast<Real>(d2g / (1 + d2g));
     }
+    const double vc = sc.get_real("setup.v_collide");
+    for (std::size_t i = 0; i < ps.size(); ++i) ps.data(f.v)[i] = static_cast<Real>(ps.data(f.x)[i] < 0 ? vc : -vc);
   };
   spec.analyse = [](Solver& s, const config::Scene& sc, const std::string& out) {
     const std::string csv = out + "/dustyshock.csv";

@@ -24,6 +24,12 @@ struct NonFiniteError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Thrown by initialise() when the scene is outside the chosen dust method's validity in a way that
+// would fail mid-run; names the violated condition and the method to use instead.
+struct DustValidityError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 struct Diagnostics {
   double time = 0, dt = 0;
   double ekin = 0, etherm = 0, epot = 0, etot = 0;
