@@ -264,7 +264,7 @@ struct HydroForceFunctor {
     constexpr int nbuf = diffuse ? nslots : nslots - 3;
     alignas(64) Real buf[nbuf][chunk];
     const Real* ra = rec + a * stride;
-    const Real ha = h[a], hainv = ra[shinv];
+    const Real hainv = ra[shinv];
     const Real rad2 = Kern::radius * Kern::radius;
     const Real pa = ra[spr], ca = ra[scs], Pa = ra[sP], rhoa = ra[srho], ua = ra[su], alpha_a = ra[salpha];
     const bool cond = u && alpha_u > 0;
@@ -351,7 +351,6 @@ struct HydroForceFunctor {
         }
       }
     }
-    (void)ha;
     for (int l = 0; l < simd_width; ++l) {
       for (int d = 0; d < D; ++d) fa[d] += vfa[d][l];
       du_p += vdup[l];
