@@ -292,11 +292,11 @@ struct ImplicitDragFunctor {
       rhat[d] = box.wrap_dx(d, x[d][a] - x[d][b]);
       r2 += rhat[d] * rhat[d];
     }
-    const Real rmax = K::radius * hg;
-    if (r2 >= rmax * rmax || r2 <= 0) return false;
-    const Real r = std::sqrt(r2), rinv = 1 / r, q = r / hg;
-    Real hinvd = 1 / hg;
-    for (int d = 1; d < D; ++d) hinvd /= hg;
+    const Real hinv = 1 / hg;
+    if (r2 * (hinv * hinv) >= K::radius * K::radius || r2 <= 0) return false;
+    const Real r = std::sqrt(r2), rinv = 1 / r, q = r * hinv;
+    Real hinvd = hinv;
+    for (int d = 1; d < D; ++d) hinvd *= hinv;
     const Real Dk = sigma_d * hinvd * q * q * K::f(q);
     const Real rhog = rho[g], rhod = gas_a ? rho[b] : rho[a], rhomix = rhog + rhod;
     Real dv2 = 0;
@@ -307,7 +307,10 @@ struct ImplicitDragFunctor {
       vdotr += dvd * rhat[d];
       dv2 += dvd * dvd;
     }
-    ts = dust::stopping_time(dust, rhomix, rhod / rhomix, cs[g], std::sqrt(dv2));
+    // |v_a - v_b| enters only the velocity-dependent laws
+    const bool need_dv = dust.drag == DragLaw::PowerLaw || dust.drag == DragLaw::Stokes ||
+                         (dust.drag == DragLaw::Epstein && dust.kwok);
+    ts = dust::stopping_time(dust, rhomix, rhod / rhomix, cs[g], need_dv ? std::sqrt(dv2) : Real(0));
     w = Real(D) * Dk / (rhomix * ts);
     return true;
   }
