@@ -47,6 +47,16 @@ inline double common_dust_to_gas(const State& gl, const State& gr, double rho_dl
     throw std::domain_error("mote::exact: coupled dustyshock needs the same dust-to-gas ratio on both sides");
   return 0.5 * (el + er);
 }
+// K = 0: the gas problem as solved, the dust step and its velocity alongside.
+inline DustyShockSolution decoupled(const RiemannSolution& gas, double rho_d_left, double rho_d_right, double v_d) {
+  DustyShockSolution s;
+  s.coupled = false;
+  s.rho_d_left = rho_d_left;
+  s.rho_d_right = rho_d_right;
+  s.v_d = v_d;
+  s.riemann = gas;
+  return s;
+}
 }  // namespace detail
 
 // K -> infinity, gamma-law gas: gas_left/right carry (rho_g, v, P); the dust moves with the gas.
@@ -75,25 +85,13 @@ inline DustyShockSolution solve_dustyshock_coupled_isothermal(State gas_left, St
 inline DustyShockSolution solve_dustyshock_decoupled_adiabatic(State gas_left, State gas_right, double rho_d_left,
                                                                double rho_d_right, double gamma, double x0 = 0.0,
                                                                double v_d = 0.0) {
-  DustyShockSolution s;
-  s.coupled = false;
-  s.rho_d_left = rho_d_left;
-  s.rho_d_right = rho_d_right;
-  s.v_d = v_d;
-  s.riemann = solve_riemann_adiabatic(gas_left, gas_right, gamma, x0);
-  return s;
+  return detail::decoupled(solve_riemann_adiabatic(gas_left, gas_right, gamma, x0), rho_d_left, rho_d_right, v_d);
 }
 
 inline DustyShockSolution solve_dustyshock_decoupled_isothermal(State gas_left, State gas_right, double rho_d_left,
                                                                 double rho_d_right, double cs, double x0 = 0.0,
                                                                 double v_d = 0.0) {
-  DustyShockSolution s;
-  s.coupled = false;
-  s.rho_d_left = rho_d_left;
-  s.rho_d_right = rho_d_right;
-  s.v_d = v_d;
-  s.riemann = solve_riemann_isothermal(gas_left, gas_right, cs, x0);
-  return s;
+  return detail::decoupled(solve_riemann_isothermal(gas_left, gas_right, cs, x0), rho_d_left, rho_d_right, v_d);
 }
 
 }  // namespace mote::exact

@@ -12,9 +12,17 @@ namespace mote::dust {
 
 // Epstein: the drag force on one grain is -(4 pi/3) rho_g s^2 v_th dv with v_th = sqrt(8/pi) c_s,
 // so K = rho_g rho_d v_th/(rho_grain s) and t_s = rho_grain s / (rho v_th).
-MOTE_INLINE Real epstein_stopping_time(Real grain_density, Real grain_size, Real rho, Real cs) {
-  const Real vth = std::sqrt(Real(8) / Real(3.14159265358979323846)) * cs;
+// Templated on T so the CPU SIMD drag loop evaluates the same formulas across neighbours.
+template <class T>
+MOTE_INLINE T epstein_stopping_time(Real grain_density, Real grain_size, const T& rho, const T& cs) {
+  const T vth = std::sqrt(Real(8) / Real(3.14159265358979323846)) * cs;
   return grain_density * grain_size / (rho * vth);
+}
+// Kwok (1975): K grows as sqrt(1 + 9 pi dv^2 / (128 c_s^2)) for supersonic grains.
+template <class T>
+MOTE_INLINE T kwok_factor(const T& dv2, const T& cs) {
+  using std::sqrt;  // and the SIMD overload by argument-dependent lookup
+  return sqrt(Real(1) + Real(9) * Real(3.14159265358979323846) * dv2 / (Real(128) * cs * cs));
 }
 
 // Stopping time of the mixture at total density rho, dust fraction eps, gas sound speed cs and
@@ -26,8 +34,7 @@ MOTE_INLINE Real stopping_time(const DustParams& p, Real rho, Real eps, Real cs,
     case DragLaw::PowerLaw: return eps * (1 - eps) * rho / (p.K * std::pow(dv, p.power));
     case DragLaw::Epstein: {
       const Real ts = epstein_stopping_time(p.grain_density, p.grain_size, rho, cs);
-      // Kwok (1975): K grows as sqrt(1 + 9 pi dv^2 / (128 c_s^2)) for supersonic grains
-      return p.kwok ? ts / std::sqrt(1 + 9 * pi * dv * dv / (128 * cs * cs)) : ts;
+      return p.kwok ? ts / kwok_factor(dv * dv, cs) : ts;
     }
     case DragLaw::Stokes: {
       // F = -1/2 C_D pi s^2 rho_g |dv| dv with C_D = 24/Re, 24 Re^-0.6, 24 * 800^-0.6 (continuous),

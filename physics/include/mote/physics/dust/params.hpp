@@ -33,6 +33,10 @@ struct DustParams {
   bool evolves_eps() const { return method == DustMethod::OneFluid || method == DustMethod::TerminalVelocity; }
   bool diffuses() const { return method == DustMethod::TerminalVelocity; }
   bool two_fluid() const { return method == DustMethod::TwoFluid; }
+  // t_s depends on the relative speed |v_d - v_g| (otherwise it is not needed per pair)
+  MOTE_INLINE bool velocity_dependent_drag() const {
+    return drag == DragLaw::PowerLaw || drag == DragLaw::Stokes || (drag == DragLaw::Epstein && kwok);
+  }
 };
 
 inline const char* dust_method_name(DustMethod m) {

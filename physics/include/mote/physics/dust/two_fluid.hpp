@@ -78,9 +78,7 @@ struct TwoFluidDragFunctor {
       return;
     }
 #endif
-    // |v_a - v_b| enters only the velocity-dependent laws
-    const bool need_dv = dust.drag == DragLaw::PowerLaw || dust.drag == DragLaw::Stokes ||
-                         (dust.drag == DragLaw::Epstein && dust.kwok);
+    const bool need_dv = dust.velocity_dependent_drag();  // else |v_a - v_b| is not needed
     // a gas particle's pairs all use its own h: hoist 1/h and h^-d
     Real hinv_a = 1 / h[a], hinvd_a = hinv_a;
     for (int d = 1; d < D; ++d) hinvd_a *= hinv_a;
@@ -134,7 +132,6 @@ struct TwoFluidDragFunctor {
                               Real& tmin) const {
     using Rec = HydroForceFunctor<D, K, DustTerms::None>;
     constexpr int S = Rec::stride, chunk = 32;
-    constexpr Real pi = Real(3.14159265358979323846);
     alignas(64) Real bx[D][chunk], bv[D][chunk], bm[chunk], bhinv[chunk], brho[chunk], bcs[chunk];
     const Real* ra = rec + a * S;
     const Real hinv_a = ra[Rec::shinv], rho_a = ra[Rec::srho], cs_a = ra[Rec::scs];
@@ -205,8 +202,8 @@ struct TwoFluidDragFunctor {
         } else if (dust.drag == DragLaw::ConstantK) {
           ts = rhog * rhod / (dust.K * rhomix);
         } else {  // Epstein, with the Kwok (1975) supersonic correction
-          ts = (dust.grain_density * dust.grain_size) / (rhomix * (std::sqrt(Real(8) / pi) * csg));
-          if (dust.kwok) ts /= stdx::sqrt(Real(1) + (Real(9) * pi / Real(128)) * dv2 / (csg * csg));
+          ts = dust::epstein_stopping_time(dust.grain_density, dust.grain_size, rhomix, csg);
+          if (dust.kwok) ts /= dust::kwok_factor(dv2, csg);
         }
         stdx::where(in, vtmin) = stdx::min(vtmin, ts);
         vdotr *= rinv;
@@ -307,10 +304,8 @@ struct ImplicitDragFunctor {
       vdotr += dvd * rhat[d];
       dv2 += dvd * dvd;
     }
-    // |v_a - v_b| enters only the velocity-dependent laws
-    const bool need_dv = dust.drag == DragLaw::PowerLaw || dust.drag == DragLaw::Stokes ||
-                         (dust.drag == DragLaw::Epstein && dust.kwok);
-    ts = dust::stopping_time(dust, rhomix, rhod / rhomix, cs[g], need_dv ? std::sqrt(dv2) : Real(0));
+    ts = dust::stopping_time(dust, rhomix, rhod / rhomix, cs[g],
+                             dust.velocity_dependent_drag() ? std::sqrt(dv2) : Real(0));
     w = Real(D) * Dk / (rhomix * ts);
     return true;
   }
