@@ -16,3 +16,11 @@ endforeach()
 
 add_executable(mote-dustywave-study dustywave_study/main.cpp)
 target_link_libraries(mote-dustywave-study PRIVATE mote_problems mote_flags)
+
+# mote-study: the speed/accuracy study driver (library for the tests, thin main).
+add_library(mote_study STATIC study/src/study.cpp)
+target_include_directories(mote_study PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/study/include>)
+target_link_libraries(mote_study PUBLIC mote_problems PRIVATE $<BUILD_INTERFACE:mote_flags>)
+add_executable(mote-study study/main.cpp)
+target_link_libraries(mote-study PRIVATE mote_study mote_flags)
+target_compile_definitions(mote-study PRIVATE MOTE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MOTE_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -1,0 +1,102 @@
+// The speed/accuracy study (mote-study): one scene with an exact solution, run over candidate
+// configurations (dust method, kernel, precision, resolution); for each the error against the exact
+// solution and the cost (wall and CPU seconds of the steps, particle updates per second). From those
+// the Pareto front of error against cost, the cheapest configuration meeting a tolerance, and where
+// dust.method = auto lands at each resolution.
+//
+// Float candidates run in a float build of mote-study (its --worker mode), which the driver builds
+// on first use; everything else runs in this process. Results are cached per configuration.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mote/app/app.hpp"
+#include "mote/core/execution_space.hpp"
+
+namespace mote::study {
+
+// One candidate configuration.
+struct Config {
+  std::string method;     // heavy | tva | tva_eps | one_fluid | two_fluid | two_fluid_implicit
+  std::string kernel;     // M4 | M6 | WendlandC4 ...
+  std::string precision;  // double | float
+  int nx = 0;             // the scene's setup.nx
+  std::string label() const;                   // "tva/M6/double/64"
+  std::vector<std::string> overrides() const;  // scene overrides for method, kernel and nx
+  static Config parse(const std::string& label);  // inverse of label(); throws std::invalid_argument
+};
+
+struct Result {
+  Config config;
+  std::string status = "ok";  // ok | refused | skipped | failed | unavailable
+  std::string note;           // why, when not ok
+  double error = 0;           // the study's error measure
+  double wall_s = 0, cpu_s = 0;  // of the steps
+  long long npart = 0, nsteps = 0;
+  double updates_per_s = 0;   // npart * nsteps / wall_s
+  bool pareto = false;        // on the front of (wall_s, error) among the ok results
+  bool ok() const { return status == "ok"; }
+};
+
+struct Study {
+  std::string name;   // e.g. "dustywave_K100"
+  std::string title;  // one line
+  app::AppSpec spec;
+  std::vector<std::string> scene;  // fixed overrides of the app's scene
+  std::string error_name;          // what error() measures
+  std::function<double(const Solver&, const config::Scene&)> error;
+  std::vector<std::string> methods, kernels, precisions;
+  std::vector<int> sizes;
+  double tolerance = 0;       // default tolerance on error()
+  long long max_steps = 0;    // a candidate needing more steps (from its first dt) is skipped
+  // A smaller version of the same study (for tests and --quick): fewer sizes and kernels.
+  std::vector<int> quick_sizes;
+  std::vector<std::string> quick_kernels;
+};
+
+// The shipped studies: dustywave at K = 0.01, 1, 100, 1000, dustyshock at K = 1000, dustydiffuse.
+const std::vector<Study>& shipped_studies();
+const Study& find_study(const std::string& name);  // throws std::invalid_argument naming the choices
+
+// Runs one configuration in this process (its precision must be this build's); never throws for
+// a candidate that is refused, too expensive or fails: that goes in Result::status and note.
+// extra: further scene overrides (from the command line). A run is repeated at least `repeats`
+// times and, when short, until 0.5 s of steps have been timed (at most 7 runs); the fastest is kept.
+Result run_config(const Study& study, const Config& c, const ExecutionSpace& ex,
+                  const std::vector<std::string>& extra = {}, int repeats = 1);
+
+// This build's precision: "double" or "float".
+std::string build_precision();
+
+// Marks Result::pareto: ok results not dominated in (cost, error), cost = wall_s or cpu_s.
+void mark_pareto(std::vector<Result>& results, bool use_cpu = false);
+
+// The cheapest ok result with error <= tol; -1 when none.
+int cheapest_meeting(const std::vector<Result>& results, double tol, bool use_cpu = false);
+
+// Where dust.method = auto lands at one resolution: the method it chose (mapped to the study's
+// labels), the matching result, and the cheapest ok result (among those passed) with an error no
+// larger than the auto result's: ratio = cost(auto) / cost(that).
+struct AutoPoint {
+  int nx = 0;
+  std::string method;  // the study's label for the choice
+  std::string report;  // the choice's start-up report
+  int result = -1;     // index of the auto configuration in results (-1: not among them)
+  int best = -1;       // index of the cheapest result at least as accurate
+  double ratio = 0;
+};
+std::string auto_method(const Study& study, int nx, const std::string& kernel, const ExecutionSpace& ex,
+                        const std::vector<std::string>& extra, std::string* report = nullptr);
+AutoPoint locate_auto(const Study& study, const std::vector<Result>& results, int nx, const std::string& kernel,
+                      const std::string& precision, const ExecutionSpace& ex, const std::vector<std::string>& extra,
+                      bool use_cpu = false, bool same_kernel_only = true);
+
+// Cache: one CSV line per configuration, keyed by the label, a digest of the study's scene and
+// the command-line overrides, and the binary that ran it (path, size and modification time).
+std::string cache_key(const Study& study, const Config& c, const std::vector<std::string>& extra,
+                      const std::string& binary);
+std::string result_to_line(const Result& r);            // the fields after the key
+bool result_from_line(const std::string& line, Result& r);  // inverse; false on a malformed line
+
+}  // namespace mote::study

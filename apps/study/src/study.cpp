@@ -1,0 +1,398 @@
+#include "mote/study/study.hpp"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "mote/app/dust_auto.hpp"
+#include "mote/exact/exact.hpp"
+#include "mote/problems/problems.hpp"
+
+namespace mote::study {
+
+namespace {
+
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream is(s);
+  while (std::getline(is, cur, sep)) out.push_back(cur);
+  if (!s.empty() && s.back() == sep) out.emplace_back();
+  return out;
+}
+
+// Dusty wave: the larger of the gas and dust velocity L2 errors over the amplitude, each phase
+// against its own exact velocity. The one-fluid forms without Delta v (tva, heavy) give both
+// phases the barycentric v, so they are measured as v against each exact phase velocity; the full
+// one fluid reconstructs v_g = v - eps Delta v and v_d = v + (1 - eps) Delta v.
+double dustywave_error(const Solver& solver, const config::Scene& sc) {
+  Solver& s = const_cast<Solver&>(solver);
+  const ParticleSet& ps = s.particles();
+  const HydroFields& f = s.fields();
+  const exact::DustyWaveSolution ex = exact::solve_dustywave(problems::dustywave_exact(sc));
+  const double t = s.time(), A = sc.get_real("setup.amplitude");
+  const bool two = s.dust().two_fluid(), full = s.dust().full_one_fluid();
+  double eg = 0, ed = 0, ng = 0, nd = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const double x = ps.data(f.x, 0)[i], v = ps.data(f.v, 0)[i];
+    const exact::DustyWaveState w = ex.sample(x, t);
+    double vg = v, vd = v;
+    bool has_g = true, has_d = true;
+    if (two) {
+      has_g = ps.itype[i] == 1;
+      has_d = !has_g;
+    } else if (full) {
+      const double eps = ps.data(f.eps)[i], dv = ps.data(f.deltav, 0)[i];
+      vg = v - eps * dv;
+      vd = v + (1 - eps) * dv;
+    }
+    if (has_g) {
+      eg += (vg - w.v_g) * (vg - w.v_g);
+      ng += 1;
+    }
+    if (has_d) {
+      ed += (vd - w.v_d) * (vd - w.v_d);
+      nd += 1;
+    }
+  }
+  return std::max(std::sqrt(eg / ng), std::sqrt(ed / nd)) / A;
+}
+
+double dustyshock_error(const Solver& s, const config::Scene& sc) {
+  const problems::DustyShockNorms e = problems::dustyshock_errors(s, sc);
+  return std::max({e.rho_gas, e.v_gas, e.rho_dust, e.v_dust});
+}
+
+double dustydiffuse_error(const Solver& s, const config::Scene& sc) { return problems::dustydiffuse_errors(s, sc).l1_rho; }
+
+Study dustywave_study(const std::string& K, const std::string& tag) {
+  Study st;
+  st.name = "dustywave_K" + tag;
+  st.title = "dusty wave (1D, dust-to-gas 1, A = 1e-4), K = " + K;
+  st.spec = problems::dustywave_spec();
+  st.scene = {"dust.K=" + K};
+  st.error_name = "max(L2 v_gas, L2 v_dust) / A at t = 1";
+  st.error = dustywave_error;
+  st.methods = {"two_fluid", "two_fluid_implicit", "one_fluid", "tva", "heavy"};
+  st.kernels = {"M4", "M6", "WendlandC4"};
+  st.precisions = {"double", "float"};
+  st.sizes = {16, 32, 64, 128, 256};
+  st.tolerance = 0.05;
+  st.max_steps = 200000;
+  st.quick_sizes = {16, 32, 64};
+  st.quick_kernels = {"M4"};
+  return st;
+}
+
+std::vector<Study> make_studies() {
+  std::vector<Study> v;
+  v.push_back(dustywave_study("0.01", "0.01"));
+  v.push_back(dustywave_study("1", "1"));
+  v.push_back(dustywave_study("100", "100"));
+  v.push_back(dustywave_study("1000", "1000"));
+  {
+    Study st;
+    st.name = "dustyshock_K1000";
+    st.title = "dusty shock (1D isothermal, dust-to-gas 1), K = 1000, t = 0.2";
+    st.spec = problems::dustyshock_spec();
+    st.scene = {"dust.K=1000"};
+    st.error_name = "max L1 of rho_g, v_g, rho_d, v_d over |x| <= 0.5";
+    st.error = dustyshock_error;
+    st.methods = {"two_fluid", "two_fluid_implicit", "one_fluid", "tva", "heavy"};
+    st.kernels = {"M4", "M6", "WendlandC4"};
+    st.precisions = {"double", "float"};
+    st.sizes = {100, 200, 400, 800};
+    st.tolerance = 0.02;
+    st.max_steps = 100000;
+    st.quick_sizes = {100, 200};
+    st.quick_kernels = {"M4"};
+    v.push_back(st);
+  }
+  {
+    Study st;
+    st.name = "dustydiffuse";
+    st.title = "dust diffusion through fixed particles (3D, tva) against the Barenblatt solution, t = 2";
+    st.spec = problems::dustydiffuse_spec();
+    st.error_name = "L1 error of eps";
+    st.error = dustydiffuse_error;
+    st.methods = {"tva", "tva_eps"};
+    st.kernels = {"M4", "M6", "WendlandC4"};
+    st.precisions = {"double", "float"};
+    st.sizes = {12, 16, 24, 32};
+    st.tolerance = 2e-3;
+    st.max_steps = 100000;
+    st.quick_sizes = {12, 16};
+    st.quick_kernels = {"M6"};
+    v.push_back(st);
+  }
+  return v;
+}
+
+bool same(const Config& a, const Config& b) {
+  return a.method == b.method && a.kernel == b.kernel && a.precision == b.precision && a.nx == b.nx;
+}
+
+double cost(const Result& r, bool use_cpu) { return use_cpu ? r.cpu_s : r.wall_s; }
+
+std::string clean_note(std::string s) {
+  for (char& ch : s)
+    if (ch == ',' || ch == '\n' || ch == '\r') ch = ';';
+  return s;
+}
+
+}  // namespace
+
+std::string Config::label() const { return method + "/" + kernel + "/" + precision + "/" + std::to_string(nx); }
+
+std::vector<std::string> Config::overrides() const {
+  std::vector<std::string> ov;
+  if (method == "two_fluid") ov = {"dust.method=two_fluid", "dust.drag_integration=explicit"};
+  else if (method == "two_fluid_implicit") ov = {"dust.method=two_fluid", "dust.drag_integration=implicit"};
+  else if (method == "tva_eps") ov = {"dust.method=tva", "dust.variable=eps"};
+  else ov = {"dust.method=" + method};
+  ov.push_back("kernel.type=" + kernel);
+  ov.push_back("setup.nx=" + std::to_string(nx));
+  return ov;
+}
+
+Config Config::parse(const std::string& label) {
+  const std::vector<std::string> p = split(label, '/');
+  if (p.size() != 4) throw std::invalid_argument("configuration '" + label + "': expected method/kernel/precision/nx");
+  Config c;
+  c.method = p[0];
+  c.kernel = p[1];
+  c.precision = p[2];
+  try {
+    c.nx = std::stoi(p[3]);
+  } catch (const std::exception&) {
+    throw std::invalid_argument("configuration '" + label + "': nx '" + p[3] + "' is not an integer");
+  }
+  if (c.precision != "double" && c.precision != "float")
+    throw std::invalid_argument("configuration '" + label + "': precision must be double or float");
+  return c;
+}
+
+const std::vector<Study>& shipped_studies() {
+  static const std::vector<Study> studies = make_studies();
+  return studies;
+}
+
+const Study& find_study(const std::string& name) {
+  std::string names;
+  for (const Study& s : shipped_studies()) {
+    if (s.name == name) return s;
+    names += (names.empty() ? "" : ", ") + s.name;
+  }
+  throw std::invalid_argument("unknown study '" + name + "' (shipped: " + names + ")");
+}
+
+std::string build_precision() { return sizeof(Real) == sizeof(float) ? "float" : "double"; }
+
+Result run_config(const Study& study, const Config& c, const ExecutionSpace& ex, const std::vector<std::string>& extra,
+                  int repeats) {
+  Result best;
+  best.config = c;
+  if (c.precision != build_precision()) {
+    best.status = "unavailable";
+    best.note = "needs a " + c.precision + " build";
+    return best;
+  }
+  std::vector<std::string> ov = study.scene;
+  const std::vector<std::string> cov = c.overrides();
+  ov.insert(ov.end(), cov.begin(), cov.end());
+  ov.insert(ov.end(), extra.begin(), extra.end());
+  // short runs are repeated (at least `repeats` times, and until 0.5 s have been spent, at most
+  // 7 times) and the fastest kept, so that ms-scale 1D runs give a usable cost
+  double spent = 0;
+  for (int rep = 0; rep < std::max(1, repeats) || (spent < 0.5 && rep < 7); ++rep) {
+    Result r;
+    r.config = c;
+    try {
+      const config::Schema schema = app::make_schema(study.spec);
+      const config::Scene scene = config::Scene::load(schema, "", ov);
+      auto s = make_solver(study.spec.configure(scene), ex);
+      study.spec.setup(*s, scene);
+      s->initialise();
+      const double tmax = scene.get_real("run.tmax");
+      const double est = tmax / s->dt();
+      if (!(est <= double(study.max_steps))) {
+        std::ostringstream os;
+        os.precision(3);
+        os << "not run: about " << est << " steps (first dt " << s->dt() << "); the study's limit is "
+           << study.max_steps;
+        r.status = "skipped";
+        r.note = os.str();
+        return r;
+      }
+      const double eps = 1e-12 * std::max(1.0, tmax);
+      const auto w0 = std::chrono::steady_clock::now();
+      const double c0 = cpu_seconds();
+      while (s->time() < tmax - eps) {
+        s->step(tmax - s->time());
+        s->check_finite();
+        if (s->nsteps() > 2 * study.max_steps) {
+          r.status = "skipped";
+          r.note = "stopped after " + std::to_string(s->nsteps()) + " steps at t = " + std::to_string(s->time());
+          return r;
+        }
+      }
+      r.cpu_s = cpu_seconds() - c0;
+      r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+      r.npart = static_cast<long long>(s->particles().size());
+      r.nsteps = s->nsteps();
+      r.updates_per_s = r.wall_s > 0 ? double(r.npart) * double(r.nsteps) / r.wall_s : 0;
+      r.error = study.error(*s, scene);
+      if (!std::isfinite(r.error)) {
+        r.status = "failed";
+        r.note = "non-finite error";
+      }
+    } catch (const DustValidityError& e) {
+      r.status = "refused";
+      r.note = e.what();
+    } catch (const config::ConfigError& e) {
+      r.status = "unavailable";
+      r.note = e.what();
+    } catch (const std::exception& e) {
+      r.status = "failed";
+      r.note = e.what();
+    }
+    r.note = clean_note(r.note);
+    if (!r.ok()) return r;
+    spent += r.wall_s;
+    if (rep == 0 || r.wall_s < best.wall_s) {
+      const double cpu = rep == 0 ? r.cpu_s : std::min(best.cpu_s, r.cpu_s);
+      best = r;
+      best.cpu_s = cpu;
+    } else {
+      best.cpu_s = std::min(best.cpu_s, r.cpu_s);
+    }
+  }
+  return best;
+}
+
+void mark_pareto(std::vector<Result>& results, bool use_cpu) {
+  for (Result& a : results) {
+    a.pareto = false;
+    if (!a.ok()) continue;
+    bool dominated = false;
+    for (const Result& b : results) {
+      if (&a == &b || !b.ok()) continue;
+      const bool no_worse = cost(b, use_cpu) <= cost(a, use_cpu) && b.error <= a.error;
+      const bool better = cost(b, use_cpu) < cost(a, use_cpu) || b.error < a.error;
+      if (no_worse && better) {
+        dominated = true;
+        break;
+      }
+    }
+    a.pareto = !dominated;
+  }
+}
+
+int cheapest_meeting(const std::vector<Result>& results, double tol, bool use_cpu) {
+  int best = -1;
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const Result& r = results[k];
+    if (!r.ok() || !(r.error <= tol)) continue;
+    if (best < 0 || cost(r, use_cpu) < cost(results[best], use_cpu)) best = static_cast<int>(k);
+  }
+  return best;
+}
+
+std::string auto_method(const Study& study, int nx, const std::string& kernel, const ExecutionSpace& ex,
+                        const std::vector<std::string>& extra, std::string* report) {
+  std::vector<std::string> ov = study.scene;
+  ov.push_back("kernel.type=" + kernel);
+  ov.push_back("setup.nx=" + std::to_string(nx));
+  ov.insert(ov.end(), extra.begin(), extra.end());
+  ov.push_back("dust.method=auto");
+  try {
+    const config::Schema schema = app::make_schema(study.spec);
+    const config::Scene scene = config::Scene::load(schema, "", ov);
+    const app::DustChoice c = app::choose_dust_method(study.spec, scene, ex);
+    if (report) *report = c.report();
+    if (c.method == "two_fluid") return c.drag_integration == "implicit" ? "two_fluid_implicit" : "two_fluid";
+    if (c.method == "tva" && scene.get_string("dust.variable") == "eps") return "tva_eps";
+    return c.method;
+  } catch (const std::exception& e) {
+    if (report) *report = e.what();
+    return "";
+  }
+}
+
+AutoPoint locate_auto(const Study& study, const std::vector<Result>& results, int nx, const std::string& kernel,
+                      const std::string& precision, const ExecutionSpace& ex, const std::vector<std::string>& extra,
+                      bool use_cpu, bool same_kernel_only) {
+  AutoPoint p;
+  p.nx = nx;
+  p.method = auto_method(study, nx, kernel, ex, extra, &p.report);
+  if (p.method.empty()) return p;
+  Config want{p.method, kernel, precision, nx};
+  for (std::size_t k = 0; k < results.size(); ++k)
+    if (same(results[k].config, want) && results[k].ok()) p.result = static_cast<int>(k);
+  if (p.result < 0) return p;
+  const Result& a = results[p.result];
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const Result& r = results[k];
+    if (!r.ok() || r.error > a.error) continue;
+    if (same_kernel_only && (r.config.kernel != kernel || r.config.precision != precision)) continue;
+    if (p.best < 0 || cost(r, use_cpu) < cost(results[p.best], use_cpu)) p.best = static_cast<int>(k);
+  }
+  p.ratio = cost(a, use_cpu) / cost(results[p.best], use_cpu);
+  return p;
+}
+
+std::string cache_key(const Study& study, const Config& c, const std::vector<std::string>& extra,
+                      const std::string& binary) {
+  std::string scene;
+  for (const auto& s : study.scene) scene += s + ";";
+  for (const auto& s : extra) scene += s + ";";
+  scene += "max_steps=" + std::to_string(study.max_steps);
+  struct stat st {};
+  std::string id = binary;
+  if (stat(binary.c_str(), &st) == 0) id += ":" + std::to_string(st.st_size) + ":" + std::to_string(st.st_mtime);
+  std::ostringstream os;
+  os << study.name << "|" << c.label() << "|" << std::hex << std::hash<std::string>{}(scene) << "|"
+     << std::hash<std::string>{}(id);
+  return os.str();
+}
+
+std::string result_to_line(const Result& r) {
+  std::ostringstream os;
+  os << std::setprecision(10) << r.status << "," << r.error << "," << r.wall_s << "," << r.cpu_s << "," << r.npart
+     << "," << r.nsteps << "," << r.updates_per_s << "," << clean_note(r.note);
+  return os.str();
+}
+
+bool result_from_line(const std::string& line, Result& r) {
+  const std::vector<std::string> p = split(line, ',');
+  if (p.size() != 8) return false;
+  try {
+    r.status = p[0];
+    r.error = std::stod(p[1]);
+    r.wall_s = std::stod(p[2]);
+    r.cpu_s = std::stod(p[3]);
+    r.npart = std::stoll(p[4]);
+    r.nsteps = std::stoll(p[5]);
+    r.updates_per_s = std::stod(p[6]);
+    r.note = p[7];
+  } catch (const std::exception&) {
+    return false;
+  }
+  return r.status == "ok" || r.status == "refused" || r.status == "skipped" || r.status == "failed" ||
+         r.status == "unavailable";
+}
+
+}  // namespace mote::study
