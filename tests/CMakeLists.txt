@@ -35,6 +35,8 @@ if(MOTE_BUILD_APPS)
   target_link_libraries(test_dust_auto PRIVATE mote_problems)
   mote_gtest(test_dust_extremes validation test_dust_extremes.cpp)
   target_link_libraries(test_dust_extremes PRIVATE mote_problems)
+  mote_gtest(test_study validation test_study.cpp)
+  target_link_libraries(test_study PRIVATE mote_study)
   include(${CMAKE_CURRENT_SOURCE_DIR}/apps.cmake)
 endif()
 

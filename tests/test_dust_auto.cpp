@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "harness.hpp"
@@ -18,14 +19,15 @@ class DustAutoTest : public test::EverySpace {};
 const char* method_of(const Solver& s) { return dust_method_name(s.dust().method); }
 
 // Dusty wave (rho_g = rho_d = 1, c_s = 1, 100 particles per wavelength, t_s = 0.5/K): weak drag
-// (K = 0.01, St = 50) needs dust particles; K = 1 and 100 have t_s above the Courant step (3.6e-3),
+// (K = 0.01, St = 50), but dust and gas separate by ~1e-2 h over the run in a linear wave, so the
+// full one fluid holds (and mote-study measures it cheaper than two-fluid at equal error); K = 1 and 100 have t_s above the Courant step (3.6e-3),
 // so the full one fluid; at K = 1000 t_s = 5e-4 is below it: terminal velocity; at K = 1e6 the dust
 // diffuses 0.04 h over the run: heavy fluid. Each chosen run: errors within 1.2 % of the amplitude.
 TEST_P(DustAutoTest, DustyWaveChoosesByCoupling) {
   const struct {
     const char* K;
     const char* method;
-  } cases[] = {{"0.01", "two_fluid"}, {"1", "one_fluid"}, {"100", "one_fluid"}, {"1000", "tva"}, {"1e6", "heavy"}};
+  } cases[] = {{"0.01", "one_fluid"}, {"1", "one_fluid"}, {"100", "one_fluid"}, {"1000", "tva"}, {"1e6", "heavy"}};
   for (const auto& c : cases) {
     auto run = app::run_in_memory(problems::dustywave_spec(), {"dust.method=auto", std::string("dust.K=") + c.K}, ex);
     EXPECT_STREQ(method_of(*run.solver), c.method) << "K = " << c.K;
@@ -37,6 +39,17 @@ TEST_P(DustAutoTest, DustyWaveChoosesByCoupling) {
     EXPECT_LT(e.rho_gas, 0.012) << "K = " << c.K;
     EXPECT_LT(e.rho_dust, 0.012) << "K = " << c.K;
   }
+}
+
+// Dusty shock at K = 0.01 (t_s = 25-50, St > 1): the pressure jump drives dust and gas apart by
+// far more than h within the run, so the dust needs its own particles.
+TEST_P(DustAutoTest, DustyShockWeakDragChoosesTwoFluid) {
+  const auto spec = problems::dustyshock_spec();
+  const auto sc = config::Scene::load(app::make_schema(spec), "", {"dust.method=auto", "dust.K=0.01"});
+  const app::DustChoice c = app::choose_dust_method(spec, sc, ex);
+  EXPECT_EQ(c.method, "two_fluid") << c.report();
+  EXPECT_GT(c.separation_over_h_max, 0.5) << c.report();
+  EXPECT_NE(c.report().find("separation"), std::string::npos) << c.report();
 }
 
 // Dusty shock at K = 1000: t_s <= 5e-4 below the Courant step (9e-4): terminal velocity, which meets
@@ -78,6 +91,12 @@ TEST(DustAutoRules, Branches) {
   EXPECT_EQ(c.drag_integration, "implicit");
   EXPECT_NE(c.reason.find("over-damped"), std::string::npos) << c.reason;
   EXPECT_EQ(c.overrides(), (std::vector<std::string>{"dust.method=two_fluid", "dust.drag_integration=implicit"}));
+  // decoupled but dust and gas stay together (a linear wave): the full one fluid
+  n.separation_over_h_max = 0.2;
+  c = app::decide_dust_method(n, 0.9, nullptr);
+  EXPECT_EQ(c.method, "one_fluid");
+  EXPECT_NE(c.reason.find("separate by at most"), std::string::npos) << c.reason;
+  n.separation_over_h_max = std::numeric_limits<double>::infinity();
   // explicit when the drag step is not the limit
   n.ts_min = 1e-2;
   EXPECT_EQ(app::decide_dust_method(n, 0.9, nullptr).drag_integration, "explicit");

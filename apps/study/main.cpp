@@ -271,8 +271,11 @@ int main(int argc, char** argv) {
     const int best = cheapest_meeting(results, tol);
 
     // dust.method = auto at each resolution, with the scene's kernel in double
-    std::vector<AutoPoint> autos;
-    for (int nx : sizes) autos.push_back(locate_auto(st, results, nx, default_kernel, "double", ex, extra));
+    std::vector<AutoPoint> autos, autos_all;
+    for (int nx : sizes) {
+      autos.push_back(locate_auto(st, results, nx, default_kernel, "double", ex, extra));
+      autos_all.push_back(locate_auto(st, results, nx, default_kernel, "double", ex, extra, false, false));
+    }
 
     // table
     std::ostringstream csv, md;
@@ -305,13 +308,15 @@ int main(int argc, char** argv) {
     else
       summary << "no configuration meets error <= " << tol << "\n";
     summary << "dust.method = auto (kernel " << default_kernel << ", double):\n";
-    for (const AutoPoint& a : autos) {
+    for (std::size_t i = 0; i < autos.size(); ++i) {
+      const AutoPoint& a = autos[i];
+      const AutoPoint& g = autos_all[i];
       summary << "  nx = " << a.nx << ": " << (a.method.empty() ? "no choice" : a.method);
       if (a.result >= 0 && a.best >= 0)
         summary << ", error " << fmt(results[a.result].error) << ", " << fmt(results[a.result].wall_s)
-                << " s; cheapest at least as accurate (same kernel and precision): " << results[a.best].config.label()
-                << ", " << fmt(results[a.best].wall_s) << " s -> auto costs " << fmt(a.ratio) << "x"
-                << (results[a.result].pareto ? " (on the front)" : "");
+                << " s; cheapest at least as accurate among auto's choices: " << results[a.best].config.label()
+                << " -> " << fmt(a.ratio) << "x; among all: " << results[g.best].config.label() << " -> "
+                << fmt(g.ratio) << "x" << (results[a.result].pareto ? " (on the front)" : "");
       else if (!a.method.empty())
         summary << " (not among the candidates run)";
       else

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 namespace mote::app {
 
@@ -25,6 +26,8 @@ std::string DustChoice::report() const {
      << stokes_max << " (t_dyn >= " << t_dyn_min << "), max h/(c_s t_s) " << h_over_cs_ts_max
      << ", min diffusion step " << dt_diffusion_min << ", max sqrt(eps t_s c_s^2 t_run)/h " << diffusion_over_h_max
      << ", eps in [" << eps_min << ", " << eps_max << "]";
+  if (std::isfinite(separation_over_h_max))
+    os << ", max dust-gas separation within min(t_s, t_run) " << separation_over_h_max << " h";
   return os.str();
 }
 
@@ -49,22 +52,40 @@ DustChoice decide_dust_method(DustChoice c, double c_drag, const std::function<b
   // candidates in order of cost, each with whether it is valid here
   std::vector<std::pair<std::string, std::string>> valid;  // (method, reason)
   if (c.stokes_max <= 1) {
+    // Relative cost per particle step (mote-bench, 3D, M6: hydro 4.2e5, tva 3.66e5, full one fluid
+    // 1.93e5 updates/s) over the step each method would take.
+    const double dt_tva = std::min(c.dt_courant, c.dt_diffusion_min);
+    std::vector<std::tuple<double, std::string, std::string>> one;  // (cost, method, reason)
     if (c.diffusion_over_h_max < 0.1) {
       why << "the dust diffuses less than 0.1 h over the run (" << c.diffusion_over_h_max << " h), so Delta v = 0 holds";
-      valid.push_back({"heavy", why.str()});
+      one.emplace_back(1.0 / c.dt_courant, "heavy", why.str());
       why.str("");
     }
-    if (c.ts_max < c.dt_courant && c.dt_diffusion_min >= c.dt_courant) {
-      why << "t_s < Courant step everywhere (" << c.ts_max << " < " << c.dt_courant
-          << ") and the diffusion step does not set dt (" << c.dt_diffusion_min << ")";
-      valid.push_back({"tva", why.str()});
+    if (c.ts_max < dt_tva) {
+      why << "t_s < time step everywhere (" << c.ts_max << " < " << dt_tva << ")";
+      if (c.dt_diffusion_min < c.dt_courant)
+        why << "; the diffusion step sets dt (" << c.dt_diffusion_min << " < Courant " << c.dt_courant
+            << ") yet tva stays cheaper than the full one fluid";
+      one.emplace_back(1.15 / dt_tva, "tva", why.str());
       why.str("");
     }
     why << "St <= 1 everywhere (" << c.stokes_max << ") but ";
-    if (c.ts_max >= c.dt_courant) why << "t_s reaches the Courant step (" << c.ts_max << " >= " << c.dt_courant << ")";
+    if (c.ts_max >= dt_tva && c.ts_max >= c.dt_courant)
+      why << "t_s reaches the Courant step (" << c.ts_max << " >= " << c.dt_courant << ")";
     else if (c.dt_diffusion_min < c.dt_courant)
       why << "the diffusion step would set dt (" << c.dt_diffusion_min << " < " << c.dt_courant << ")";
-    else why << "this problem does not offer the cheaper methods";
+    else
+      why << "this problem does not offer the cheaper methods";
+    one.emplace_back(2.2 / c.dt_courant, "one_fluid", why.str());
+    why.str("");
+    std::stable_sort(one.begin(), one.end(),
+                     [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
+    for (const auto& [cost, method, reason] : one) valid.push_back({method, reason});
+  }
+  else if (c.separation_over_h_max < 0.5) {
+    why << "St = t_s/t_dyn reaches " << c.stokes_max << " > 1, but dust and gas separate by at most "
+        << c.separation_over_h_max << " h within min(t_s, t_run): the full one fluid holds and needs one set "
+        << "of particles";
     valid.push_back({"one_fluid", why.str()});
     why.str("");
   }
@@ -85,7 +106,9 @@ DustChoice decide_dust_method(DustChoice c, double c_drag, const std::function<b
     }
     return c;
   }
-  throw config::ConfigError(context + " accepts none of heavy, tva, one_fluid, two_fluid for this scene");
+  std::string list;
+  for (const auto& [method, reason] : valid) list += (list.empty() ? "" : "; ") + method + " (" + reason + ")";
+  throw config::ConfigError(context + " offers none of the methods valid for this scene: " + list);
 }
 
 
@@ -129,6 +152,7 @@ DustChoice choose_dust_method(const AppSpec& spec, const config::Scene& scene, c
   c.t_dyn_min = std::numeric_limits<double>::max();
   c.dt_diffusion_min = std::numeric_limits<double>::max();
   c.eps_min = 1;
+  if (f.deltav.valid() && f.ddeltav.valid()) c.separation_over_h_max = 0;
   for (std::size_t a = 0; a < n; ++a) {
     const double t = ts[a], e = eps[a], ha = h[a], ca = cs[a];
     // dynamical time: the orbit under gravity, else the sound crossing of the box
@@ -148,6 +172,17 @@ DustChoice choose_dust_method(const AppSpec& spec, const config::Scene& scene, c
     const double D = std::max(e, 1e-300) * t * ca * ca;  // dust diffusion coefficient eps t_s c_s^2
     c.dt_diffusion_min = std::min(c.dt_diffusion_min, double(dp.c_diff) * ha * ha / D);
     c.diffusion_over_h_max = std::max(c.diffusion_over_h_max, std::sqrt(D * t_run) / ha);
+    // how far dust and gas drift apart within min(t_s, t_run): from the initial Delta v and its
+    // non-stiff rate (the pressure-driven relative acceleration) of the full one-fluid probe
+    if (f.deltav.valid() && f.ddeltav.valid()) {
+      double dv2 = 0, ddv2 = 0;
+      for (int d = 0; d < dim; ++d) {
+        dv2 += double(ps.data(f.deltav, d)[a]) * ps.data(f.deltav, d)[a];
+        ddv2 += double(ps.data(f.ddeltav, d)[a]) * ps.data(f.ddeltav, d)[a];
+      }
+      const double tau = std::min(t, t_run);
+      c.separation_over_h_max = std::max(c.separation_over_h_max, (std::sqrt(dv2) + std::sqrt(ddv2) * tau) * tau / ha);
+    }
     c.eps_min = std::min(c.eps_min, e);
     c.eps_max = std::max(c.eps_max, e);
   }

@@ -347,7 +347,10 @@ AutoPoint locate_auto(const Study& study, const std::vector<Result>& results, in
   for (std::size_t k = 0; k < results.size(); ++k) {
     const Result& r = results[k];
     if (!r.ok() || r.error > a.error) continue;
-    if (same_kernel_only && (r.config.kernel != kernel || r.config.precision != precision)) continue;
+    // auto chooses the dust method only: kernel, precision and the tva variable stay the scene's
+    if (same_kernel_only && (r.config.kernel != kernel || r.config.precision != precision ||
+                             (r.config.method == "tva_eps") != (p.method == "tva_eps")))
+      continue;
     if (p.best < 0 || cost(r, use_cpu) < cost(results[p.best], use_cpu)) p.best = static_cast<int>(k);
   }
   p.ratio = cost(a, use_cpu) / cost(results[p.best], use_cpu);

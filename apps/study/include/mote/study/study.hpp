@@ -76,8 +76,10 @@ void mark_pareto(std::vector<Result>& results, bool use_cpu = false);
 int cheapest_meeting(const std::vector<Result>& results, double tol, bool use_cpu = false);
 
 // Where dust.method = auto lands at one resolution: the method it chose (mapped to the study's
-// labels), the matching result, and the cheapest ok result (among those passed) with an error no
-// larger than the auto result's: ratio = cost(auto) / cost(that).
+// labels), the matching result, and the cheapest ok result with an error no larger than the auto
+// result's: ratio = cost(auto) / cost(that). With same_kernel_only the comparison is among the
+// choices auto has (dust methods, at the scene's kernel, precision and tva variable, any
+// resolution); without, among all results.
 struct AutoPoint {
   int nx = 0;
   std::string method;  // the study's label for the choice

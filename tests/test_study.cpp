@@ -1,0 +1,135 @@
+// The speed/accuracy study (mote-study): its bookkeeping on constructed results (Pareto front,
+// cheapest meeting a tolerance, cache lines, labels), its handling of candidates that cannot or
+// should not run, and the assertion that for every shipped study dust.method = auto lies on
+// the measured Pareto front: no configuration auto could have chosen (another dust method, any
+// resolution, the scene's kernel and precision) is at least as accurate for less than 1/1.5 of
+// auto's cost. The studies run in their --quick form; costs are CPU seconds of the steps on the
+// serial space (the fastest of repeated runs), which a loaded machine disturbs least.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "mote/study/study.hpp"
+
+namespace mote {
+namespace {
+
+using study::Config;
+using study::Result;
+
+Result made(const std::string& method, int nx, double error, double wall) {
+  Result r;
+  r.config = {method, "M4", "double", nx};
+  r.error = error;
+  r.wall_s = wall;
+  r.cpu_s = wall;
+  return r;
+}
+
+TEST(Study, ParetoFrontAndCheapestOnConstructedResults) {
+  std::vector<Result> rs = {made("a", 16, 0.5, 1.0), made("b", 16, 0.2, 2.0), made("c", 16, 0.3, 3.0),
+                            made("d", 16, 0.05, 10.0), made("e", 16, 0.2, 2.0), made("f", 16, 0.01, 0.5)};
+  rs[5].status = "skipped";  // not ok: neither on the front nor cheapest
+  study::mark_pareto(rs);
+  EXPECT_TRUE(rs[0].pareto);
+  EXPECT_TRUE(rs[1].pareto);   // equal to e: neither dominates the other
+  EXPECT_FALSE(rs[2].pareto);  // b is cheaper and more accurate
+  EXPECT_TRUE(rs[3].pareto);
+  EXPECT_TRUE(rs[4].pareto);
+  EXPECT_FALSE(rs[5].pareto);
+  EXPECT_EQ(study::cheapest_meeting(rs, 0.25), 1);
+  EXPECT_EQ(study::cheapest_meeting(rs, 0.1), 3);
+  EXPECT_EQ(study::cheapest_meeting(rs, 0.001), -1);
+}
+
+TEST(Study, LabelsAndCacheLinesRoundTrip) {
+  const Config c{"two_fluid_implicit", "WendlandC4", "float", 128};
+  EXPECT_EQ(c.label(), "two_fluid_implicit/WendlandC4/float/128");
+  const Config p = Config::parse(c.label());
+  EXPECT_EQ(p.method, c.method);
+  EXPECT_EQ(p.kernel, c.kernel);
+  EXPECT_EQ(p.precision, c.precision);
+  EXPECT_EQ(p.nx, c.nx);
+  EXPECT_THROW(Config::parse("tva/M4/double"), std::invalid_argument);
+  EXPECT_THROW(Config::parse("tva/M4/quad/16"), std::invalid_argument);
+  EXPECT_EQ(c.overrides(), (std::vector<std::string>{"dust.method=two_fluid", "dust.drag_integration=implicit",
+                                                     "kernel.type=WendlandC4", "setup.nx=128"}));
+
+  Result r = made("tva", 32, 0.0123456789, 1.5);
+  r.nsteps = 77;
+  r.npart = 32;
+  r.updates_per_s = 1642.67;
+  r.note = "a, note\nwith commas";
+  Result q;
+  ASSERT_TRUE(study::result_from_line(study::result_to_line(r), q));
+  EXPECT_EQ(q.status, "ok");
+  EXPECT_DOUBLE_EQ(q.error, 0.0123456789);
+  EXPECT_EQ(q.nsteps, 77);
+  EXPECT_EQ(q.note, "a; note;with commas");
+  EXPECT_FALSE(study::result_from_line("ok,1,2", q));
+  EXPECT_FALSE(study::result_from_line("bogus,1,2,3,4,5,6,", q));
+
+  const study::Study& st = study::find_study("dustywave_K100");
+  EXPECT_NE(study::cache_key(st, c, {}, "/bin/sh"), study::cache_key(st, c, {"setup.amplitude=1e-3"}, "/bin/sh"));
+  EXPECT_THROW(study::find_study("nonsense"), std::invalid_argument);
+}
+
+TEST(Study, CandidatesThatCannotRunAreReportedNotThrown) {
+  const ExecutionSpace ex = ExecutionSpace::serial();
+  study::Study st = study::find_study("dustywave_K0.01");
+  // another precision than this build's
+  const std::string other = study::build_precision() == "double" ? "float" : "double";
+  EXPECT_EQ(study::run_config(st, {"tva", "M4", other, 16}, ex).status, "unavailable");
+  // tva at K = 0.01 (t_s = 50): its diffusion step would need ~1e5 steps at 16 per wavelength
+  st.max_steps = 1000;
+  const Result r = study::run_config(st, {"tva", "M4", study::build_precision(), 16}, ex);
+  EXPECT_EQ(r.status, "skipped");
+  EXPECT_NE(r.note.find("steps"), std::string::npos) << r.note;
+  // a method the problem does not offer
+  const study::Study& dd = study::find_study("dustydiffuse");
+  EXPECT_EQ(study::run_config(dd, {"two_fluid", "M6", study::build_precision(), 12}, ex).status, "unavailable");
+}
+
+class ShippedStudy : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedStudy, AutoLiesOnTheParetoFront) {
+  const ExecutionSpace ex = ExecutionSpace::serial();
+  const study::Study& st = study::find_study(GetParam());
+  const std::string prec = study::build_precision();
+  std::vector<Result> rs;
+  for (const std::string& m : st.methods)
+    for (const std::string& k : st.quick_kernels)
+      for (int nx : st.quick_sizes) rs.push_back(study::run_config(st, {m, k, prec, nx}, ex, {}, 3));
+  study::mark_pareto(rs, true);
+  int checked = 0;
+  for (int nx : st.quick_sizes) {
+    const study::AutoPoint a = study::locate_auto(st, rs, nx, st.quick_kernels[0], prec, ex, {}, true);
+    ASSERT_FALSE(a.method.empty()) << st.name << " nx = " << nx << ": " << a.report;
+    ASSERT_GE(a.result, 0) << st.name << " nx = " << nx << ": auto chose " << a.method << ", which did not run: "
+                           << (a.result < 0 ? "" : rs[a.result].note);
+    const Result& ar = rs[a.result];
+    const Result& br = rs[a.best];
+    std::cout << st.name << " nx = " << nx << ": auto -> " << a.method << " (error " << ar.error << ", cpu "
+              << ar.cpu_s << " s); cheapest at least as accurate: " << br.config.label() << " (error " << br.error
+              << ", cpu " << br.cpu_s << " s): " << a.ratio << "x\n";
+    EXPECT_LE(a.ratio, 1.5) << st.name << " nx = " << nx << ": auto chose " << a.method << " but "
+                            << br.config.label() << " is at least as accurate (" << br.error << " <= " << ar.error
+                            << ") for " << br.cpu_s << " s instead of " << ar.cpu_s << " s";
+    ++checked;
+  }
+  EXPECT_EQ(checked, int(st.quick_sizes.size()));
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, ShippedStudy,
+                         ::testing::Values("dustywave_K0.01", "dustywave_K1", "dustywave_K100", "dustywave_K1000",
+                                           "dustyshock_K1000", "dustydiffuse"),
+                         [](const ::testing::TestParamInfo<std::string>& i) {
+                           std::string s = i.param;
+                           for (char& c : s)
+                             if (c == '.') c = '_';
+                           return s;
+                         });
+
+}  // namespace
+}  // namespace mote
