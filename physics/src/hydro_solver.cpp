@@ -130,43 +130,27 @@ class HydroSolver final : public Solver {
   // before the first step, naming the numbers.
   void refuse_one_fluid_through_shocks() const {
     const std::size_t n = ps_.size();
-    const Real* x[D];
-    const Real* v[D];
-    for (int d = 0; d < D; ++d) {
-      x[d] = ps_.data(f_.x, d);
-      v[d] = ps_.data(f_.v, d);
-    }
     const Real* h = ps_.data(f_.h);
     const Real* cs = ps_.data(f_.cs);
-    const std::uint64_t* off = list_.offsets();
-    const LocalIndex* nbr = list_.indices();
-    const Box<D> box = box_;
-    const Real radius = kernel_radius(p_.kernel);
-    // largest approach speed over the pair's sound speed, -v_ab . r_hat / max(c_a, c_b)
-    const Real mach = parallel_reduce<Max<Real>>(ex_, "dust::validity", n, [=](std::size_t a, Real& mx) {
-      for (std::uint64_t k = off[a]; k < off[a + 1]; ++k) {
-        const LocalIndex b = nbr[k];
-        Real dx[D], r2 = 0, vr = 0;
-        for (int d = 0; d < D; ++d) {
-          dx[d] = box.wrap_dx(d, x[d][a] - x[d][b]);
-          r2 += dx[d] * dx[d];
-        }
-        if (r2 <= 0 || r2 >= radius * radius * h[a] * h[a]) continue;
-        for (int d = 0; d < D; ++d) vr += (v[d][a] - v[d][b]) * dx[d];
-        const Real m = -vr / (std::sqrt(r2) * std::max(cs[a], cs[b]));
-        mx = m > mx ? m : mx;
-      }
-    });
-    if (mach <= 1) return;
+    const Real* divv = ps_.data(f_.divv);
+    // compression across a smoothing length over the sound speed, -h div v / c_s, on particles
+    // whose t_s is above the time step: shear (a disc's differential rotation, with approach
+    // speeds between neighbours above c_s where h > H) does not count, a collision does
+    // (Mach-50 colliding flows: about 15); 2 leaves room for the noise of a disordered set-up
     const Real* ts = ps_.data(f_.tstop);
     const Real dt = Real(dt_next_);
-    const std::size_t slow = parallel_reduce<Sum<std::size_t>>(
-        ex_, "dust::validity", n, [=](std::size_t a, std::size_t& c) { c += ts[a] > dt ? 1 : 0; });
-    if (slow == 0) return;
+    const Real mach = parallel_reduce<Max<Real>>(ex_, "dust::validity", n, [=](std::size_t a, Real& mx) {
+      const Real m = ts[a] > dt ? -h[a] * divv[a] / cs[a] : Real(0);
+      mx = m > mx ? m : mx;
+    });
+    if (mach <= 2) return;
+    const std::size_t slow = parallel_reduce<Sum<std::size_t>>(ex_, "dust::validity", n, [=](std::size_t a, std::size_t& c) {
+      c += ts[a] > dt && -h[a] * divv[a] > 2 * cs[a] ? 1 : 0;
+    });
     std::ostringstream os;
     os << "dust.method = one_fluid: the flow converges at Mach " << mach
-       << " (> 1: a shock forms at t = 0) while t_s exceeds the time step " << dt << " on " << slow << " of " << n
-       << " particles; one velocity for the mixture cannot carry dust through such a shock (eps would leave [0, 1]). "
+       << " (-h div v / c_s > 2: a shock forms at t = 0) where t_s exceeds the time step " << dt << ", on " << slow
+       << " of " << n << " particles; one velocity for the mixture cannot carry dust through such a shock (eps would leave [0, 1]). "
           "Use dust.method = two_fluid (dust particles), or tva where t_s is below the time step";
     throw DustValidityError(os.str());
   }
@@ -201,6 +185,7 @@ class HydroSolver final : public Solver {
     kick(hdt);
     time_ += dt;
     ++nsteps_;
+    accrete();
     dt_next_ = timestep();
     check_dust_validity(dt_next_);
   }
@@ -785,6 +770,41 @@ class HydroSolver final : public Solver {
     dust_stopping_time();
     if (f_.alpha.valid()) update_switch(dt);
     force();
+  }
+
+  // Removes the particles inside external.accretion_radius of the point mass (an inner boundary,
+  // so gas spiralling onto the star does not drive the time step to zero). Their mass is counted
+  // in accreted_mass(); the order of the survivors is kept, so the result does not depend on the
+  // execution space.
+  void accrete() {
+    if (!ext_.point_mass || !(ext_.accretion_radius > 0)) return;
+    const std::size_t n = ps_.size();
+    const Real* x[D];
+    for (int d = 0; d < D; ++d) x[d] = ps_.data(f_.x, d);
+    const ExternalForces ext = ext_;
+    const Real racc2 = ext.accretion_radius * ext.accretion_radius;
+    auto inside = [=](std::size_t i) {
+      Real r2 = 0;
+      for (int d = 0; d < D; ++d) r2 += (x[d][i] - ext.centre[d]) * (x[d][i] - ext.centre[d]);
+      return r2 < racc2;
+    };
+    const std::size_t count = parallel_reduce<Sum<std::size_t>>(
+        ex_, "external::accrete", n, [=](std::size_t i, std::size_t& c) { c += inside(i) ? 1 : 0; });
+    if (count == 0) return;
+    std::vector<LocalIndex> order;
+    order.reserve(n);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!inside(i)) order.push_back(static_cast<LocalIndex>(i));
+    const Real* m = ps_.data(f_.m);
+    for (std::size_t i = 0; i < n; ++i)
+      if (inside(i)) {
+        order.push_back(static_cast<LocalIndex>(i));
+        accreted_mass_ += m[i];
+        ++naccreted_;
+      }
+    ps_.permute(order);
+    ps_.resize(n - count);
+    force_rebuild();
   }
 
   // dt = min_a min(C_cour h_a / vsig_a, C_force sqrt(h_a/|a_a|)); a step that collapses to zero

@@ -72,6 +72,8 @@ void add_common_keys(config::Schema& s, const CommonDefaults& df) {
   s.add_real_list("external.gravity", {0.0, 0.0, 0.0}, "code acceleration", "uniform gravity vector", 3, 3);
   s.add_real("external.point_mass", 0.0, "G M (code units)", "point mass at external.centre (0: none)", at_least(0.0));
   s.add_real("external.softening", 0.0, "code length", "point-mass softening", at_least(0.0));
+  s.add_real("external.accretion_radius", df.accretion_radius, "code length", "point mass: particles closer are removed (0: none)",
+             at_least(0.0));
   s.add_real_list("external.centre", {0.0, 0.0, 0.0}, "code length", "point-mass position", 3, 3);
   s.add_real("external.vertical_omega", 0.0, "1 / code time", "vertical disc gravity -Omega^2 z on the last axis (0: none)", at_least(0.0));
 }
@@ -141,6 +143,7 @@ SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
   c.external.gm = sc.get_real("external.point_mass");
   c.external.point_mass = c.external.gm > 0;
   c.external.softening = sc.get_real("external.softening");
+  c.external.accretion_radius = sc.get_real("external.accretion_radius");
   c.external.vertical_omega = sc.get_real("external.vertical_omega");
   const auto ctr = sc.get_real_list("external.centre");
   for (int d = 0; d < 3; ++d) c.external.centre[d] = static_cast<Real>(ctr[d]);

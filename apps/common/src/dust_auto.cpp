@@ -119,11 +119,12 @@ DustChoice choose_dust_method(const AppSpec& spec, const config::Scene& scene, c
   const config::Scene probe_scene = scene.with({"dust.method=" + probe_method});
   const SolverConfig cfg = spec.configure(probe_scene);
   auto probe = make_solver(cfg, ex);
-  spec.setup(*probe, probe_scene);
   // the full one fluid refuses supersonically converging flows with t_s above the time step; the
-  // probe's fields are complete by then, and the one fluid drops out of the candidates
+  // probe's fields are complete by then, and the one fluid drops out of the candidates (a set-up
+  // may itself initialise, to balance its velocities against the SPH forces)
   std::string one_fluid_refusal;
   try {
+    spec.setup(*probe, probe_scene);
     probe->initialise();
   } catch (const DustValidityError& e) {
     one_fluid_refusal = e.what();

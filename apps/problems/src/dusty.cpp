@@ -513,8 +513,6 @@ DustyShockNorms dustyshock_errors(const Solver& solver, const config::Scene& sc,
 }
 
 
-namespace {
-// z with erf(z / sqrt(2)) = y (Newton on the error function), for equal-mass Gaussian columns.
 double gauss_quantile(double y) {
   double z = 0;
   for (int it = 0; it < 60; ++it) {
@@ -526,7 +524,6 @@ double gauss_quantile(double y) {
   }
   return z;
 }
-}  // namespace
 
 // DUSTYSETTLE (1D vertical column of a disc; PHYSICS.md section 7): isothermal gas (c_s = H Omega)
 // in hydrostatic balance rho_g = rho0 exp(-z^2/2H^2) under -Omega^2 z, dust-to-gas 0.01, Epstein

@@ -15,6 +15,7 @@ struct ExternalForces {
   Real softening = 0;             // Plummer softening length
   Real centre[3] = {0, 0, 0};
   Real vertical_omega = 0;        // vertical gravity of a thin disc, -Omega^2 z on the last axis
+  Real accretion_radius = 0;      // point mass: particles closer than this are removed (accreted)
   bool any() const { return uniform || point_mass || vertical_omega > 0; }
 };
 

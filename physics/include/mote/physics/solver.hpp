@@ -100,11 +100,16 @@ class Solver {
   void set_dt(double dt) { dt_next_ = dt; }
   void set_nsteps(long long n) { nsteps_ = n; }
   std::size_t neighbour_pairs() const { return npairs_; }
+  // Particles removed inside external.accretion_radius of the point mass, and their mass.
+  long long naccreted() const { return naccreted_; }
+  double accreted_mass() const { return accreted_mass_; }
 
  protected:
   double time_ = 0, dt_next_ = 0;
   long long nsteps_ = 0, nrebuilds_ = 0;
   std::size_t npairs_ = 0;
+  long long naccreted_ = 0;
+  double accreted_mass_ = 0;
   DustValidity validity_;
 };
 

@@ -24,6 +24,7 @@ struct CommonDefaults {
   double tol_h = 1e-6;
   std::string dust_method = "none";
   std::string drag = "constant_ts";
+  double accretion_radius = 0;
 };
 void add_common_keys(config::Schema& schema, const CommonDefaults& defaults);
 // Solver configuration from a validated scene (dim and the box are given by the app's set-up).

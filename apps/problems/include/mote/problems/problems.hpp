@@ -2,6 +2,7 @@
 // Each app is a thin main() over one AppSpec; tests and studies use the same specs in memory.
 #pragma once
 #include <string>
+#include <vector>
 
 #include "mote/app/app.hpp"
 #include "mote/exact/dustybox.hpp"
@@ -64,5 +65,29 @@ double dustysettle_ratio(const Solver& s, const config::Scene& sc);
 // DUSTYDIFFUSE (3D, particles fixed, tva): L1 (l1_rho) and L2 (l2_rho) errors of eps.
 app::AppSpec dustydiffuse_spec();
 Norms dustydiffuse_errors(const Solver& s, const config::Scene& sc, const std::string& csv_path = "");
+
+// z with erf(z / sqrt(2)) = y, |y| < 1 (Newton on the error function): equal-mass Gaussian layers.
+double gauss_quantile(double y);
+
+// DUSTYDISC (3D protoplanetary disc in au, M_sun, G = 1; Epstein grains of setup.grain_size_cm):
+// in midplane annuli (|z| < H/2) the mass-weighted dust radial velocity, absolute and relative to
+// the gas, against Nakagawa, Sekiya & Hayashi (1986) at the measured midplane gas density; and
+// the settling speed relative to the gas against -t_s Omega^2 z over 0.3 H < |z| < 1.5 H.
+// Measured for the methods that carry the dust velocity (two_fluid, one_fluid).
+struct DiscChecks {
+  struct Annulus {
+    double R = 0, St = 0;
+    double dlnP_dlnR = 0;                 // measured midplane pressure gradient
+    double vr_dust = 0, vr_dust_nsh = 0;  // absolute
+    double vr_rel = 0, vr_rel_nsh = 0;    // dust minus gas
+  };
+  std::string method;
+  bool measured = false;
+  std::vector<Annulus> annuli;
+  double settling_ratio = 0, settling_st_max = 0;
+  std::string table;  // Markdown, for the app and the note
+};
+app::AppSpec dustydisc_spec();
+DiscChecks dustydisc_checks(const Solver& s, const config::Scene& sc, const std::string& csv_path = "");
 
 }  // namespace mote::problems
