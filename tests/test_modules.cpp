@@ -18,6 +18,40 @@ using test::EverySpace;
 
 class ModulesTest : public EverySpace {};
 
+// "Model only what a scene requires": a scene without dust allocates no dust field, and each dust
+// method only its own (the box of mote-bench, 8^3 particles, isothermal).
+TEST(Modules, ScenesAllocateOnlyTheirFields) {
+  const ExecutionSpace ex = ExecutionSpace::serial();
+  const char* dust_fields[] = {"dustfrac", "tstop", "dustevol", "ddustevol", "dustpred", "deltavxyz", "ddeltav",
+                               "deltavpred", "dragrate"};
+  auto bytes_and_fields = [&](const std::vector<std::string>& extra, std::vector<std::string>* present) {
+    std::vector<std::string> ov = {"setup.nx=8", "hydro.eos=isothermal", "run.nmax=0"};
+    ov.insert(ov.end(), extra.begin(), extra.end());
+    auto run = app::run_in_memory(problems::box_spec(), ov, ex);
+    const ParticleSet& ps = run.solver->particles();
+    for (const char* name : dust_fields)
+      if (ps.find(name).valid()) present->push_back(name);
+    return double(ps.bytes()) / double(ps.size());
+  };
+  std::vector<std::string> none, tva, full, two, twoi;
+  const double b_none = bytes_and_fields({}, &none);
+  const double b_tva = bytes_and_fields({"dust.method=tva", "setup.dust_to_gas=1", "dust.ts=0.001"}, &tva);
+  const double b_full = bytes_and_fields({"dust.method=one_fluid", "setup.dust_to_gas=1", "dust.ts=0.01"}, &full);
+  const double b_two = bytes_and_fields({"dust.method=two_fluid", "setup.dust_to_gas=1", "dust.ts=0.01"}, &two);
+  bytes_and_fields({"dust.method=two_fluid", "dust.drag_integration=implicit", "setup.dust_to_gas=1", "dust.ts=0.01"},
+                   &twoi);
+  std::printf("bytes per particle in fields: none %.0f, tva %.0f, one_fluid %.0f, two_fluid %.0f\n", b_none, b_tva,
+              b_full, b_two);
+  EXPECT_TRUE(none.empty());
+  EXPECT_EQ(tva, (std::vector<std::string>{"dustfrac", "tstop", "dustevol", "ddustevol", "dustpred"}));
+  EXPECT_EQ(full.size(), 8u);
+  EXPECT_EQ(two, (std::vector<std::string>{"tstop"}));
+  EXPECT_EQ(twoi, (std::vector<std::string>{"tstop", "dragrate"}));
+  EXPECT_LT(b_none, b_tva);
+  EXPECT_LT(b_tva, b_full);
+  EXPECT_LT(b_two, b_tva);
+}
+
 // On a uniform periodic lattice the pressure forces cancel, so every particle accelerates at g.
 TEST_P(ModulesTest, UniformGravityOnLatticeGivesG) {
   auto spec = problems::box_spec();
