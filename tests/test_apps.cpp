@@ -496,5 +496,41 @@ TEST(NonFinite, StepWithNanVelocityThrowsNonFinite) {
   }
 }
 
+// ---- mote-study ------------------------------------------------------------------------------
+
+const std::string study = MOTE_STUDY_BIN;
+
+TEST_F(AppTest, StudyRefusesUnknownStudyAndOption) {
+  Result r = run(study, {"nonsense"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "unknown study 'nonsense'");
+  EXPECT_HAS(r.output, "dustywave_K100");
+  r = run(study, {"dustywave_K100", "--bogus"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "unknown option --bogus");
+}
+
+// The quick dusty-wave study at K = 1000 in double: a table of 15 configurations, the cheapest one
+// meeting the tolerance and auto's choices named; a second run comes from the cache.
+TEST_F(AppTest, StudyWritesTableAndRerunsFromCache) {
+  const std::vector<std::string> args = {"dustywave_K1000", "--quick", "--precision", "double", "--backend", "serial",
+                                         "--out", "st"};
+  Result r = run(study, args);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "cheapest meeting error <= 0.05");
+  EXPECT_HAS(r.output, "nx = 64: tva");
+  EXPECT_HAS(r.output, "(0 of 15 from the cache)");
+  const std::string csv = read_text(dir_ / "st" / "results.csv");
+  EXPECT_HAS(csv, "method,kernel,precision,nx,status,error");
+  EXPECT_HAS(csv, "two_fluid_implicit,M4,double,64,ok,");
+  EXPECT_HAS(read_text(dir_ / "st" / "results.md"), "| tva | M4 | double | 64 |");
+  if (have_matplotlib()) {
+    EXPECT_TRUE(fs::exists(dir_ / "st" / "study.png"));
+  }
+  r = run(study, args, "rerun");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "(15 of 15 from the cache)");
+}
+
 }  // namespace
 }  // namespace mote

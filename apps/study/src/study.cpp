@@ -132,7 +132,7 @@ std::vector<Study> make_studies() {
     st.kernels = {"M4", "M6", "WendlandC4"};
     st.precisions = {"double", "float"};
     st.sizes = {12, 16, 24, 32};
-    st.tolerance = 2e-3;
+    st.tolerance = 2.5e-4;
     st.max_steps = 100000;
     st.quick_sizes = {12, 16};
     st.quick_kernels = {"M6"};
