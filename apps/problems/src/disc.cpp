@@ -231,7 +231,7 @@ DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const
   };
   std::vector<Bin> bins(nb);
   // settling: |z| in (0.3, 1.5) H over the whole checked range, where St <= 0.03
-  double set_num = 0, set_den = 0, set_m = 0, set_stmax = 0;
+  double set_num = 0, set_den = 0, set_denp = 0, set_m = 0, set_stmax = 0;
   const double lr0 = std::log(rmin), dlr = (std::log(rmax) - lr0) / nb;
   // per particle: gas and dust velocity, masses, the gas density
   for (std::size_t i = 0; i < ps.size(); ++i) {
@@ -274,22 +274,25 @@ DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const
         B.vrd += md * vrd;
       }
     }
-    // settling: relative vertical velocity against -t_s Omega^2 z with t_s from the gas density
-    // (two-fluid: at gas particles the local gas density; the dust partner is the bin mean below)
+    // settling: relative vertical velocity against the terminal velocity t_s (dP/dz)/rho_g, from
+    // the SPH pressure force itself ((g - a)/(1 - eps) for the mixture, g = -z/r^3), and against
+    // its hydrostatic value -t_s Omega^2 z (two-fluid: slabs of z/H below)
     if (!two && std::fabs(z) > 0.3 * H && std::fabs(z) < 1.5 * H) {
       const double vth = std::sqrt(8 / kPi) * d.cs(R);
       const double ts = rho_s * s_code / (rho * vth);
-      const double w2 = 1.0 / (R * R * R);
+      const double w2 = 1.0 / (R * R * R), r = std::sqrt(R * R + z * z);
+      const double eps = ps.data(f.eps)[i], gz = -z / (r * r * r);
       set_stmax = std::max(set_stmax, ts * std::sqrt(w2));
       set_num += m * (vd[2] - vg[2]);
       set_den += m * (-ts * w2 * z);
+      set_denp += m * ts * (gz - ps.data(f.a, 2)[i]) / (1 - eps);
       set_m += m;
     }
   }
   if (two) {
     // settling with separate particles: in thin slabs of z/H, mean dust minus mean gas v_z
     const int nz = 12;
-    std::vector<double> mgz(2 * nz), vgz(2 * nz), mdz(2 * nz), vdz(2 * nz), tsz(2 * nz), zz(2 * nz), ngz(2 * nz);
+    std::vector<double> mgz(2 * nz), vgz(2 * nz), mdz(2 * nz), vdz(2 * nz), tsz(2 * nz), tpz(2 * nz), ngz(2 * nz);
     for (std::size_t i = 0; i < ps.size(); ++i) {
       const double x = ps.data(f.x, 0)[i], y = ps.data(f.x, 1)[i], z = ps.data(f.x, 2)[i];
       const double R = std::hypot(x, y);
@@ -304,6 +307,8 @@ DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const
         mgz[k] += m;
         vgz[k] += m * vz;
         tsz[k] += m * (-ts * z / (R * R * R));
+        const double r = std::sqrt(R * R + z * z);
+        tpz[k] += m * ts * (-z / (r * r * r) - ps.data(f.a, 2)[i]);
         set_stmax = std::max(set_stmax, ts * std::pow(R, -1.5));
         ngz[k] += 1;
       } else {
@@ -316,10 +321,12 @@ DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const
       const double rel = vdz[k] / mdz[k] - vgz[k] / mgz[k], term = tsz[k] / mgz[k];
       set_num += mdz[k] * rel;
       set_den += mdz[k] * term;
+      set_denp += mdz[k] * tpz[k] / mgz[k];
       set_m += mdz[k];
     }
   }
-  c.settling_ratio = set_den != 0 ? set_num / set_den : 0;
+  c.settling_ratio_hydrostatic = set_den != 0 ? set_num / set_den : 0;
+  c.settling_ratio = set_denp != 0 ? set_num / set_denp : 0;
   c.settling_st_max = set_stmax;
 
   std::ostringstream tab;
@@ -361,15 +368,17 @@ DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const
         << " |\n";
     rows.push_back({a.R, a.St, a.dlnP_dlnR, a.vr_dust, a.vr_dust_nsh, a.vr_rel, a.vr_rel_nsh});
   }
-  tab << "settling, " << rmin << "-" << rmax << " au, 0.3 H < |z| < 1.5 H: (v_z dust - gas) / (-t_s Omega^2 z) = "
-      << c.settling_ratio << " (St up to " << c.settling_st_max << ")\n";
+  tab << "settling, " << rmin << "-" << rmax << " au, 0.3 H < |z| < 1.5 H: (v_z dust - gas) / (t_s dP/dz / rho_g) = "
+      << c.settling_ratio << "; / (-t_s Omega^2 z) = " << c.settling_ratio_hydrostatic << " (St up to "
+      << c.settling_st_max << ")\n";
   if (!c.measured)
     tab << "(" << c.method << " carries no Delta v on the particles: the drift and settling columns are not measured)\n";
   c.table = tab.str();
   if (!csv_path.empty())
     app::write_csv(csv_path,
                    {"dusty disc, method " + c.method + ", t = " + std::to_string(s.time()),
-                    "settling ratio " + std::to_string(c.settling_ratio)},
+                    "settling ratio " + std::to_string(c.settling_ratio) + " (hydrostatic " +
+                        std::to_string(c.settling_ratio_hydrostatic) + ")"},
                    {"R", "St", "dlnP_dlnR", "vr_dust", "vr_dust_nsh", "vr_rel", "vr_rel_nsh"}, rows);
   return c;
 }

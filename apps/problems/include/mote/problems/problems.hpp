@@ -84,7 +84,9 @@ struct DiscChecks {
   std::string method;
   bool measured = false;
   std::vector<Annulus> annuli;
-  double settling_ratio = 0, settling_st_max = 0;
+  // mass-weighted (v_z dust - gas) over the terminal velocity t_s (dP/dz)/rho_g from the SPH
+  // pressure force, and over its hydrostatic value -t_s Omega^2 z
+  double settling_ratio = 0, settling_ratio_hydrostatic = 0, settling_st_max = 0;
   std::string table;  // Markdown, for the app and the note
 };
 app::AppSpec dustydisc_spec();
