@@ -56,35 +56,23 @@ def main():
     ed, _, _ = np.histogram2d(rd, xd[:, 2], bins=[redges, zedges], weights=md)
     ncols = 3 if len(sys.argv) == 4 else 2
     fig, ax = plt.subplots(2, ncols, figsize=(5.2 * ncols, 9))
-    ext = [-rmax, rmax, -rmax, rmax]
-    pos = sg[sg > 0]
-    im = ax[0, 0].imshow(sg.T, origin="lower", extent=ext, norm=LogNorm(vmin=pos.min(), vmax=pos.max()), cmap="magma")
-    ax[0, 0].set_title("gas surface density (M$_\\odot$/au$^2$), face-on")
-    fig.colorbar(im, ax=ax[0, 0], shrink=0.8)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        frac = np.where(sg > 0, sd / sg, np.nan)
-    im = ax[0, 1].imshow(frac.T, origin="lower", extent=ext, cmap="viridis",
-                         vmin=np.nanpercentile(frac, 2), vmax=np.nanpercentile(frac, 98))
-    ax[0, 1].set_title("dust-to-gas ratio, face-on")
-    fig.colorbar(im, ax=ax[0, 1], shrink=0.8)
-    for a in ax[0, :2]:
-        a.set_xlabel("x (au)")
-        a.set_ylabel("y (au)")
-    ext2 = [0, rmax, -zmax, zmax]
-    pos = eg[eg > 0]
-    im = ax[1, 0].imshow(eg.T, origin="lower", extent=ext2, aspect="auto",
-                         norm=LogNorm(vmin=pos.min(), vmax=pos.max()), cmap="magma")
-    ax[1, 0].set_title("gas mass in R-z, edge-on")
-    fig.colorbar(im, ax=ax[1, 0], shrink=0.8)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        frac2 = np.where(eg > 0, ed / eg, np.nan)
-    im = ax[1, 1].imshow(frac2.T, origin="lower", extent=ext2, aspect="auto", cmap="viridis",
-                         vmin=np.nanpercentile(frac2, 2), vmax=np.nanpercentile(frac2, 98))
-    ax[1, 1].set_title("dust-to-gas ratio in R-z, edge-on")
-    fig.colorbar(im, ax=ax[1, 1], shrink=0.8)
-    for a in ax[1, :2]:
-        a.set_xlabel("R (au)")
-        a.set_ylabel("z (au)")
+    # gas (log scale) and dust-to-gas ratio, face-on (row 0) and edge-on (row 1)
+    views = [(sg, sd, [-rmax, rmax, -rmax, rmax], "equal", "face-on", "gas surface density (M$_\\odot$/au$^2$)",
+              ("x (au)", "y (au)")),
+             (eg, ed, [0, rmax, -zmax, zmax], "auto", "edge-on", "gas mass in R-z", ("R (au)", "z (au)"))]
+    for row, (gas, dust, ext, aspect, view, gas_title, labels) in enumerate(views):
+        pos = gas[gas > 0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            frac = np.where(gas > 0, dust / gas, np.nan)
+        panels = [(gas, dict(norm=LogNorm(vmin=pos.min(), vmax=pos.max()), cmap="magma"), f"{gas_title}, {view}"),
+                  (frac, dict(cmap="viridis", vmin=np.nanpercentile(frac, 2), vmax=np.nanpercentile(frac, 98)),
+                   f"dust-to-gas ratio, {view}")]
+        for col, (data, style, title) in enumerate(panels):
+            im = ax[row, col].imshow(data.T, origin="lower", extent=ext, aspect=aspect, **style)
+            ax[row, col].set_title(title)
+            ax[row, col].set_xlabel(labels[0])
+            ax[row, col].set_ylabel(labels[1])
+            fig.colorbar(im, ax=ax[row, col], shrink=0.8)
     if ncols == 3:
         rows = []
         with open(sys.argv[3]) as f:

@@ -1,7 +1,8 @@
 // The dusty protoplanetary disc (mote-dustydisc; problems/src/disc.cpp): dust.method = auto per
-// grain size on the full disc (1-150 au), and the radial drift of cm grains against Nakagawa,
-// Sekiya & Hayashi (1986) in midplane annuli of a ring of the same disc (10-60 au, so that the
-// inner edge does not set a time step 30 times shorter) at a size that fits CI.
+// grain size on the full disc (1-150 au); the radial drift against Nakagawa, Sekiya & Hayashi
+// (1986) in midplane annuli and the settling against the terminal velocity, in a ring of the same
+// disc (10-60 au, so that the inner edge does not set a time step 30 times shorter) at a size that
+// fits CI: mm grains with the full one fluid, cm grains with two-fluid; and the accretion radius.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -33,6 +34,29 @@ TEST(DustyDisc, AutoChoosesByGrainSize) {
     EXPECT_NE(std::find(c.allowed.begin(), c.allowed.end(), ch.method), c.allowed.end())
         << c.size << " cm: " << ch.report();
   }
+}
+
+// 1 mm grains (St = 0.007-0.014 in the midplane of 15-45 au) with the full one fluid, which carries
+// Delta v on every particle: 20,000 particles in the ring, t = 60 (10 yr; 4-25 stopping times).
+// In every annulus the dust drifts relative to the gas at the NSH rate within 20 % (measured
+// 0.90-1.17), and where St <= 0.03 above the midplane it settles relative to the gas at the
+// terminal velocity t_s (dP/dz)/rho_g within 20 % (measured 0.99). The SPH pressure gradient
+// itself is not yet the hydrostatic one at this resolution (h ~ H): against -t_s Omega^2 z the
+// ratio is 2.6, printed, not asserted.
+TEST(DustyDisc, OneFluidDriftAndSettlingOfMillimetreGrains) {
+  const ExecutionSpace ex = ExecutionSpace::create(Backend::OpenMP, 0);
+  auto run = app::run_in_memory(problems::dustydisc_spec(),
+                                {"setup.n=20000", "setup.r_in=10", "setup.r_out=60", "analysis.r_min=15",
+                                 "analysis.r_max=45", "setup.grain_size_cm=0.1", "dust.method=one_fluid",
+                                 "external.accretion_radius=5", "run.tmax=60"},
+                                ex);
+  const problems::DiscChecks c = problems::dustydisc_checks(*run.solver, run.scene);
+  std::printf("%s", c.table.c_str());
+  ASSERT_EQ(c.annuli.size(), 5u);
+  for (const auto& a : c.annuli)
+    EXPECT_NEAR(a.vr_rel / a.vr_rel_nsh, 1.0, 0.2) << "annulus at R = " << a.R << " au";
+  EXPECT_NEAR(c.settling_ratio, 1.0, 0.2);
+  EXPECT_LE(c.settling_st_max, 0.03);
 }
 
 // 1 cm grains, St = 0.07-0.14 in 15-45 au, two-fluid (auto's choice), 2 x 20,000 particles, to

@@ -21,6 +21,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kAuCm = 1.495978707e13;
 constexpr double kMsunG = 1.98847e33;
 const double kRhoUnit = kMsunG / (kAuCm * kAuCm * kAuCm);  // g/cm^3 per code density
+constexpr double kSettleStMax = 0.03;  // the settling check: where the terminal velocity holds
 
 struct DiscModel {
   double r_in, r_out, mdisc, d2g, hr0, r_ref;
@@ -230,7 +231,7 @@ DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const
     double md = 0, mg = 0, vrd = 0, vrg = 0, rho_g = 0, ng = 0, R = 0;
   };
   std::vector<Bin> bins(nb);
-  // settling: |z| in (0.3, 1.5) H over the whole checked range, where St <= 0.03
+  // settling: |z| in (0.3, 1.5) H over the whole checked range, where St <= kSettleStMax
   double set_num = 0, set_den = 0, set_denp = 0, set_m = 0, set_stmax = 0;
   const double lr0 = std::log(rmin), dlr = (std::log(rmax) - lr0) / nb;
   // per particle: gas and dust velocity, masses, the gas density
@@ -282,6 +283,7 @@ DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const
       const double ts = rho_s * s_code / (rho * vth);
       const double w2 = 1.0 / (R * R * R), r = std::sqrt(R * R + z * z);
       const double eps = ps.data(f.eps)[i], gz = -z / (r * r * r);
+      if (ts * std::sqrt(w2) > kSettleStMax) continue;
       set_stmax = std::max(set_stmax, ts * std::sqrt(w2));
       set_num += m * (vd[2] - vg[2]);
       set_den += m * (-ts * w2 * z);
@@ -304,6 +306,7 @@ DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const
       if (ps.itype[i] == 1) {
         const double vth = std::sqrt(8 / kPi) * d.cs(R), rho = ps.data(f.rho)[i];
         const double ts = rho_s * s_code / (rho * (1 + d.d2g) * vth);
+        if (ts * std::pow(R, -1.5) > kSettleStMax) continue;
         mgz[k] += m;
         vgz[k] += m * vz;
         tsz[k] += m * (-ts * z / (R * R * R));
@@ -368,7 +371,7 @@ DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const
         << " |\n";
     rows.push_back({a.R, a.St, a.dlnP_dlnR, a.vr_dust, a.vr_dust_nsh, a.vr_rel, a.vr_rel_nsh});
   }
-  tab << "settling, " << rmin << "-" << rmax << " au, 0.3 H < |z| < 1.5 H: (v_z dust - gas) / (t_s dP/dz / rho_g) = "
+  tab << "settling, " << rmin << "-" << rmax << " au, 0.3 H < |z| < 1.5 H, St <= " << kSettleStMax << ": (v_z dust - gas) / (t_s dP/dz / rho_g) = "
       << c.settling_ratio << "; / (-t_s Omega^2 z) = " << c.settling_ratio_hydrostatic << " (St up to "
       << c.settling_st_max << ")\n";
   if (!c.measured)

@@ -72,7 +72,9 @@ double gauss_quantile(double y);
 // DUSTYDISC (3D protoplanetary disc in au, M_sun, G = 1; Epstein grains of setup.grain_size_cm):
 // in midplane annuli (|z| < H/2) the mass-weighted dust radial velocity, absolute and relative to
 // the gas, against Nakagawa, Sekiya & Hayashi (1986) at the measured midplane gas density; and
-// the settling speed relative to the gas against -t_s Omega^2 z over 0.3 H < |z| < 1.5 H.
+// the settling speed relative to the gas over 0.3 H < |z| < 1.5 H where St <= 0.03, against the
+// terminal velocity t_s (dP/dz)/rho_g from the SPH pressure force and against its hydrostatic
+// value -t_s Omega^2 z.
 // Measured for the methods that carry the dust velocity (two_fluid, one_fluid).
 struct DiscChecks {
   struct Annulus {
