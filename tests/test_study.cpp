@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 
 #include "mote/study/study.hpp"
@@ -89,6 +90,29 @@ TEST(Study, CandidatesThatCannotRunAreReportedNotThrown) {
   // a method the problem does not offer
   const study::Study& dd = study::find_study("dustydiffuse");
   EXPECT_EQ(study::run_config(dd, {"two_fluid", "M6", study::build_precision(), 12}, ex).status, "unavailable");
+}
+
+// A scene without an exact solution (the settling column) is measured against a converged
+// reference run the study makes (two-fluid, M6, 1600 particles): the two-fluid error falls with
+// resolution (measured 4.1e-3 at 100, 2.4e-3 at 200), and a study whose reference was not made
+// reports it instead of a number.
+TEST(Study, ReferenceRunForASceneWithoutExactSolution) {
+  const ExecutionSpace ex = ExecutionSpace::create(Backend::OpenMP, 0);
+  study::Study st = study::find_study("dustysettle");
+  const Result none = study::run_config(st, {"two_fluid", "M4", study::build_precision(), 100}, ex);
+  EXPECT_EQ(none.status, "failed");
+  EXPECT_NE(none.note.find("reference"), std::string::npos) << none.note;
+  st.reference_profile = study::make_reference(st, ex);
+  ASSERT_EQ(st.reference_profile.size(), 41u);
+  EXPECT_NEAR(st.reference_profile.front(), 0.0, 1e-12);
+  EXPECT_NEAR(st.reference_profile.back(), 1.0, 1e-12);
+  const Result a = study::run_config(st, {"two_fluid", "M4", study::build_precision(), 100}, ex);
+  const Result b = study::run_config(st, {"two_fluid", "M4", study::build_precision(), 200}, ex);
+  ASSERT_TRUE(a.ok()) << a.note;
+  ASSERT_TRUE(b.ok()) << b.note;
+  std::printf("dustysettle two_fluid/M4: error %.3g at 100, %.3g at 200\n", a.error, b.error);
+  EXPECT_LT(b.error, a.error);
+  EXPECT_LT(a.error, 1e-2);
 }
 
 class ShippedStudy : public ::testing::TestWithParam<std::string> {};

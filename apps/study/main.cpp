@@ -81,9 +81,10 @@ std::string float_twin(std::string& why) {
 
 // Runs one float candidate in the twin's --worker mode.
 Result run_float(const std::string& exe, const Study& st, const Config& c, const std::string& backend, int threads,
-                 const std::vector<std::string>& extra) {
+                 const std::vector<std::string>& extra, const std::string& reference_file) {
   std::string cmd = quote(exe) + " --worker " + quote(st.name) + " " + quote(c.label()) + " --backend " +
                     quote(backend) + " --threads " + std::to_string(threads);
+  if (!reference_file.empty()) cmd += " --reference " + quote(reference_file);
   for (const auto& e : extra) cmd += " " + quote(e);
   Result r;
   r.config = c;
@@ -117,14 +118,19 @@ int worker(int argc, char** argv) {
     std::cerr << "mote-study --worker: needs STUDY and a configuration label\n";
     return 2;
   }
-  const Study& st = find_study(argv[2]);
+  Study st = find_study(argv[2]);
   const Config c = Config::parse(argv[3]);
   std::string backend = "openmp";
   int threads = 0;
   std::vector<std::string> extra;
   for (int k = 4; k < argc; ++k) {
     const std::string a = argv[k];
-    if (a == "--backend" && k + 1 < argc) backend = argv[++k];
+    if (a == "--reference" && k + 1 < argc) {
+      std::ifstream is(argv[++k]);
+      std::string item;
+      std::getline(is, item);  // the cache key
+      while (std::getline(is, item, ',')) st.reference_profile.push_back(std::stod(item));
+    } else if (a == "--backend" && k + 1 < argc) backend = argv[++k];
     else if (a == "--threads" && k + 1 < argc) threads = std::stoi(argv[++k]);
     else extra.push_back(a);
   }
@@ -187,7 +193,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    const Study& st = find_study(name);
+    Study st = find_study(name);
     if (tol < 0) tol = st.tolerance;
     if (methods.empty()) methods = st.methods;
     if (kernels.empty()) kernels = quick ? st.quick_kernels : st.kernels;
@@ -226,6 +232,37 @@ int main(int argc, char** argv) {
     }
     std::ofstream cache_out(cache_path, fresh ? std::ios::trunc : std::ios::app);
 
+    // a scene without an exact solution: the reference run first (cached like the candidates)
+    std::string reference_file;
+    if (st.profile) {
+      reference_file = out + "/reference.csv";
+      const std::string key = cache_key(st, st.reference, extra, self_path()) + "|reference";
+      std::string line;
+      {
+        std::ifstream is(reference_file);
+        std::getline(is, line);
+        if (line != key || fresh) line.clear();
+      }
+      if (!line.empty()) {
+        std::ifstream is(reference_file);
+        std::getline(is, line);
+        std::string item;
+        while (std::getline(is, item, ',')) st.reference_profile.push_back(std::stod(item));
+        std::cout << "reference " << st.reference.label() << ": from " << reference_file << "\n";
+      } else {
+        std::cout << "reference " << st.reference.label() << ": running ..." << std::flush;
+        std::streambuf* old = std::cout.rdbuf(nullptr);
+        st.reference_profile = make_reference(st, ex, extra);
+        std::cout.rdbuf(old);
+        std::ofstream os(reference_file + ".tmp");
+        os << key << "\n" << std::setprecision(17);
+        for (std::size_t k = 0; k < st.reference_profile.size(); ++k) os << (k ? "," : "") << st.reference_profile[k];
+        os.close();
+        std::filesystem::rename(reference_file + ".tmp", reference_file);
+        std::cout << " done\n";
+      }
+    }
+
     std::cout << "mote-study " << st.name << ": " << st.title << "\n  error: " << st.error_name << ", tolerance "
               << tol << "; " << cands.size() << " configurations on " << backend_name(ex.backend()) << " x"
               << ex.concurrency() << "\n";
@@ -248,7 +285,7 @@ int main(int argc, char** argv) {
           r.status = "unavailable";
           r.note = twin_why;
         } else {
-          r = run_float(twin, st, c, backend, ex.concurrency(), extra);
+          r = run_float(twin, st, c, backend, ex.concurrency(), extra, reference_file);
         }
       } else {
         std::streambuf* old = std::cout.rdbuf(nullptr);  // keep the solver's warnings off the progress lines

@@ -78,6 +78,35 @@ double dustyshock_error(const Solver& s, const config::Scene& sc) {
 
 double dustydiffuse_error(const Solver& s, const config::Scene& sc) { return problems::dustydiffuse_errors(s, sc).l1_rho; }
 
+// Dust settling column: the cumulative dust mass fraction below z at 41 heights in [-2.5 H, 2.5 H]
+// (the same for every method: dust particles, or m eps of mixture particles), smooth where a
+// histogram of a few particles per bin would not be.
+std::vector<double> dustysettle_profile(const Solver& solver, const config::Scene& sc) {
+  Solver& s = const_cast<Solver&>(solver);
+  const ParticleSet& ps = s.particles();
+  const HydroFields& f = s.fields();
+  const bool two = s.dust().two_fluid();
+  const double H = sc.get_real("hydro.cs");
+  std::vector<std::pair<double, double>> zm;  // (z, dust mass)
+  double total = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const double m = two ? (ps.itype[i] == 7 ? double(ps.data(f.m)[i]) : 0.0) : double(ps.data(f.m)[i]) * ps.data(f.eps)[i];
+    if (m <= 0) continue;
+    zm.emplace_back(ps.data(f.x, 0)[i], m);
+    total += m;
+  }
+  std::sort(zm.begin(), zm.end());
+  std::vector<double> cdf;
+  std::size_t k = 0;
+  double below = 0;
+  for (int j = 0; j <= 40; ++j) {
+    const double z = H * (-2.5 + 5.0 * j / 40);
+    while (k < zm.size() && zm[k].first < z) below += zm[k++].second;
+    cdf.push_back(below / total);
+  }
+  return cdf;
+}
+
 Study dustywave_study(const std::string& K, const std::string& tag) {
   Study st;
   st.name = "dustywave_K" + tag;
@@ -136,6 +165,25 @@ std::vector<Study> make_studies() {
     st.max_steps = 100000;
     st.quick_sizes = {12, 16};
     st.quick_kernels = {"M6"};
+    v.push_back(st);
+  }
+  {
+    Study st;
+    st.name = "dustysettle";
+    st.title = "dust settling in a vertical disc column (1D, Epstein, St = 0.6 at the midplane), t = 1 / Omega";
+    st.spec = problems::dustysettle_spec();
+    st.scene = {"run.tmax=1"};
+    st.error_name = "L1 of the cumulative dust mass below z (41 heights in |z| <= 2.5 H) against a reference run";
+    st.profile = dustysettle_profile;
+    st.reference = {"two_fluid", "M6", "double", 1600};  // the one fluid fails at this size (h collapses)
+    st.methods = {"two_fluid", "two_fluid_implicit", "one_fluid", "tva", "heavy"};
+    st.kernels = {"M4", "M6", "WendlandC4"};
+    st.precisions = {"double", "float"};
+    st.sizes = {100, 200, 400, 800};
+    st.tolerance = 5e-3;
+    st.max_steps = 100000;
+    st.quick_sizes = {100, 200};
+    st.quick_kernels = {"M4"};
     v.push_back(st);
   }
   return v;
@@ -254,7 +302,18 @@ Result run_config(const Study& study, const Config& c, const ExecutionSpace& ex,
       r.npart = static_cast<long long>(s->particles().size());
       r.nsteps = s->nsteps();
       r.updates_per_s = r.wall_s > 0 ? double(r.npart) * double(r.nsteps) / r.wall_s : 0;
-      r.error = study.error(*s, scene);
+      if (study.error) {
+        r.error = study.error(*s, scene);
+      } else {
+        if (study.reference_profile.empty()) throw std::runtime_error("the study's reference run has not been made");
+        const std::vector<double> p = study.profile(*s, scene);
+        double num = 0, den = 0;
+        for (std::size_t k = 0; k < p.size() && k < study.reference_profile.size(); ++k) {
+          num += std::fabs(p[k] - study.reference_profile[k]);
+          den += std::fabs(study.reference_profile[k]);
+        }
+        r.error = den > 0 ? num / den : std::numeric_limits<double>::quiet_NaN();
+      }
       if (!std::isfinite(r.error)) {
         r.status = "failed";
         r.note = "non-finite error";
@@ -281,6 +340,20 @@ Result run_config(const Study& study, const Config& c, const ExecutionSpace& ex,
     }
   }
   return best;
+}
+
+std::vector<double> make_reference(const Study& study, const ExecutionSpace& ex, const std::vector<std::string>& extra) {
+  if (!study.profile) return {};
+  std::vector<std::string> ov = study.scene;
+  const std::vector<std::string> cov = study.reference.overrides();
+  ov.insert(ov.end(), cov.begin(), cov.end());
+  ov.insert(ov.end(), extra.begin(), extra.end());
+  try {
+    const app::InMemoryRun run = app::run_in_memory(study.spec, ov, ex);
+    return study.profile(*run.solver, run.scene);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("the reference run " + study.reference.label() + " of " + study.name + " failed: " + e.what());
+  }
 }
 
 void mark_pareto(std::vector<Result>& results, bool use_cpu) {

@@ -46,6 +46,12 @@ struct Study {
   std::vector<std::string> scene;  // fixed overrides of the app's scene
   std::string error_name;          // what error() measures
   std::function<double(const Solver&, const config::Scene&)> error;
+  // Scenes without an exact solution: a profile of the final state on fixed points, compared with
+  // the same profile of a converged reference run (`reference`, run by the driver in double);
+  // error = sum |p - p_ref| / sum |p_ref|. Used when `error` is empty.
+  std::function<std::vector<double>(const Solver&, const config::Scene&)> profile;
+  Config reference;
+  std::vector<double> reference_profile;  // filled by make_reference() (or read from a file)
   std::vector<std::string> methods, kernels, precisions;
   std::vector<int> sizes;
   double tolerance = 0;       // default tolerance on error()
@@ -65,6 +71,11 @@ const Study& find_study(const std::string& name);  // throws std::invalid_argume
 // times and, when short, until 0.5 s of steps have been timed (at most 7 runs); the fastest is kept.
 Result run_config(const Study& study, const Config& c, const ExecutionSpace& ex,
                   const std::vector<std::string>& extra = {}, int repeats = 1);
+
+// The reference run of a study with a profile (in this process): its profile. Throws
+// std::runtime_error naming the reference when it does not run.
+std::vector<double> make_reference(const Study& study, const ExecutionSpace& ex,
+                                   const std::vector<std::string>& extra = {});
 
 // This build's precision: "double" or "float".
 std::string build_precision();
