@@ -39,10 +39,10 @@ TEST(DustyDisc, AutoChoosesByGrainSize) {
 // 1 mm grains (St = 0.007-0.014 in the midplane of 15-45 au) with the full one fluid, which carries
 // Delta v on every particle: 20,000 particles in the ring, t = 60 (10 yr; 4-25 stopping times).
 // In every annulus the dust drifts relative to the gas at the NSH rate within 20 % (measured
-// 0.90-1.17), and where St <= 0.03 above the midplane it settles relative to the gas at the
-// terminal velocity t_s (dP/dz)/rho_g within 20 % (measured 0.99). The SPH pressure gradient
-// itself is not yet the hydrostatic one at this resolution (h ~ H): against -t_s Omega^2 z the
-// ratio is 2.6, printed, not asserted.
+// 0.90-1.17), and where St <= 0.03 above and below the midplane it settles relative to the gas at
+// the terminal velocity -St Omega z = -t_s Omega^2 z within 20 % (measured 1.19; the SPH gas is not
+// exactly hydrostatic at h ~ 0.9 H), and at t_s (dP/dz)/rho_g from the SPH pressure force itself
+// within 5 % (measured 1.00).
 TEST(DustyDisc, OneFluidDriftAndSettlingOfMillimetreGrains) {
   const ExecutionSpace ex = ExecutionSpace::create(Backend::OpenMP, 0);
   auto run = app::run_in_memory(problems::dustydisc_spec(),
@@ -55,7 +55,8 @@ TEST(DustyDisc, OneFluidDriftAndSettlingOfMillimetreGrains) {
   ASSERT_EQ(c.annuli.size(), 5u);
   for (const auto& a : c.annuli)
     EXPECT_NEAR(a.vr_rel / a.vr_rel_nsh, 1.0, 0.2) << "annulus at R = " << a.R << " au";
-  EXPECT_NEAR(c.settling_ratio, 1.0, 0.2);
+  EXPECT_NEAR(c.settling_ratio_hydrostatic, 1.0, 0.2);
+  EXPECT_NEAR(c.settling_ratio, 1.0, 0.05);
   EXPECT_LE(c.settling_st_max, 0.03);
 }
 

@@ -285,9 +285,11 @@ DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const
       const double eps = ps.data(f.eps)[i], gz = -z / (r * r * r);
       if (ts * std::sqrt(w2) > kSettleStMax) continue;
       set_stmax = std::max(set_stmax, ts * std::sqrt(w2));
-      set_num += m * (vd[2] - vg[2]);
-      set_den += m * (-ts * w2 * z);
-      set_denp += m * ts * (gz - ps.data(f.a, 2)[i]) / (1 - eps);
+      // both hemispheres settle towards z = 0: weight by sign(z), or the sums cancel
+      const double sz = z > 0 ? 1.0 : -1.0;
+      set_num += sz * m * (vd[2] - vg[2]);
+      set_den += sz * m * (-ts * w2 * z);
+      set_denp += sz * m * ts * (gz - ps.data(f.a, 2)[i]) / (1 - eps);
       set_m += m;
     }
   }
@@ -322,9 +324,10 @@ DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const
     for (int k = 0; k < 2 * nz; ++k) {
       if (mgz[k] <= 0 || mdz[k] <= 0) continue;
       const double rel = vdz[k] / mdz[k] - vgz[k] / mgz[k], term = tsz[k] / mgz[k];
-      set_num += mdz[k] * rel;
-      set_den += mdz[k] * term;
-      set_denp += mdz[k] * tpz[k] / mgz[k];
+      const double sz = k >= nz ? 1.0 : -1.0;  // slab above or below the midplane
+      set_num += sz * mdz[k] * rel;
+      set_den += sz * mdz[k] * term;
+      set_denp += sz * mdz[k] * tpz[k] / mgz[k];
       set_m += mdz[k];
     }
   }
