@@ -13,6 +13,7 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "mote/study/study.hpp"
 
@@ -55,6 +56,27 @@ std::string self_path() {
   std::error_code ec;
   const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
   return ec ? std::string("mote-study") : p.string();
+}
+
+// The reference profile file: its cache key on the first line, then the values comma-separated.
+// Returns the key ("" when the file is missing) and fills values.
+std::string read_reference(const std::string& path, std::vector<double>& values) {
+  std::ifstream is(path);
+  std::string key, item;
+  std::getline(is, key);
+  values.clear();
+  while (std::getline(is, item, ',')) values.push_back(std::stod(item));
+  return key;
+}
+
+void write_reference(const std::string& path, const std::string& key, const std::vector<double>& values) {
+  {
+    std::ofstream os(path + ".tmp");
+    os << key << "\n" << std::setprecision(17);
+    for (std::size_t k = 0; k < values.size(); ++k) os << (k ? "," : "") << values[k];
+    if (!os) throw std::runtime_error("cannot write '" + path + "'");
+  }
+  std::filesystem::rename(path + ".tmp", path);
 }
 
 // The float twin of this binary: configured and built on first use in MOTE_BINARY_DIR/float.
@@ -125,12 +147,8 @@ int worker(int argc, char** argv) {
   std::vector<std::string> extra;
   for (int k = 4; k < argc; ++k) {
     const std::string a = argv[k];
-    if (a == "--reference" && k + 1 < argc) {
-      std::ifstream is(argv[++k]);
-      std::string item;
-      std::getline(is, item);  // the cache key
-      while (std::getline(is, item, ',')) st.reference_profile.push_back(std::stod(item));
-    } else if (a == "--backend" && k + 1 < argc) backend = argv[++k];
+    if (a == "--reference" && k + 1 < argc) read_reference(argv[++k], st.reference_profile);
+    else if (a == "--backend" && k + 1 < argc) backend = argv[++k];
     else if (a == "--threads" && k + 1 < argc) threads = std::stoi(argv[++k]);
     else extra.push_back(a);
   }
@@ -232,33 +250,20 @@ int main(int argc, char** argv) {
     }
     std::ofstream cache_out(cache_path, fresh ? std::ios::trunc : std::ios::app);
 
+    const std::string self = self_path();
     // a scene without an exact solution: the reference run first (cached like the candidates)
     std::string reference_file;
     if (st.profile) {
       reference_file = out + "/reference.csv";
-      const std::string key = cache_key(st, st.reference, extra, self_path()) + "|reference";
-      std::string line;
-      {
-        std::ifstream is(reference_file);
-        std::getline(is, line);
-        if (line != key || fresh) line.clear();
-      }
-      if (!line.empty()) {
-        std::ifstream is(reference_file);
-        std::getline(is, line);
-        std::string item;
-        while (std::getline(is, item, ',')) st.reference_profile.push_back(std::stod(item));
+      const std::string key = cache_key(st, st.reference, extra, self) + "|reference";
+      if (!fresh && read_reference(reference_file, st.reference_profile) == key) {
         std::cout << "reference " << st.reference.label() << ": from " << reference_file << "\n";
       } else {
         std::cout << "reference " << st.reference.label() << ": running ..." << std::flush;
         std::streambuf* old = std::cout.rdbuf(nullptr);
         st.reference_profile = make_reference(st, ex, extra);
         std::cout.rdbuf(old);
-        std::ofstream os(reference_file + ".tmp");
-        os << key << "\n" << std::setprecision(17);
-        for (std::size_t k = 0; k < st.reference_profile.size(); ++k) os << (k ? "," : "") << st.reference_profile[k];
-        os.close();
-        std::filesystem::rename(reference_file + ".tmp", reference_file);
+        write_reference(reference_file, key, st.reference_profile);
         std::cout << " done\n";
       }
     }
@@ -267,7 +272,6 @@ int main(int argc, char** argv) {
               << tol << "; " << cands.size() << " configurations on " << backend_name(ex.backend()) << " x"
               << ex.concurrency() << "\n";
     std::vector<Result> results;
-    const std::string self = self_path();
     int k = 0, cached = 0;
     for (const Config& c : cands) {
       ++k;
@@ -308,11 +312,8 @@ int main(int argc, char** argv) {
     const int best = cheapest_meeting(results, tol);
 
     // dust.method = auto at each resolution, with the scene's kernel in double
-    std::vector<AutoPoint> autos, autos_all;
-    for (int nx : sizes) {
-      autos.push_back(locate_auto(st, results, nx, default_kernel, "double", ex, extra));
-      autos_all.push_back(locate_auto(st, results, nx, default_kernel, "double", ex, extra, false, false));
-    }
+    std::vector<AutoPoint> autos;
+    for (int nx : sizes) autos.push_back(locate_auto(st, results, nx, default_kernel, "double", ex, extra));
 
     // table
     std::ostringstream csv, md;
@@ -345,15 +346,13 @@ int main(int argc, char** argv) {
     else
       summary << "no configuration meets error <= " << tol << "\n";
     summary << "dust.method = auto (kernel " << default_kernel << ", double):\n";
-    for (std::size_t i = 0; i < autos.size(); ++i) {
-      const AutoPoint& a = autos[i];
-      const AutoPoint& g = autos_all[i];
+    for (const AutoPoint& a : autos) {
       summary << "  nx = " << a.nx << ": " << (a.method.empty() ? "no choice" : a.method);
       if (a.result >= 0 && a.best >= 0)
         summary << ", error " << fmt(results[a.result].error) << ", " << fmt(results[a.result].wall_s)
                 << " s; cheapest at least as accurate among auto's choices: " << results[a.best].config.label()
-                << " -> " << fmt(a.ratio) << "x; among all: " << results[g.best].config.label() << " -> "
-                << fmt(g.ratio) << "x" << (results[a.result].pareto ? " (on the front)" : "");
+                << " -> " << fmt(a.ratio) << "x; among all: " << results[a.best_any].config.label() << " -> "
+                << fmt(a.ratio_any) << "x" << (results[a.result].pareto ? " (on the front)" : "");
       else if (!a.method.empty())
         summary << " (not among the candidates run)";
       else

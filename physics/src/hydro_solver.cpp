@@ -791,17 +791,13 @@ class HydroSolver final : public Solver {
     const std::size_t count = parallel_reduce<Sum<std::size_t>>(
         ex_, "external::accrete", n, [=](std::size_t i, std::size_t& c) { c += inside(i) ? 1 : 0; });
     if (count == 0) return;
-    std::vector<LocalIndex> order;
+    std::vector<LocalIndex> order, gone;  // survivors in their order, then the accreted
     order.reserve(n);
-    for (std::size_t i = 0; i < n; ++i)
-      if (!inside(i)) order.push_back(static_cast<LocalIndex>(i));
+    for (std::size_t i = 0; i < n; ++i) (inside(i) ? gone : order).push_back(static_cast<LocalIndex>(i));
     const Real* m = ps_.data(f_.m);
-    for (std::size_t i = 0; i < n; ++i)
-      if (inside(i)) {
-        order.push_back(static_cast<LocalIndex>(i));
-        accreted_mass_ += m[i];
-        ++naccreted_;
-      }
+    for (LocalIndex i : gone) accreted_mass_ += m[i];
+    naccreted_ += static_cast<long long>(gone.size());
+    order.insert(order.end(), gone.begin(), gone.end());
     ps_.permute(order);
     ps_.resize(n - count);
     force_rebuild();

@@ -49,7 +49,7 @@ DustChoice decide_dust_method(DustChoice c, double c_drag, const std::function<b
                               const std::string& context) {
   std::ostringstream why;
   why.precision(3);
-  // candidates in order of cost, each with whether it is valid here
+  // the valid candidates, cheapest first
   std::vector<std::pair<std::string, std::string>> valid;  // (method, reason)
   if (c.stokes_max <= 1) {
     // Relative cost per particle step (mote-bench, 3D, M6: hydro 4.2e5, tva 3.66e5, full one fluid
@@ -81,8 +81,7 @@ DustChoice decide_dust_method(DustChoice c, double c_drag, const std::function<b
     std::stable_sort(one.begin(), one.end(),
                      [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
     for (const auto& [cost, method, reason] : one) valid.push_back({method, reason});
-  }
-  else if (c.separation_over_h_max < 0.5) {
+  } else if (c.separation_over_h_max < 0.5) {
     why << "St = t_s/t_dyn reaches " << c.stokes_max << " > 1, but dust and gas separate by at most "
         << c.separation_over_h_max << " h within min(t_s, t_run): the full one fluid holds and needs one set "
         << "of particles";

@@ -161,9 +161,8 @@ app::AppSpec dustydisc_spec() {
       sample(nd, d.d2g * d.mdisc / double(nd), d.d2g, 7, true);
     } else {
       sample(n, (1 + d.d2g) * d.mdisc / double(n), 1 + d.d2g, 1, false);
-      const ParticleSet& ps = s.particles();
-      for (std::size_t i = 0; i < ps.size(); ++i)
-        s.particles().data(s.fields().eps)[i] = static_cast<Real>(d.d2g / (1 + d.d2g));
+      Real* eps = s.particles().data(s.fields().eps);
+      std::fill(eps, eps + s.particles().size(), static_cast<Real>(d.d2g / (1 + d.d2g)));
     }
     // Rotation in balance with the SPH forces themselves: one derivative pass, then the gas (or
     // the mixture) gets v_phi^2 = -R a_R, so the discrete pressure gradient, not the model's, sets
@@ -232,7 +231,7 @@ DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const
   };
   std::vector<Bin> bins(nb);
   // settling: |z| in (0.3, 1.5) H over the whole checked range, where St <= kSettleStMax
-  double set_num = 0, set_den = 0, set_denp = 0, set_m = 0, set_stmax = 0;
+  double set_num = 0, set_den = 0, set_denp = 0, set_stmax = 0;
   const double lr0 = std::log(rmin), dlr = (std::log(rmax) - lr0) / nb;
   // per particle: gas and dust velocity, masses, the gas density
   for (std::size_t i = 0; i < ps.size(); ++i) {
@@ -290,13 +289,12 @@ DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const
       set_num += sz * m * (vd[2] - vg[2]);
       set_den += sz * m * (-ts * w2 * z);
       set_denp += sz * m * ts * (gz - ps.data(f.a, 2)[i]) / (1 - eps);
-      set_m += m;
     }
   }
   if (two) {
     // settling with separate particles: in thin slabs of z/H, mean dust minus mean gas v_z
     const int nz = 12;
-    std::vector<double> mgz(2 * nz), vgz(2 * nz), mdz(2 * nz), vdz(2 * nz), tsz(2 * nz), tpz(2 * nz), ngz(2 * nz);
+    std::vector<double> mgz(2 * nz), vgz(2 * nz), mdz(2 * nz), vdz(2 * nz), tsz(2 * nz), tpz(2 * nz);
     for (std::size_t i = 0; i < ps.size(); ++i) {
       const double x = ps.data(f.x, 0)[i], y = ps.data(f.x, 1)[i], z = ps.data(f.x, 2)[i];
       const double R = std::hypot(x, y);
@@ -315,7 +313,6 @@ DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const
         const double r = std::sqrt(R * R + z * z);
         tpz[k] += m * ts * (-z / (r * r * r) - ps.data(f.a, 2)[i]);
         set_stmax = std::max(set_stmax, ts * std::pow(R, -1.5));
-        ngz[k] += 1;
       } else {
         mdz[k] += m;
         vdz[k] += m * vz;
@@ -328,7 +325,6 @@ DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const
       set_num += sz * mdz[k] * rel;
       set_den += sz * mdz[k] * term;
       set_denp += sz * mdz[k] * tpz[k] / mgz[k];
-      set_m += mdz[k];
     }
   }
   c.settling_ratio_hydrostatic = set_den != 0 ? set_num / set_den : 0;

@@ -107,31 +107,27 @@ std::vector<double> dustysettle_profile(const Solver& solver, const config::Scen
   return cdf;
 }
 
-Study dustywave_study(const std::string& K, const std::string& tag) {
+Study dustywave_study(const std::string& K) {
   Study st;
-  st.name = "dustywave_K" + tag;
+  st.name = "dustywave_K" + K;
   st.title = "dusty wave (1D, dust-to-gas 1, A = 1e-4), K = " + K;
   st.spec = problems::dustywave_spec();
   st.scene = {"dust.K=" + K};
   st.error_name = "max(L2 v_gas, L2 v_dust) / A at t = 1";
   st.error = dustywave_error;
-  st.methods = {"two_fluid", "two_fluid_implicit", "one_fluid", "tva", "heavy"};
-  st.kernels = {"M4", "M6", "WendlandC4"};
-  st.precisions = {"double", "float"};
   st.sizes = {16, 32, 64, 128, 256};
   st.tolerance = 0.05;
   st.max_steps = 200000;
   st.quick_sizes = {16, 32, 64};
-  st.quick_kernels = {"M4"};
   return st;
 }
 
 std::vector<Study> make_studies() {
   std::vector<Study> v;
-  v.push_back(dustywave_study("0.01", "0.01"));
-  v.push_back(dustywave_study("1", "1"));
-  v.push_back(dustywave_study("100", "100"));
-  v.push_back(dustywave_study("1000", "1000"));
+  v.push_back(dustywave_study("0.01"));
+  v.push_back(dustywave_study("1"));
+  v.push_back(dustywave_study("100"));
+  v.push_back(dustywave_study("1000"));
   {
     Study st;
     st.name = "dustyshock_K1000";
@@ -140,14 +136,9 @@ std::vector<Study> make_studies() {
     st.scene = {"dust.K=1000"};
     st.error_name = "max L1 of rho_g, v_g, rho_d, v_d over |x| <= 0.5";
     st.error = dustyshock_error;
-    st.methods = {"two_fluid", "two_fluid_implicit", "one_fluid", "tva", "heavy"};
-    st.kernels = {"M4", "M6", "WendlandC4"};
-    st.precisions = {"double", "float"};
     st.sizes = {100, 200, 400, 800};
     st.tolerance = 0.02;
-    st.max_steps = 100000;
     st.quick_sizes = {100, 200};
-    st.quick_kernels = {"M4"};
     v.push_back(st);
   }
   {
@@ -158,11 +149,8 @@ std::vector<Study> make_studies() {
     st.error_name = "L1 error of eps";
     st.error = dustydiffuse_error;
     st.methods = {"tva", "tva_eps"};
-    st.kernels = {"M4", "M6", "WendlandC4"};
-    st.precisions = {"double", "float"};
     st.sizes = {12, 16, 24, 32};
     st.tolerance = 2.5e-4;
-    st.max_steps = 100000;
     st.quick_sizes = {12, 16};
     st.quick_kernels = {"M6"};
     v.push_back(st);
@@ -176,17 +164,22 @@ std::vector<Study> make_studies() {
     st.error_name = "L1 of the cumulative dust mass below z (41 heights in |z| <= 2.5 H) against a reference run";
     st.profile = dustysettle_profile;
     st.reference = {"two_fluid", "M6", "double", 1600};  // the one fluid fails at this size (h collapses)
-    st.methods = {"two_fluid", "two_fluid_implicit", "one_fluid", "tva", "heavy"};
-    st.kernels = {"M4", "M6", "WendlandC4"};
-    st.precisions = {"double", "float"};
     st.sizes = {100, 200, 400, 800};
     st.tolerance = 5e-3;
-    st.max_steps = 100000;
     st.quick_sizes = {100, 200};
-    st.quick_kernels = {"M4"};
     v.push_back(st);
   }
   return v;
+}
+
+// The scene of a run: the study's fixed overrides, then `more` (method, kernel, size), then the
+// command line's.
+std::vector<std::string> scene_overrides(const Study& study, const std::vector<std::string>& more,
+                                         const std::vector<std::string>& extra) {
+  std::vector<std::string> ov = study.scene;
+  ov.insert(ov.end(), more.begin(), more.end());
+  ov.insert(ov.end(), extra.begin(), extra.end());
+  return ov;
 }
 
 bool same(const Config& a, const Config& b) {
@@ -258,10 +251,7 @@ Result run_config(const Study& study, const Config& c, const ExecutionSpace& ex,
     best.note = "needs a " + c.precision + " build";
     return best;
   }
-  std::vector<std::string> ov = study.scene;
-  const std::vector<std::string> cov = c.overrides();
-  ov.insert(ov.end(), cov.begin(), cov.end());
-  ov.insert(ov.end(), extra.begin(), extra.end());
+  const std::vector<std::string> ov = scene_overrides(study, c.overrides(), extra);
   // short runs are repeated (at least `repeats` times, and until 0.5 s have been spent, at most
   // 7 times) and the fastest kept, so that ms-scale 1D runs give a usable cost
   double spent = 0;
@@ -331,23 +321,16 @@ Result run_config(const Study& study, const Config& c, const ExecutionSpace& ex,
     r.note = clean_note(r.note);
     if (!r.ok()) return r;
     spent += r.wall_s;
-    if (rep == 0 || r.wall_s < best.wall_s) {
-      const double cpu = rep == 0 ? r.cpu_s : std::min(best.cpu_s, r.cpu_s);
-      best = r;
-      best.cpu_s = cpu;
-    } else {
-      best.cpu_s = std::min(best.cpu_s, r.cpu_s);
-    }
+    const double cpu = rep == 0 ? r.cpu_s : std::min(best.cpu_s, r.cpu_s);  // fastest of each
+    if (rep == 0 || r.wall_s < best.wall_s) best = r;
+    best.cpu_s = cpu;
   }
   return best;
 }
 
 std::vector<double> make_reference(const Study& study, const ExecutionSpace& ex, const std::vector<std::string>& extra) {
   if (!study.profile) return {};
-  std::vector<std::string> ov = study.scene;
-  const std::vector<std::string> cov = study.reference.overrides();
-  ov.insert(ov.end(), cov.begin(), cov.end());
-  ov.insert(ov.end(), extra.begin(), extra.end());
+  const std::vector<std::string> ov = scene_overrides(study, study.reference.overrides(), extra);
   try {
     const app::InMemoryRun run = app::run_in_memory(study.spec, ov, ex);
     return study.profile(*run.solver, run.scene);
@@ -386,10 +369,8 @@ int cheapest_meeting(const std::vector<Result>& results, double tol, bool use_cp
 
 std::string auto_method(const Study& study, int nx, const std::string& kernel, const ExecutionSpace& ex,
                         const std::vector<std::string>& extra, std::string* report) {
-  std::vector<std::string> ov = study.scene;
-  ov.push_back("kernel.type=" + kernel);
-  ov.push_back("setup.nx=" + std::to_string(nx));
-  ov.insert(ov.end(), extra.begin(), extra.end());
+  std::vector<std::string> ov =
+      scene_overrides(study, {"kernel.type=" + kernel, "setup.nx=" + std::to_string(nx)}, extra);
   ov.push_back("dust.method=auto");
   try {
     const config::Schema schema = app::make_schema(study.spec);
@@ -407,7 +388,7 @@ std::string auto_method(const Study& study, int nx, const std::string& kernel, c
 
 AutoPoint locate_auto(const Study& study, const std::vector<Result>& results, int nx, const std::string& kernel,
                       const std::string& precision, const ExecutionSpace& ex, const std::vector<std::string>& extra,
-                      bool use_cpu, bool same_kernel_only) {
+                      bool use_cpu) {
   AutoPoint p;
   p.nx = nx;
   p.method = auto_method(study, nx, kernel, ex, extra, &p.report);
@@ -417,16 +398,18 @@ AutoPoint locate_auto(const Study& study, const std::vector<Result>& results, in
     if (same(results[k].config, want) && results[k].ok()) p.result = static_cast<int>(k);
   if (p.result < 0) return p;
   const Result& a = results[p.result];
+  auto cheaper = [&](int k, int than) { return than < 0 || cost(results[k], use_cpu) < cost(results[than], use_cpu); };
   for (std::size_t k = 0; k < results.size(); ++k) {
     const Result& r = results[k];
     if (!r.ok() || r.error > a.error) continue;
+    if (cheaper(int(k), p.best_any)) p.best_any = static_cast<int>(k);
     // auto chooses the dust method only: kernel, precision and the tva variable stay the scene's
-    if (same_kernel_only && (r.config.kernel != kernel || r.config.precision != precision ||
-                             (r.config.method == "tva_eps") != (p.method == "tva_eps")))
-      continue;
-    if (p.best < 0 || cost(r, use_cpu) < cost(results[p.best], use_cpu)) p.best = static_cast<int>(k);
+    const bool choice = r.config.kernel == kernel && r.config.precision == precision &&
+                        (r.config.method == "tva_eps") == (p.method == "tva_eps");
+    if (choice && cheaper(int(k), p.best)) p.best = static_cast<int>(k);
   }
   p.ratio = cost(a, use_cpu) / cost(results[p.best], use_cpu);
+  p.ratio_any = cost(a, use_cpu) / cost(results[p.best_any], use_cpu);
   return p;
 }
 

@@ -52,16 +52,20 @@ struct Study {
   std::function<std::vector<double>(const Solver&, const config::Scene&)> profile;
   Config reference;
   std::vector<double> reference_profile;  // filled by make_reference() (or read from a file)
-  std::vector<std::string> methods, kernels, precisions;
+  // The candidate axes; the defaults are those of most shipped studies.
+  std::vector<std::string> methods = {"two_fluid", "two_fluid_implicit", "one_fluid", "tva", "heavy"};
+  std::vector<std::string> kernels = {"M4", "M6", "WendlandC4"};
+  std::vector<std::string> precisions = {"double", "float"};
   std::vector<int> sizes;
-  double tolerance = 0;       // default tolerance on error()
-  long long max_steps = 0;    // a candidate needing more steps (from its first dt) is skipped
+  double tolerance = 0;            // default tolerance on error()
+  long long max_steps = 100000;    // a candidate needing more steps (from its first dt) is skipped
   // A smaller version of the same study (for tests and --quick): fewer sizes and kernels.
   std::vector<int> quick_sizes;
-  std::vector<std::string> quick_kernels;
+  std::vector<std::string> quick_kernels = {"M4"};
 };
 
-// The shipped studies: dustywave at K = 0.01, 1, 100, 1000, dustyshock at K = 1000, dustydiffuse.
+// The shipped studies: dustywave at K = 0.01, 1, 100, 1000, dustyshock at K = 1000, dustydiffuse
+// (exact solutions) and dustysettle (a reference run).
 const std::vector<Study>& shipped_studies();
 const Study& find_study(const std::string& name);  // throws std::invalid_argument naming the choices
 
@@ -88,22 +92,23 @@ int cheapest_meeting(const std::vector<Result>& results, double tol, bool use_cp
 
 // Where dust.method = auto lands at one resolution: the method it chose (mapped to the study's
 // labels), the matching result, and the cheapest ok result with an error no larger than the auto
-// result's: ratio = cost(auto) / cost(that). With same_kernel_only the comparison is among the
-// choices auto has (dust methods, at the scene's kernel, precision and tva variable, any
-// resolution); without, among all results.
+// result's, ratio = cost(auto) / cost(that): `best` among the choices auto has (dust methods at
+// the scene's kernel, precision and tva variable, any resolution), `best_any` among all results.
 struct AutoPoint {
   int nx = 0;
   std::string method;  // the study's label for the choice
   std::string report;  // the choice's start-up report
   int result = -1;     // index of the auto configuration in results (-1: not among them)
-  int best = -1;       // index of the cheapest result at least as accurate
+  int best = -1;       // index of the cheapest result at least as accurate, among auto's choices
   double ratio = 0;
+  int best_any = -1;   // the same among all results
+  double ratio_any = 0;
 };
 std::string auto_method(const Study& study, int nx, const std::string& kernel, const ExecutionSpace& ex,
                         const std::vector<std::string>& extra, std::string* report = nullptr);
 AutoPoint locate_auto(const Study& study, const std::vector<Result>& results, int nx, const std::string& kernel,
                       const std::string& precision, const ExecutionSpace& ex, const std::vector<std::string>& extra,
-                      bool use_cpu = false, bool same_kernel_only = true);
+                      bool use_cpu = false);
 
 // Cache: one CSV line per configuration, keyed by the label, a digest of the study's scene and
 // the command-line overrides, and the binary that ran it (path, size and modification time).
