@@ -138,6 +138,43 @@ TEST_P(DustExtremesTest, AutoAvoidsOneFluidThroughStrongShocks) {
   EXPECT_NO_THROW(run.solver->check_finite());
 }
 
+// Dust with inertia in a settling column (St = 0.6 at the midplane, about 28 at the surface): dust
+// from the surface falls through the slower dust below within about a quarter orbit. Run long
+// enough for that (t_run = 3 / Omega; without the refusal h collapsed at t = 2.0 at 400 particles)
+// the full one fluid is refused before the first step, naming the stream crossing and two_fluid;
+// to t = 1 it runs bounded (the free surface folds on 2 % of the dust mass, below the 10 % bar);
+// auto takes two-fluid at t_run = 3, which runs bounded.
+TEST_P(DustExtremesTest, OneFluidRefusesCrossingDustStreams) {
+  const std::vector<std::string> base = {"setup.nx=400", "run.dtout=1e30"};
+  auto with = [&](std::vector<std::string> more) {
+    auto o = base;
+    o.insert(o.end(), more.begin(), more.end());
+    return o;
+  };
+  try {
+    app::run_in_memory(problems::dustysettle_spec(), with({"dust.method=one_fluid", "run.tmax=3"}), ex);
+    ADD_FAILURE() << "one_fluid with crossing dust streams was not refused";
+  } catch (const DustValidityError& e) {
+    EXPECT_NE(std::string(e.what()).find("streams would cross"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("two_fluid"), std::string::npos) << e.what();
+  }
+  auto run = app::run_in_memory(problems::dustysettle_spec(), with({"dust.method=one_fluid", "run.tmax=1"}), ex);
+  EXPECT_NEAR(run.solver->time(), 1.0, 1e-12);
+  EXPECT_NO_THROW(run.solver->check_finite());
+  const Diagnostics d = run.solver->diagnostics();
+  EXPECT_GE(d.eps_min, 0.0);
+  EXPECT_LE(d.eps_max, 1.0);
+  auto start = app::run_in_memory(problems::dustysettle_spec(), with({"dust.method=one_fluid", "run.tmax=1", "run.nmax=0"}), ex);
+  const StreamCrossing c1 = start.solver->stream_crossing(1.0), c3 = start.solver->stream_crossing(3.0);
+  EXPECT_LT(c1.mass_fraction, 0.05);
+  EXPECT_GT(c3.mass_fraction, 0.2);
+  std::printf("settling column, one_fluid: folding dust mass %.3g (t_run = 1), %.3g (t_run = 3); to t = 1 eps in [%.3g, %.3g]\n",
+              c1.mass_fraction, c3.mass_fraction, d.eps_min, d.eps_max);
+  auto two = app::run_in_memory(problems::dustysettle_spec(), with({"dust.method=auto", "run.tmax=3", "run.nmax=200"}), ex);
+  EXPECT_EQ(two.solver->dust().method, DustMethod::TwoFluid);
+  EXPECT_NO_THROW(two.solver->check_finite());
+}
+
 MOTE_INSTANTIATE_EVERY_SPACE(DustExtremesTest);
 
 }  // namespace

@@ -120,8 +120,91 @@ class HydroSolver final : public Solver {
     derivs(0);
     dt_next_ = timestep();
     check_dust_validity(dt_next_);
-    if (dust_.full_one_fluid()) refuse_one_fluid_through_shocks();
+    if (dust_.full_one_fluid()) {
+      refuse_one_fluid_through_shocks();
+      refuse_one_fluid_stream_crossing();
+    }
   }
+
+  // The full one fluid carries the dust on the gas particles, so the dust velocity field must stay
+  // single-valued. Dust with inertia (t_s not small against the time it takes to fall through the
+  // structure) overshoots: streams from different places cross (in a settling column, dust from
+  // the surface at St ~ 10 reaches the midplane in about a quarter orbit and runs into the slower
+  // dust below; eps leaves [0, 1] and h collapses). The estimate: the ballistic displacement of the
+  // dust relative to the gas, xi = (1 - eps)(Delta v tau + F tau^2 / 2), over
+  // tau = t_s t_run / (t_s + t_run) (about min(t_s, t_run), smooth where t_s crosses t_run), with F
+  // the non-stiff rate of Delta v; the streams cross where the map x -> x + xi folds, -div xi >= 1.
+  // Dust in terminal velocity (t_s << t_run) relaxes without crossing and gives tau ~ t_s, small.
+  void refuse_one_fluid_stream_crossing() {
+    double t_run = dust_.run_time;
+    if (dust_.run_steps >= 0) t_run = std::min(t_run, double(dust_.run_steps) * dt_next_);
+    if (!(t_run > 0) || !f_.deltav.valid() || !f_.ddeltav.valid()) return;
+    const StreamCrossing c = stream_crossing(t_run);
+    // 10 % of the dust mass: the free surface of a column (SPH pressure gradients and divergences
+    // are one-sided there) folds on a few particles whatever t_run, a share that falls with
+    // resolution (dustysettle, t_run = 1: 6 %, 2 %, 0.2 % at 100, 400, 3200 particles, and those
+    // runs are accurate); crossing in the bulk takes 11 to 26 % from t_run = 1.4 to 3, where the
+    // runs go wrong (h collapses at t = 1.7 to 2.2)
+    if (c.mass_fraction < 0.1) return;
+    std::ostringstream os;
+    os.precision(3);
+    os << "dust.method = one_fluid: dust streams would cross within the run (t_run = " << t_run
+       << "): the ballistic dust displacement relative to the gas over about min(t_s, t_run) folds (-div xi >= 1) on "
+       << 100 * c.mass_fraction << " % of the dust mass (max -div xi = " << c.max_fold << ", " << ps_.size()
+       << " particles); one dust velocity per particle cannot hold crossing streams (eps would leave [0, 1]). "
+          "Use dust.method = two_fluid (dust particles), or a shorter run.tmax";
+    throw DustValidityError(os.str());
+  }
+
+  StreamCrossing stream_crossing(double t_run) override {
+    StreamCrossing c;
+    if (!f_.deltav.valid() || !f_.ddeltav.valid()) return c;
+    const std::size_t n = ps_.size();
+    aligned_vector<Real> xi(D * n), div(n);
+    const Real* ts = ps_.data(f_.tstop);
+    const Real* eps = ps_.data(f_.eps);
+    for (int d = 0; d < D; ++d) {
+      const Real* dv = ps_.data(f_.deltav, d);
+      const Real* F = ps_.data(f_.ddeltav, d);
+      Real* out = xi.data() + d * n;
+      parallel_for(ex_, "dust::validity", n, [=](std::size_t i) {
+        const double tau = double(ts[i]) * t_run / (double(ts[i]) + t_run);
+        out[i] = Real((1 - double(eps[i])) * (dv[i] * tau + 0.5 * F[i] * tau * tau));
+      });
+    }
+    // div xi with the velocity-divergence operator of the density pass
+    visit_kernel(p_.kernel, [&](auto kern) {
+      VelocityDerivsFunctor<D, decltype(kern)> fn;
+      for (int d = 0; d < D; ++d) {
+        fn.x[d] = ps_.data(f_.x, d);
+        fn.v[d] = xi.data() + d * n;
+      }
+      fn.m = ps_.data(f_.m);
+      fn.h = ps_.data(f_.h);
+      fn.rho = ps_.data(f_.rho);
+      fn.omega = ps_.data(f_.omega);
+      fn.off = list_.offsets();
+      fn.nbr = list_.indices();
+      fn.box = box_;
+      fn.divv = div.data();
+      fn.curlv = nullptr;
+      fn.type = types();
+      fn.ngas = ngas_;
+      parallel_for(ex_, "dust::validity", n, fn);
+    });
+    const Real* dd = div.data();
+    const Real* m = ps_.data(f_.m);
+    const double md = parallel_reduce<Sum<double>>(ex_, "dust::validity", n,
+                                                   [=](std::size_t i, double& s) { s += double(eps[i]) * m[i]; });
+    const double mf = parallel_reduce<Sum<double>>(ex_, "dust::validity", n, [=](std::size_t i, double& s) {
+      s += -dd[i] >= 1 ? double(eps[i]) * m[i] : 0.0;
+    });
+    c.max_fold = parallel_reduce<Max<double>>(ex_, "dust::validity", n,
+                                              [=](std::size_t i, double& s) { s = std::max(s, -double(dd[i])); });
+    c.mass_fraction = md > 0 ? mf / md : 0;
+    return c;
+  }
+
 
   // The full one fluid carries one velocity for the mixture: where a flow converges supersonically
   // (a shock forms) while the dust is not in terminal velocity (t_s above the time step), dust

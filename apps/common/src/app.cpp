@@ -116,6 +116,8 @@ SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
                   : dm == "one_fluid" ? DustMethod::OneFluid
                                       : DustMethod::None;
   c.dust.c_drag = sc.get_real("dust.c_drag");
+  c.dust.run_time = sc.get_real("run.tmax");
+  c.dust.run_steps = sc.get_int("run.nmax");
   c.dust.implicit_drag = sc.get_string("dust.drag_integration") == "implicit";
   c.dust.sqrt_rho_eps = sc.get_string("dust.variable") == "sqrt_rho_eps";
   const std::string dl = sc.get_string("dust.drag");

@@ -118,7 +118,8 @@ DustChoice choose_dust_method(const AppSpec& spec, const config::Scene& scene, c
   const config::Scene probe_scene = scene.with({"dust.method=" + probe_method});
   const SolverConfig cfg = spec.configure(probe_scene);
   auto probe = make_solver(cfg, ex);
-  // the full one fluid refuses supersonically converging flows with t_s above the time step; the
+  // the full one fluid refuses supersonically converging flows with t_s above the time step and
+  // dust streams that would cross within the run; the
   // probe's fields are complete by then, and the one fluid drops out of the candidates (a set-up
   // may itself initialise, to balance its velocities against the SPH forces)
   std::string one_fluid_refusal;
@@ -192,7 +193,9 @@ DustChoice choose_dust_method(const AppSpec& spec, const config::Scene& scene, c
       [&](const std::string& m) { return !(m == "one_fluid" && !one_fluid_refusal.empty()) && accepts(spec, scene, m); },
       scene.source() + ": key 'dust.method' = auto: " + spec.name);
   if (!one_fluid_refusal.empty() && chosen.method == "two_fluid")
-    chosen.reason += "; one_fluid refused: supersonic convergence with t_s above the time step";
+    chosen.reason += one_fluid_refusal.find("streams would cross") != std::string::npos
+                         ? "; one_fluid refused: dust streams would cross within the run"
+                         : "; one_fluid refused: supersonic convergence with t_s above the time step";
   return chosen;
 }
 

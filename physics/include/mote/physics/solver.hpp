@@ -57,6 +57,11 @@ struct DustValidity {
 };
 
 // Field handles of the hydro module (Phantom names where they are written).
+struct StreamCrossing {
+  double mass_fraction = 0;  // share of the dust mass where -div xi >= 1
+  double max_fold = 0;       // largest -div xi
+};
+
 struct HydroFields {
   FieldRef x, v, a, h, m, rho, omega, u, dudt, alpha, divv, curlv, P, cs, vsig, vpred, upred, rlist,
       xbuild;
@@ -91,6 +96,9 @@ class Solver {
   virtual Diagnostics diagnostics() const = 0;
   // Throws NonFiniteError when any particle field holds a NaN or infinity.
   virtual void check_finite() const = 0;
+  // Full one fluid: where the ballistic dust displacement xi relative to the gas over about
+  // min(t_s, t_run) folds (-div xi >= 1: dust streams cross within t_run; hydro_solver.cpp).
+  virtual StreamCrossing stream_crossing(double t_run) = 0;
 
   double time() const { return time_; }
   double dt() const { return dt_next_; }

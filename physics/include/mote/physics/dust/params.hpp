@@ -23,6 +23,9 @@ struct DustParams {
   bool sqrt_rho_eps = true;   // TVA: evolve s = sqrt(eps rho) (eps >= 0 by construction), else eps
   Real c_drag = Real(0.9);    // two-fluid explicit drag: dt < c_drag min t_s
   bool implicit_drag = false; // two-fluid: drag as an implicit operator in the kicks (no dt < t_s)
+  double run_time = 0;        // full one fluid: the planned run length (run.tmax), for the stream-crossing
+                              // refusal before the first step; 0: not checked
+  long long run_steps = -1;   // and its step limit (run.nmax; -1: none): t_run = min(run_time, run_steps dt)
   Real c_diff = Real(0.2);    // TVA time step: dt < c_diff h^2 / (eps t_s c_s^2); 0.5 (ndspmhd) is unstable
                               // with the kick-drift-kick update on the 1D dusty wave at K = 1
 
