@@ -5,11 +5,11 @@ target_include_directories(mote_app PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOU
 target_link_libraries(mote_app PUBLIC mote_physics mote_config mote_io PRIVATE $<BUILD_INTERFACE:mote_flags>)
 target_compile_definitions(mote_app PRIVATE MOTE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_library(mote_problems STATIC problems/src/sod.cpp problems/src/soundwave.cpp problems/src/sedov.cpp problems/src/box.cpp problems/src/dusty.cpp problems/src/disc.cpp)
+add_library(mote_problems STATIC problems/src/sod.cpp problems/src/soundwave.cpp problems/src/sedov.cpp problems/src/box.cpp problems/src/dusty.cpp problems/src/disc.cpp problems/src/mhd.cpp)
 target_include_directories(mote_problems PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/problems/include>)
 target_link_libraries(mote_problems PUBLIC mote_app mote_exact PRIVATE $<BUILD_INTERFACE:mote_flags>)
 
-foreach(app sod soundwave sedov box dustywave dustydiffuse dustybox dustyshock dustysettle dustydisc)
+foreach(app sod soundwave sedov box dustywave dustydiffuse dustybox dustyshock dustysettle dustydisc alfvenwave orszagtang divblob)
   add_executable(mote-${app} ${app}/main.cpp)
   target_link_libraries(mote-${app} PRIVATE mote_problems mote_flags)
 endforeach()

@@ -10,6 +10,7 @@
 #include "mote/physics/hydro/density.hpp"
 #include "mote/physics/hydro/eos.hpp"
 #include "mote/physics/hydro/force.hpp"
+#include "mote/physics/mhd/force.hpp"
 #include "mote/physics/solver.hpp"
 
 namespace mote {
@@ -20,7 +21,7 @@ template <int D>
 class HydroSolver final : public Solver {
  public:
   HydroSolver(const SolverConfig& cfg, const ExecutionSpace& ex)
-      : p_(cfg.hydro), dust_(cfg.dust), ext_(cfg.external), ex_(ex), fixed_(cfg.fixed_particles) {
+      : p_(cfg.hydro), dust_(cfg.dust), ext_(cfg.external), mhd_(cfg.mhd), ex_(ex), fixed_(cfg.fixed_particles) {
     for (int d = 0; d < D; ++d) {
       box_.lo[d] = static_cast<Real>(cfg.box_lo.at(d));
       box_.hi[d] = static_cast<Real>(cfg.box_hi.at(d));
@@ -62,6 +63,24 @@ class HydroSolver final : public Solver {
         f_.deltavpred = ps_.add_field({"deltavpred", D, false, false});
       }
     }
+    if (mhd_.enabled) {
+      // Phantom's names where it has them (Bxyz, psi, divB, curlBxyz); psi holds psi/c_h
+      f_.B = ps_.add_field({"Bxyz", 3, true, true});
+      f_.psi = ps_.add_field({"psi", 1, true, true});
+      f_.divB = ps_.add_field({"divB", 1, true, false});
+      f_.curlB = ps_.add_field({"curlBxyz", 3, true, false});
+      f_.alphaB = ps_.add_field({"alphaB", 1, true, true});
+      if (D < 3) {
+        f_.vout = ps_.add_field({"vperp", 3 - D, true, true});
+        f_.aout = ps_.add_field({"fperp", 3 - D, false, true});
+        f_.voutpred = ps_.add_field({"vperppred", 3 - D, false, false});
+      }
+      f_.dB = ps_.add_field({"dBevol", 3, false, true});
+      f_.dpsi = ps_.add_field({"dpsi", 1, false, true});
+      f_.Bpred = ps_.add_field({"Bpred", 3, false, false});
+      f_.psipred = ps_.add_field({"psipred", 1, false, false});
+      f_.cfast = ps_.add_field({"cfast", 1, false, false});
+    }
     if (dust_.two_fluid()) {
       f_.tstop = ps_.add_field({"tstop", 1, true, false});  // smallest pair stopping time
       if (dust_.implicit_drag) drag_rate_ = ps_.add_field({"dragrate", 1, false, false});
@@ -75,6 +94,7 @@ class HydroSolver final : public Solver {
   const HydroParams& params() const override { return p_; }
   const DustParams& dust() const override { return dust_; }
   const ExternalForces& external() const override { return ext_; }
+  const MhdParams& mhd() const override { return mhd_; }
   const ExecutionSpace& exec() const override { return ex_; }
   std::vector<double> box_lo() const override { return std::vector<double>(box_.lo, box_.lo + D); }
   std::vector<double> box_hi() const override { return std::vector<double>(box_.hi, box_.hi + D); }
@@ -345,7 +365,24 @@ class HydroSolver final : public Solver {
         }
         return double(m[i]) * external_accel<D>(ext, xi, acc);
       });
-    dg.etot = dg.ekin + dg.etherm + dg.epot;
+    if (mhd_.enabled) {
+      const Real* B[3] = {ps_.data(f_.B, 0), ps_.data(f_.B, 1), ps_.data(f_.B, 2)};
+      const Real* psi = ps_.data(f_.psi);
+      const Real* h = ps_.data(f_.h);
+      const Real* divB = ps_.data(f_.divB);
+      auto B2 = [=](std::size_t i) { return double(B[0][i]) * B[0][i] + double(B[1][i]) * B[1][i] + double(B[2][i]) * B[2][i]; };
+      for (int c = 0; c < 3 - D; ++c) {
+        const Real* vo = ps_.data(f_.vout, c);
+        dg.ekin += sum("diag::sums", [&](std::size_t i) { return 0.5 * m[i] * double(vo[i]) * vo[i]; });
+      }
+      dg.emag = sum("diag::sums", [&](std::size_t i) { return 0.5 * m[i] * B2(i) / rho[i]; });
+      dg.epsi = sum("diag::sums", [&](std::size_t i) { return 0.5 * m[i] * double(psi[i]) * psi[i] / rho[i]; });
+      auto ratio = [=](std::size_t i) { const double b = std::sqrt(B2(i)); return b > 0 ? h[i] * std::fabs(divB[i]) / b : 0.0; };
+      const double nb = sum("diag::sums", [&](std::size_t i) { return B2(i) > 0 ? 1.0 : 0.0; });
+      dg.divb_mean = nb > 0 ? sum("diag::sums", [&](std::size_t i) { return ratio(i); }) / nb : 0;
+      dg.divb_max = parallel_reduce<Max<double>>(ex_, "diag::sums", n, [&](std::size_t i, double& s) { s = std::max(s, ratio(i)); });
+    }
+    dg.etot = dg.ekin + dg.etherm + dg.epot + dg.emag;
     for (int d = 0; d < D; ++d)
       dg.mom[d] = sum("diag::sums", [&](std::size_t i) { return double(m[i]) * v[d][i]; });
     dg.totmom = std::sqrt(dg.mom[0] * dg.mom[0] + dg.mom[1] * dg.mom[1] + dg.mom[2] * dg.mom[2]);
@@ -417,6 +454,17 @@ class HydroSolver final : public Solver {
       const Real* du = ps_.data(f_.dudt);
       parallel_for(ex_, "step::kick", n, [=](std::size_t i) { u[i] += hdt * du[i]; });
     }
+    if (mhd_.enabled) {
+      auto kick1 = [&](FieldRef y, FieldRef dy, int c) {
+        Real* yy = ps_.data(y, c);
+        const Real* dd = ps_.data(dy, c);
+        parallel_for(ex_, "mhd::kick", n, [=](std::size_t i) { yy[i] += hdt * dd[i]; });
+      };
+      for (int c = 0; c < 3; ++c) kick1(f_.B, f_.dB, c);
+      kick1(f_.psi, f_.dpsi, 0);
+      if (!fixed_)
+        for (int c = 0; c < 3 - D; ++c) kick1(f_.vout, f_.aout, c);
+    }
     if (f_.ddustevol.valid()) {
       Real* e = ps_.data(f_.dustevol);
       const Real* de = ps_.data(f_.ddustevol);
@@ -460,6 +508,17 @@ class HydroSolver final : public Solver {
       const Real* u = ps_.data(f_.u);
       const Real* du = ps_.data(f_.dudt);
       parallel_for(ex_, "step::predict", n, [=](std::size_t i) { up[i] = u[i] + hdt * du[i]; });
+    }
+    if (mhd_.enabled) {
+      auto pred1 = [&](FieldRef yp, FieldRef y, FieldRef dy, int c, bool move) {
+        Real* out = ps_.data(yp, c);
+        const Real* yy = ps_.data(y, c);
+        const Real* dd = ps_.data(dy, c);
+        parallel_for(ex_, "mhd::predict", n, [=](std::size_t i) { out[i] = move ? yy[i] + hdt * dd[i] : yy[i]; });
+      };
+      for (int c = 0; c < 3; ++c) pred1(f_.Bpred, f_.B, f_.dB, c, true);
+      pred1(f_.psipred, f_.psi, f_.dpsi, 0, true);
+      for (int c = 0; c < 3 - D; ++c) pred1(f_.voutpred, f_.vout, f_.aout, c, !fixed_);
     }
     if (f_.dustpred.valid()) {
       Real* ep = ps_.data(f_.dustpred);
@@ -711,7 +770,7 @@ class HydroSolver final : public Solver {
       fn.rho = ps_.data(f_.rho);
       fn.omega = ps_.data(f_.omega);
       fn.P = ps_.data(f_.P);
-      fn.cs = ps_.data(f_.cs);
+      fn.cs = mhd_.enabled ? ps_.data(f_.cfast) : ps_.data(f_.cs);  // signal speeds: the fast speed with a field
       fn.u = f_.upred.valid() ? ps_.data(f_.upred) : nullptr;
       fn.alpha = f_.alpha.valid() ? ps_.data(f_.alpha) : nullptr;
       fn.alpha_const = p_.alpha;
@@ -821,6 +880,7 @@ class HydroSolver final : public Solver {
         else force_loop<DustTerms::DiffuseEps>();
         break;
     }
+    if (mhd_.enabled) mhd_loop();
     if (ext_.any()) {
       Real* a[D];
       const Real* x[D];
@@ -841,6 +901,60 @@ class HydroSolver final : public Solver {
     }
   }
 
+  // Fast magnetosonic speed per particle, sqrt(c_s^2 + |B|^2/rho) (the signal speed of the
+  // viscosity and the Courant step), and the cleaning speed c_h = overclean * its maximum.
+  void fast_speed() {
+    const std::size_t n = ps_.size();
+    const Real* cs = ps_.data(f_.cs);
+    const Real* rho = ps_.data(f_.rho);
+    const Real* B[3] = {ps_.data(f_.Bpred, 0), ps_.data(f_.Bpred, 1), ps_.data(f_.Bpred, 2)};
+    Real* cf = ps_.data(f_.cfast);
+    parallel_for(ex_, "mhd::fast", n, [=](std::size_t i) {
+      const Real B2 = B[0][i] * B[0][i] + B[1][i] * B[1][i] + B[2][i] * B[2][i];
+      cf[i] = std::sqrt(cs[i] * cs[i] + B2 / rho[i]);
+    });
+    const double cmax = parallel_reduce<Max<double>>(ex_, "mhd::fast", n, [=](std::size_t i, double& s) { s = std::max(s, double(cf[i])); });
+    ch_ = Real(mhd_.overclean * cmax);
+  }
+
+  void mhd_loop() {
+    const std::size_t n = ps_.size();
+    alpha_new_.resize(n);
+    visit_kernel(p_.kernel, [&](auto kern) {
+      MhdForceFunctor<D, decltype(kern)> fn;
+      for (int d = 0; d < D; ++d) fn.x[d] = ps_.data(f_.x, d);
+      for (int i = 0; i < 3; ++i) {
+        fn.v[i] = i < D ? ps_.data(f_.vpred, i) : ps_.data(f_.voutpred, i - D);
+        fn.acc[i] = i < D ? ps_.data(f_.a, i) : ps_.data(f_.aout, i - D);
+        fn.B[i] = ps_.data(f_.Bpred, i);
+        fn.dB[i] = ps_.data(f_.dB, i);
+        fn.curlB[i] = ps_.data(f_.curlB, i);
+      }
+      fn.psi = ps_.data(f_.psipred);
+      fn.m = ps_.data(f_.m);
+      fn.h = ps_.data(f_.h);
+      fn.rho = ps_.data(f_.rho);
+      fn.omega = ps_.data(f_.omega);
+      fn.cfast = ps_.data(f_.cfast);
+      fn.divv = ps_.data(f_.divv);
+      fn.alpha_in = mhd_.resistivity == Resistivity::Switch ? ps_.data(f_.alphaB) : nullptr;
+      fn.off = list_.offsets();
+      fn.nbr = list_.indices();
+      fn.box = box_;
+      fn.ch = ch_;
+      fn.p = mhd_;
+      fn.type = types();
+      fn.ngas = ngas_;
+      fn.dpsi = ps_.data(f_.dpsi);
+      fn.divB = ps_.data(f_.divB);
+      fn.alpha_out = alpha_new_.data();
+      fn.dudt = f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr;
+      parallel_for(ex_, "mhd::force", n, fn);
+    });
+    // the switch of the next evaluation (read by every pair of this one, so written after it)
+    std::copy(alpha_new_.begin(), alpha_new_.end(), ps_.data(f_.alphaB));
+  }
+
   void derivs(double dt) {
     divv_new_.resize(ps_.size());
     if (!list_valid()) rebuild();
@@ -850,6 +964,7 @@ class HydroSolver final : public Solver {
     if (f_.alpha.valid()) velocity_derivs();
     dust_fraction();
     eos();  // sound speed is needed by the switch
+    if (mhd_.enabled) fast_speed();
     dust_stopping_time();
     if (f_.alpha.valid()) update_switch(dt);
     force();
@@ -905,8 +1020,10 @@ class HydroSolver final : public Solver {
     for (int d = 0; d < D; ++d) a[d] = ps_.data(f_.a, d);
     const Real cc = p_.c_cour, cf = p_.c_force;
     const bool fixed = fixed_;
+    // the cleaning waves travel at c_h everywhere
+    const double ch = mhd_.enabled && mhd_.cleaning ? double(ch_) : 0.0;
     double dt = parallel_reduce<Min<double>>(ex_, "step::timestep", n, [=](std::size_t i, double& s) {
-      double dti = fixed ? std::numeric_limits<double>::max() : cc * h[i] / vs[i];
+      double dti = fixed ? std::numeric_limits<double>::max() : cc * h[i] / std::max(double(vs[i]), ch);
       if (!fixed) {
         double a2 = 0;
         for (int d = 0; d < D; ++d) a2 += double(a[d][i]) * a[d][i];
@@ -962,6 +1079,9 @@ class HydroSolver final : public Solver {
   Real sigma_drag_ = 0;  // double-hump normalisation (two-fluid)
   FieldRef drag_rate_;   // implicit two-fluid drag: relaxation rate per particle
   ExternalForces ext_;
+  MhdParams mhd_;
+  Real ch_ = 0;  // cleaning speed of the last evaluation
+  aligned_vector<Real> alpha_new_;
   ExecutionSpace ex_;
   bool fixed_;
   Box<D> box_;

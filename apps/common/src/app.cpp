@@ -69,6 +69,14 @@ void add_common_keys(config::Schema& s, const CommonDefaults& df) {
   s.add_real("dust.grain_size", 1.0, "code length", "grain radius (drag = epstein)", above(0.0));
   s.add_real("dust.grain_density", 1.0, "code density", "intrinsic grain density (drag = epstein)", above(0.0));
   s.add_real("dust.c_diff", 0.2, "", "tva time step factor: dt < c_diff h^2/(eps t_s c_s^2) (0.5 is unstable in 1D)", above(0.0), at_most(1.0));
+  s.add_bool("mhd.enabled", df.mhd, "magnetohydrodynamics (SPMHD): evolve the field Bxyz (units with mu_0 = 1)");
+  s.add_bool("mhd.cleaning", true, "constrained hyperbolic/parabolic divergence cleaning (psi/c_h)");
+  s.add_real("mhd.sigma", df.mhd_sigma, "", "cleaning damping: tau = h/(sigma c_h) (0.2-0.3 in 2D, 0.8-1.2 in 3D)", at_least(0.0));
+  s.add_real("mhd.overclean", 1.0, "", "cleaning speed c_h over the largest fast magnetosonic speed", above(0.0));
+  s.add_string("mhd.resistivity", "switch", "artificial resistivity: switch (alpha_B = min(h|grad B|/|B|, mhd.alpha_B), Tricco & Price 2013), constant (mhd.alpha_B) or none",
+               {"switch", "constant", "none"});
+  s.add_real("mhd.alpha_B", 1.0, "", "artificial resistivity: the constant, or the cap of the switch", at_least(0.0));
+  s.add_bool("mhd.tensile_correction", true, "subtract B div B from the magnetic force (Borve et al. 2001)");
   s.add_real_list("external.gravity", {0.0, 0.0, 0.0}, "code acceleration", "uniform gravity vector", 3, 3);
   s.add_real("external.point_mass", 0.0, "G M (code units)", "point mass at external.centre (0: none)", at_least(0.0));
   s.add_real("external.softening", 0.0, "code length", "point-mass softening", at_least(0.0));
@@ -139,6 +147,17 @@ SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
   if (c.dust.one_fluid() && c.dust.drag == DragLaw::ConstantK && c.dust.K == 0)
     throw config::ConfigError(sc.source() + ": key 'dust.K' = 0 (no drag) needs dust.method = two_fluid; the one-fluid methods (" +
                               dm + ") describe coupled dust");
+  c.mhd.enabled = sc.get_bool("mhd.enabled");
+  c.mhd.cleaning = sc.get_bool("mhd.cleaning");
+  c.mhd.sigma = sc.get_real("mhd.sigma");
+  c.mhd.overclean = sc.get_real("mhd.overclean");
+  const std::string rs = sc.get_string("mhd.resistivity");
+  c.mhd.resistivity = rs == "none" ? Resistivity::None : rs == "constant" ? Resistivity::Constant : Resistivity::Switch;
+  c.mhd.alpha_B = sc.get_real("mhd.alpha_B");
+  c.mhd.tensile_correction = sc.get_bool("mhd.tensile_correction");
+  if (c.mhd.enabled && c.dust.one_fluid())
+    throw config::ConfigError(sc.source() + ": key 'dust.method' = " + dm +
+                              " with mhd.enabled: the one-fluid dust methods do not carry the Lorentz force on the gas yet; use dust.method = two_fluid");
   const auto g = sc.get_real_list("external.gravity");
   for (int d = 0; d < 3; ++d) c.external.g[d] = static_cast<Real>(g[d]);
   c.external.uniform = g[0] != 0 || g[1] != 0 || g[2] != 0;
@@ -223,7 +242,7 @@ namespace {
 // Phantom-style .ev log: a header of numbered labelled columns, then one line per step.
 class EvLog {
  public:
-  EvLog(const std::string& path, bool append, bool dust) : dust_(dust) {
+  EvLog(const std::string& path, bool append, bool dust, bool mhd) : dust_(dust), mhd_(mhd) {
     const bool exists = std::filesystem::exists(path);
     os_.open(path, append ? std::ios::app : std::ios::trunc);
     if (!os_) throw std::runtime_error("cannot write log file '" + path + "'");
@@ -231,6 +250,7 @@ class EvLog {
       std::vector<const char*> cols = {"time", "ekin", "etherm", "epot", "etot", "totmom", "angmom",
                                        "rhomax", "rhomean", "dt", "alphamax", "mass"};
       if (dust_) cols.insert(cols.end(), {"dustmass", "epsmin", "epsmax", "ekin_gas", "ekin_dust"});
+      if (mhd_) cols.insert(cols.end(), {"emag", "epsi", "hdivB/B", "hdivB/Bmax"});
       os_ << "#";
       int k = 1;
       for (const char* c : cols)
@@ -244,12 +264,14 @@ class EvLog {
     for (double x : v) os_ << " " << std::setw(17) << x;
     if (dust_)
       for (double x : {d.dust_mass, d.eps_min, d.eps_max, d.ekin_gas, d.ekin_dust}) os_ << " " << std::setw(17) << x;
+    if (mhd_)
+      for (double x : {d.emag, d.epsi, d.divb_mean, d.divb_max}) os_ << " " << std::setw(17) << x;
     os_ << "\n";
   }
   void flush() { os_.flush(); }
 
  private:
-  bool dust_;
+  bool dust_, mhd_;
   std::ofstream os_;
 };
 
@@ -385,7 +407,8 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
       if (format == "phantom" || format == "both") io::write_phantom_native(snapshot_name(cl.out_dir, prefix, k, ""), snap);
       solver->force_rebuild();
     };
-    EvLog ev(cl.out_dir + "/" + prefix + ".ev", !cl.restart_from.empty(), solver->dust().method != DustMethod::None);
+    EvLog ev(cl.out_dir + "/" + prefix + ".ev", !cl.restart_from.empty(), solver->dust().method != DustMethod::None,
+             solver->mhd().enabled);
     if (cl.restart_from.empty()) {
       write_snap(isnap++);
       ev.write(solver->diagnostics());

@@ -16,6 +16,7 @@
 #include "mote/physics/dust/params.hpp"
 #include "mote/physics/external.hpp"
 #include "mote/physics/hydro/params.hpp"
+#include "mote/physics/mhd/params.hpp"
 
 namespace mote {
 
@@ -43,6 +44,9 @@ struct Diagnostics {
   double dust_mass = 0;   // sum m eps (one-fluid dust) or sum of dust-particle masses (two-fluid)
   double ekin_gas = 0, ekin_dust = 0;  // two-fluid: kinetic energy of each phase
   double eps_min = 0, eps_max = 0;
+  // MHD: magnetic energy sum m B^2/(2 rho) (in etot), cleaning energy sum m (psi/c_h)^2/(2 rho),
+  // and h |div B| / |B| (mean and max over particles with B != 0)
+  double emag = 0, epsi = 0, divb_mean = 0, divb_max = 0;
 };
 
 // Where a dust method is used outside its validity, counted over the run (PHYSICS.md section 4:
@@ -70,6 +74,10 @@ struct HydroFields {
   FieldRef dustevol, ddustevol, dustpred, eps, tstop;
   // full one fluid: the differential velocity Delta v = v_d - v_g, its non-stiff rate, predictor
   FieldRef deltav, ddeltav, deltavpred;
+  // MHD: the field (3 components in every dimension), psi/c_h, their rates and predictors; the
+  // out-of-plane velocity (3 - D components, 2.5D/1.5D) and its rate and predictor; div B, curl B,
+  // the resistivity switch and the fast magnetosonic speed
+  FieldRef B, dB, Bpred, psi, dpsi, psipred, vout, aout, voutpred, divB, curlB, alphaB, cfast;
 };
 
 class Solver {
@@ -81,6 +89,7 @@ class Solver {
   virtual const HydroParams& params() const = 0;
   virtual const DustParams& dust() const = 0;
   virtual const ExternalForces& external() const = 0;
+  virtual const MhdParams& mhd() const = 0;
   const DustValidity& dust_validity() const { return validity_; }
   virtual const ExecutionSpace& exec() const = 0;
   virtual std::vector<double> box_lo() const = 0;
@@ -125,6 +134,7 @@ struct SolverConfig {
   HydroParams hydro;
   DustParams dust;
   ExternalForces external;
+  MhdParams mhd;
   std::vector<double> box_lo, box_hi;
   std::vector<bool> periodic;
   bool fixed_particles = false;  // particles held fixed (diffusion tests)

@@ -25,6 +25,8 @@ struct CommonDefaults {
   std::string dust_method = "none";
   std::string drag = "constant_ts";
   double accretion_radius = 0;
+  bool mhd = false;          // mhd.enabled
+  double mhd_sigma = 0.3;    // mhd.sigma (TP2012: 0.2-0.3 in 2D, 0.8-1.2 in 3D)
 };
 void add_common_keys(config::Schema& schema, const CommonDefaults& defaults);
 // Solver configuration from a validated scene (dim and the box are given by the app's set-up).

@@ -66,6 +66,19 @@ double dustysettle_ratio(const Solver& s, const config::Scene& sc);
 app::AppSpec dustydiffuse_spec();
 Norms dustydiffuse_errors(const Solver& s, const config::Scene& sc, const std::string& csv_path = "");
 
+// ALFVENWAVE (2D, MHD): circularly polarised Alfven wave at 30 degrees (Toth 2000), v_A = 1,
+// period 1; the L2 error of the transverse field (in-plane and out of plane) over the amplitude.
+app::AppSpec alfvenwave_spec();
+double alfvenwave_error(const Solver& s, const config::Scene& sc);
+
+// ORSZAGTANG (2D, or a 3D slab with setup.nz layers; MHD): the Orszag-Tang vortex.
+app::AppSpec orszagtang_spec();
+
+// DIVBLOB (2D, MHD): a blob of div B != 0 advected at v = (1, 1) (Dedner et al. 2002; TP2012);
+// divb_energy: the divergence energy sum_a (m_a/rho_a) (h_a div B_a)^2 / 2.
+app::AppSpec divblob_spec();
+double divb_energy(const Solver& s);
+
 // z with erf(z / sqrt(2)) = y, |y| < 1 (Newton on the error function): equal-mass Gaussian layers.
 double gauss_quantile(double y);
 

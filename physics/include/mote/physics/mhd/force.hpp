@@ -1,0 +1,166 @@
+// The SPMHD pair loop (PHYSICS.md section 6), run after the hydro force loop, which already holds
+// the pressure and the viscosity with the fast magnetosonic speed as signal speed. Per particle a:
+//   magnetic stress  dv_a/dt += sum_b m_b [M_a/(Omega_a rho_a^2) grad_a W_ab(h_a) + M_b/(Omega_b rho_b^2) grad_a W_ab(h_b)],
+//                    M = B B - B^2/2 I (the -P I part of the stress is the hydro loop's);
+//   tensile fix      dv_a/dt -= B_a sum_b m_b [B_a/(Omega_a rho_a^2) . grad W(h_a) + B_b/(Omega_b rho_b^2) . grad W(h_b)]
+//                    (Borve, Omang & Trulsen 2001: B_a (div B)_a / rho_a in the symmetric form);
+//   induction        dB_a/dt = -1/(Omega_a rho_a) sum_b m_b [v_ab (B_a . grad W_a) - B_a (v_ab . grad W_a)];
+//   cleaning         dB_a/dt -= grad psi (symmetric form, conjugate to the difference-form div B),
+//                    d(psi/c_h)/dt = -c_h div B - (psi/c_h) sigma c_h / h - (psi/c_h) div v / 2 (TPB2016);
+//   resistivity      dB_a/dt += rho_a sum_b m_b alpha_ab v_sig,ab / rhobar_ab^2 (B_a - B_b) Fbar_ab, with
+//                    the heating du_a/dt -= sum_b m_b alpha_ab v_sig,ab / (2 rhobar_ab^2) |B_ab|^2 Fbar_ab, so
+//                    the magnetic plus thermal energy is conserved; v_sig = mean fast speed;
+//   diagnostics      div B and curl B in the difference form, and the switch of the next
+//                    evaluation, alpha_B = min(h |grad B| / |B|, alpha_max) (|grad B| the Frobenius
+//                    norm of the difference-form gradient tensor).
+// B, v and the accelerations are 3-vectors in every dimension: components beyond D are the
+// out-of-plane ones (2.5D / 1.5D MHD), which move with the particle but do not move it.
+#pragma once
+#include <cmath>
+#include <cstdint>
+
+#include "mote/core/box.hpp"
+#include "mote/core/neighbours.hpp"
+#include "mote/core/types.hpp"
+#include "mote/physics/kernels.hpp"
+#include "mote/physics/mhd/params.hpp"
+
+namespace mote {
+
+template <int D, class K>
+struct MhdForceFunctor {
+  using Kern = KernelND<K, D>;
+  const Real* x[D];
+  const Real* v[3];   // predicted velocity; components >= D are the out-of-plane ones
+  const Real* B[3];   // predicted field
+  const Real* psi;    // predicted psi / c_h
+  const Real* m;
+  const Real* h;
+  const Real* rho;
+  const Real* omega;
+  const Real* cfast;  // fast magnetosonic speed sqrt(c_s^2 + B^2/rho)
+  const Real* divv;   // velocity divergence of this evaluation
+  const Real* alpha_in;  // alpha_B of the previous evaluation (switch), or null (constant)
+  const std::uint64_t* off;
+  const LocalIndex* nbr;
+  Box<D> box;
+  Real ch = 0;        // cleaning speed
+  MhdParams p;
+  const std::int8_t* type = nullptr;  // two-fluid: gas only (dust carries no field)
+  LocalIndex ngas = 0;
+  Real* acc[3];       // components < D: added to the hydro accelerations; >= D: written
+  Real* dB[3];
+  Real* dpsi;
+  Real* divB;
+  Real* curlB[3];
+  Real* alpha_out;    // the switch for the next evaluation
+  Real* dudt = nullptr;  // resistive heating added
+
+  MOTE_INLINE void operator()(std::size_t a) const {
+    const bool active = !type || type[a] == 1;
+    if (!active) {
+      for (int i = 0; i < 3; ++i) {
+        if (i >= D) acc[i][a] = 0;
+        dB[i][a] = 0;
+        curlB[i][a] = 0;
+      }
+      dpsi[a] = 0;
+      divB[a] = 0;
+      alpha_out[a] = 0;
+      return;
+    }
+    const Real ha = h[a], hainv = 1 / ha;
+    const Real rhoa = rho[a], ra = 1 / (omega[a] * rhoa * rhoa);
+    Real Ba[3], va[3];
+    for (int i = 0; i < 3; ++i) {
+      Ba[i] = B[i][a];
+      va[i] = v[i][a];
+    }
+    const Real B2a = Ba[0] * Ba[0] + Ba[1] * Ba[1] + Ba[2] * Ba[2];
+    const Real psia = ch * psi[a];
+    const Real alpha_a = alpha_in ? alpha_in[a] : p.alpha_B;
+    const bool resist = p.resistivity != Resistivity::None;
+    Real fm[3] = {0, 0, 0}, fdiv = 0, ind1[3] = {0, 0, 0}, ind2 = 0, divsum = 0, curl[3] = {0, 0, 0};
+    Real grad[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, gpsi[3] = {0, 0, 0}, res[3] = {0, 0, 0}, du_res = 0;
+    std::uint64_t kbeg, kend;
+    phase_range(off, nbr, a, type ? ngas : 0, true, kbeg, kend);
+    for (std::uint64_t k = kbeg; k < kend; ++k) {
+      const LocalIndex b = nbr[k];
+      if (type && type[b] != 1) continue;
+      const Real hb = h[b];
+      Real dx[D], r2 = 0;
+      for (int d = 0; d < D; ++d) {
+        dx[d] = box.wrap_dx(d, x[d][a] - x[d][b]);
+        r2 += dx[d] * dx[d];
+      }
+      const Real hmax = ha > hb ? ha : hb;
+      if (r2 >= Kern::radius * Kern::radius * hmax * hmax || r2 <= 0) continue;
+      const Real r = std::sqrt(r2), rinv = 1 / r;
+      Real rh[3] = {0, 0, 0};
+      for (int d = 0; d < D; ++d) rh[d] = dx[d] * rinv;
+      const Real Fa = r < Kern::radius * ha ? Kern::grad(r, hainv) : Real(0);
+      const Real Fb = r < Kern::radius * hb ? Kern::grad(r, 1 / hb) : Real(0);
+      const Real mb = m[b], rb = 1 / (omega[b] * rho[b] * rho[b]);
+      Real Bb[3], vab[3], dBab[3];
+      for (int i = 0; i < 3; ++i) {
+        Bb[i] = B[i][b];
+        vab[i] = va[i] - v[i][b];
+        dBab[i] = Ba[i] - Bb[i];
+      }
+      const Real B2b = Bb[0] * Bb[0] + Bb[1] * Bb[1] + Bb[2] * Bb[2];
+      const Real Bar = Ba[0] * rh[0] + Ba[1] * rh[1] + Ba[2] * rh[2];
+      const Real Bbr = Bb[0] * rh[0] + Bb[1] * rh[1] + Bb[2] * rh[2];
+      const Real vabr = vab[0] * rh[0] + vab[1] * rh[1] + vab[2] * rh[2];
+      const Real dBr = dBab[0] * rh[0] + dBab[1] * rh[1] + dBab[2] * rh[2];
+      const Real wa = mb * ra * Fa, wb = mb * rb * Fb;
+      for (int i = 0; i < 3; ++i) {
+        fm[i] += (Ba[i] * Bar - Real(0.5) * B2a * rh[i]) * wa + (Bb[i] * Bbr - Real(0.5) * B2b * rh[i]) * wb;
+        ind1[i] += mb * vab[i] * Bar * Fa;
+        for (int j = 0; j < D; ++j) grad[i][j] += mb * dBab[i] * rh[j] * Fa;
+      }
+      fdiv += Bar * wa + Bbr * wb;
+      ind2 += mb * vabr * Fa;
+      divsum += mb * dBr * Fa;
+      curl[0] += mb * Fa * (dBab[1] * rh[2] - dBab[2] * rh[1]);
+      curl[1] += mb * Fa * (dBab[2] * rh[0] - dBab[0] * rh[2]);
+      curl[2] += mb * Fa * (dBab[0] * rh[1] - dBab[1] * rh[0]);
+      if (p.cleaning) {
+        const Real g = psia * wa + ch * psi[b] * wb;
+        for (int i = 0; i < 3; ++i) gpsi[i] += g * rh[i];
+      }
+      if (resist) {
+        const Real alpha_b = alpha_in ? alpha_in[b] : p.alpha_B;
+        const Real rhobar = Real(0.5) * (rhoa + rho[b]);
+        const Real coef = mb * Real(0.5) * (alpha_a + alpha_b) * Real(0.5) * (cfast[a] + cfast[b]) *
+                          Real(0.5) * (Fa + Fb) / (rhobar * rhobar);
+        for (int i = 0; i < 3; ++i) res[i] += coef * dBab[i];
+        du_res -= Real(0.5) * coef * (dBab[0] * dBab[0] + dBab[1] * dBab[1] + dBab[2] * dBab[2]);
+      }
+    }
+    const Real f = 1 / (omega[a] * rhoa);
+    for (int i = 0; i < 3; ++i) {
+      const Real ai = fm[i] - (p.tensile_correction ? Ba[i] * fdiv : Real(0));
+      if (i < D) acc[i][a] += ai;
+      else acc[i][a] = ai;
+      dB[i][a] = -f * (ind1[i] - Ba[i] * ind2) - rhoa * gpsi[i] + rhoa * res[i];
+      curlB[i][a] = f * curl[i];
+    }
+    const Real div = -f * divsum;
+    divB[a] = div;
+    dpsi[a] = p.cleaning ? -ch * div - psi[a] * p.sigma * ch * hainv - Real(0.5) * psi[a] * divv[a] : Real(0);
+    if (dudt) dudt[a] += du_res;
+    if (p.resistivity == Resistivity::Switch) {
+      Real g2 = 0;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < D; ++j) g2 += grad[i][j] * grad[i][j];
+      const Real gB = std::fabs(f) * std::sqrt(g2);
+      const Real Bmag = std::sqrt(B2a);
+      const Real al = Bmag > 0 ? ha * gB / Bmag : (gB > 0 ? p.alpha_B : Real(0));
+      alpha_out[a] = al < p.alpha_B ? al : p.alpha_B;
+    } else {
+      alpha_out[a] = resist ? p.alpha_B : Real(0);
+    }
+  }
+};
+
+}  // namespace mote
