@@ -39,6 +39,8 @@ if(MOTE_BUILD_APPS)
   target_link_libraries(test_study PRIVATE mote_study)
   mote_gtest(test_disc validation test_disc.cpp)
   target_link_libraries(test_disc PRIVATE mote_problems)
+  mote_gtest(test_mhd validation test_mhd.cpp)
+  target_link_libraries(test_mhd PRIVATE mote_problems)
   include(${CMAKE_CURRENT_SOURCE_DIR}/apps.cmake)
 endif()
 

@@ -1,0 +1,141 @@
+// SPMHD (physics/include/mote/physics/mhd/force.hpp), on every execution space:
+// - discrete identities: a uniform field in uniform motion on a lattice has dB/dt = 0, div B = 0
+//   and no magnetic force; without the tensile correction the total momentum is conserved to
+//   round-off;
+// - the circularly polarised Alfven wave at 30 degrees in 2D (Toth 2000) after one period: L2 error
+//   of the transverse field converging at order >= 1.8;
+// - the Orszag-Tang vortex (2D) to t = 0.5: mean h|div B|/|B| below 1e-2, total energy
+//   (kinetic + thermal + magnetic) conserved to 1e-3;
+// - the divergence blob: with cleaning the divergence energy decays, most at sigma ~ 0.2-0.3;
+//   without cleaning (and without resistivity) it stays;
+// - bit-identical results on every space.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <cstdio>
+
+#include "harness.hpp"
+#include "mote/problems/problems.hpp"
+
+namespace mote {
+namespace {
+
+class MhdTest : public test::EverySpace {};
+
+double max_abs(const ParticleSet& ps, FieldRef f, int c) {
+  double m = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) m = std::max(m, std::fabs(double(ps.data(f, c)[i])));
+  return m;
+}
+
+// Uniform B = (0.3, -0.2, 0.5) moving at v = (0.4, 0.1) through a uniform periodic lattice: every
+// MHD rate is zero to round-off (the induction, stress and cleaning sums of a uniform state
+// cancel pair by pair on a lattice).
+TEST_P(MhdTest, UniformFieldHasNoRates) {
+  auto run = app::run_in_memory(problems::orszagtang_spec(), {"setup.nx=16", "run.nmax=0"}, ex);
+  Solver& s = *run.solver;
+  ParticleSet& ps = s.particles();
+  const HydroFields& f = s.fields();
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    ps.data(f.B, 0)[i] = Real(0.3);
+    ps.data(f.B, 1)[i] = Real(-0.2);
+    ps.data(f.B, 2)[i] = Real(0.5);
+    ps.data(f.v, 0)[i] = Real(0.4);
+    ps.data(f.v, 1)[i] = Real(0.1);
+    ps.data(f.vout, 0)[i] = Real(0.2);
+  }
+  s.initialise();
+  for (int c = 0; c < 3; ++c) EXPECT_LT(max_abs(ps, f.dB, c), 1e-12) << "dB/dt component " << c;
+  EXPECT_LT(max_abs(ps, f.divB, 0), 1e-12);
+  for (int c = 0; c < 2; ++c) EXPECT_LT(max_abs(ps, f.a, c), 1e-12) << "acceleration component " << c;
+  EXPECT_LT(max_abs(ps, f.aout, 0), 1e-12);
+  EXPECT_LT(max_abs(ps, f.dpsi, 0), 1e-12);
+}
+
+// Without the (non-conservative) tensile correction the magnetic force is antisymmetric pair by
+// pair: total momentum, in-plane and out of plane, is conserved to round-off through the
+// Orszag-Tang vortex's first 20 steps.
+TEST_P(MhdTest, MomentumConservedWithoutTensileCorrection) {
+  auto run = app::run_in_memory(problems::orszagtang_spec(),
+                                {"setup.nx=24", "run.nmax=20", "mhd.tensile_correction=false"}, ex);
+  const Diagnostics d = run.solver->diagnostics();
+  EXPECT_EQ(run.solver->nsteps(), 20);
+  EXPECT_LT(std::fabs(d.mom[0]), 1e-14 * d.mom_scale);
+  EXPECT_LT(std::fabs(d.mom[1]), 1e-14 * d.mom_scale);
+}
+
+TEST_P(MhdTest, AlfvenWaveConvergesAtSecondOrder) {
+  std::vector<double> err;
+  const std::vector<int> nx = {16, 32, 64};
+  for (int n : nx) {
+    auto run = app::run_in_memory(problems::alfvenwave_spec(), {"setup.nx=" + std::to_string(n)}, ex);
+    ASSERT_NEAR(run.solver->time(), 1.0, 1e-12);
+    err.push_back(problems::alfvenwave_error(*run.solver, run.scene));
+  }
+  for (std::size_t k = 1; k < err.size(); ++k) {
+    const double order = std::log(err[k - 1] / err[k]) / std::log(double(nx[k]) / nx[k - 1]);
+    std::printf("alfven wave: nx %d -> %d: L2 %.4g -> %.4g, order %.2f\n", nx[k - 1], nx[k], err[k - 1], err[k], order);
+    EXPECT_GE(order, 1.8);
+  }
+  EXPECT_LT(err.back(), 0.02);
+}
+
+TEST_P(MhdTest, OrszagTangKeepsDivergenceAndEnergy) {
+  auto start = app::run_in_memory(problems::orszagtang_spec(), {"setup.nx=64", "run.tmax=0"}, ex);
+  const Diagnostics d0 = start.solver->diagnostics();
+  auto run = app::run_in_memory(problems::orszagtang_spec(), {"setup.nx=64"}, ex);
+  ASSERT_NEAR(run.solver->time(), 0.5, 1e-12);
+  EXPECT_NO_THROW(run.solver->check_finite());
+  const Diagnostics d = run.solver->diagnostics();
+  std::printf("orszag-tang 64^2, t = 0.5: h|div B|/|B| mean %.3g max %.3g; energy %.8g -> %.8g (%.2e); magnetic %.4g -> %.4g\n",
+              d.divb_mean, d.divb_max, d0.etot, d.etot, (d.etot - d0.etot) / d0.etot, d0.emag, d.emag);
+  EXPECT_LT(d.divb_mean, 1e-2);
+  EXPECT_NEAR(d.etot, d0.etot, 1e-3 * d0.etot);
+  // the vortex does transfer energy: kinetic to magnetic and heat
+  EXPECT_GT(std::fabs(d.ekin - d0.ekin), 0.1 * d0.ekin);
+}
+
+TEST_P(MhdTest, CleaningDampsTheDivergenceBlob) {
+  auto energy = [&](const std::string& a, const std::string& b) {
+    const std::vector<std::string> ov = {"setup.nx=32", a, b};
+    auto run = app::run_in_memory(problems::divblob_spec(), ov, ex);
+    return problems::divb_energy(*run.solver);
+  };
+  const double e0 = energy("run.tmax=0", "run.nmax=0");
+  const double none = energy("mhd.cleaning=false", "mhd.resistivity=none");
+  std::vector<double> sig = {0.0, 0.1, 0.2, 0.3, 0.8, 1.6}, e;
+  for (double sg : sig) e.push_back(energy("mhd.sigma=" + std::to_string(sg), "mhd.cleaning=true"));
+  std::printf("div blob 64^2 (nx 32 per unit), t = 0.1: div B energy %.3g at t = 0; without cleaning %.3g;", e0, none);
+  for (std::size_t k = 0; k < sig.size(); ++k) std::printf(" sigma %.1f: %.3g", sig[k], e[k]);
+  std::printf("\n");
+  // without cleaning the divergence is only advected
+  EXPECT_NEAR(none, e0, 0.02 * e0);
+  // cleaning removes it, most at sigma 0.2-0.3 (TP2012: 0.2-0.3 in 2D)
+  const std::size_t best = std::min_element(e.begin(), e.end()) - e.begin();
+  EXPECT_TRUE(sig[best] == 0.2 || sig[best] == 0.3) << "optimal sigma " << sig[best];
+  EXPECT_LT(e[best], 0.2 * e0);
+  EXPECT_LT(e[0], 0.9 * e0);  // the hyperbolic part alone already spreads it
+}
+
+// Every space gives the serial bits (Orszag-Tang, 10 steps, with resistivity switch and cleaning).
+TEST_P(MhdTest, BitIdenticalToSerial) {
+  const std::vector<std::string> ov = {"setup.nx=24", "run.nmax=10"};
+  auto ref = app::run_in_memory(problems::orszagtang_spec(), ov, ExecutionSpace::serial());
+  auto got = app::run_in_memory(problems::orszagtang_spec(), ov, ex);
+  const ParticleSet &a = ref.solver->particles(), &b = got.solver->particles();
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.id, b.id);
+  const HydroFields& f = ref.solver->fields();
+  for (FieldRef fr : {f.x, f.v, f.B, f.psi, f.u, f.alphaB, f.vout}) {
+    const int nc = a.info(fr).ncomp;
+    for (int c = 0; c < nc; ++c)
+      for (std::size_t i = 0; i < a.size(); ++i)
+        ASSERT_EQ(a.data(fr, c)[i], b.data(fr, c)[i]) << a.info(fr).name << "[" << c << "] of particle " << i;
+  }
+}
+
+MOTE_INSTANTIATE_EVERY_SPACE(MhdTest);
+
+}  // namespace
+}  // namespace mote
