@@ -63,6 +63,7 @@ struct Options {
   std::vector<std::string> overrides;  // --set key=value, passed to the scene
   std::string json = "bench.json";
   bool large = false, smoke = false, stream = true;
+  bool mhd = false;  // the 3D Orszag-Tang slab with SPMHD instead of the hydro box
 };
 
 const char* usage =
@@ -79,6 +80,7 @@ const char* usage =
     "  --set key=value      extra scene override (repeatable), e.g. --set neighbours.skin=0.2\n"
     "  --json FILE          JSON output (default bench.json in the working directory)\n"
     "  --no-stream          skip the memory-bandwidth (triad) measurement\n"
+    "  --mhd                SPMHD: the 3D Orszag-Tang slab (16 layers; cleaning, resistivity switch) instead of the box\n"
     "  --smoke              tiny run for ctest: N ~ 4000, 2 steps, 1 repeat, every backend, dims 1-3\n";
 
 std::vector<std::string> split(const std::string& s, char sep = ',') {
@@ -178,6 +180,8 @@ Options parse(int argc, char** argv) {
       o.stream = false;
     } else if (a == "--smoke") {
       o.smoke = true;
+    } else if (a == "--mhd") {
+      o.mhd = true;
     } else {
       throw std::invalid_argument("unknown option '" + a + "'\n" + usage);
     }
@@ -266,6 +270,7 @@ struct Config {
   int dim;
   std::string kernel;
   long long n_requested;
+  bool mhd = false;
 };
 
 struct Result {
@@ -337,7 +342,14 @@ std::unique_ptr<Solver> make_bench_solver(const Config& c, double hfact,
                                           const ExecutionSpace& ex) {
   std::vector<std::string> ov;
   app::AppSpec spec;
-  if (c.dim == 3) {
+  if (c.mhd) {
+    // Orszag-Tang in a periodic slab of 16 layers (Phantom's reference: 113,664 particles)
+    if (c.dim != 3) throw std::invalid_argument("--mhd runs the 3D slab (--dim 3)");
+    spec = problems::orszagtang_spec();
+    const long long nx = std::max(8LL, std::llround(std::sqrt(double(c.n_requested) / 16)));
+    ov.push_back("setup.nx=" + std::to_string(nx));
+    ov.push_back("setup.nz=16");
+  } else if (c.dim == 3) {
     spec = problems::box_spec();
     const long long nx = std::max(4LL, std::llround(std::cbrt(double(c.n_requested))));
     ov.push_back("setup.nx=" + std::to_string(nx));
@@ -398,7 +410,8 @@ Result run_config(const Config& c, const Options& o) {
       step_s.push_back(wall / o.steps);
       dens_s.push_back(prof.seconds("hydro::density") / o.steps);
       // the force phase: hydro (or hydro + one-fluid dust) loop plus the two-fluid drag loop
-      force_s.push_back((prof.seconds("hydro::force") + prof.seconds("hydro+dust::force") + prof.seconds("dust::drag")) /
+      force_s.push_back((prof.seconds("hydro::force") + prof.seconds("hydro+dust::force") + prof.seconds("dust::drag") +
+                         prof.seconds("mhd::force")) /
                         o.steps);
       neigh_frac.push_back(sum_labels(prof, [](const std::string& l) { return l.rfind("neigh::", 0) == 0; }) / wall);
       for (const auto& [label, e] : prof.entries()) phases[label].push_back(e.seconds / o.steps);
@@ -609,7 +622,7 @@ int main(int argc, char** argv) {
     for (int t : thr)
       for (int d : o.dims)
         for (const auto& k : o.kernels)
-          for (long long n : o.sizes) configs.push_back({b, t, d, k, n});
+          for (long long n : o.sizes) configs.push_back({b, t, d, k, n, o.mhd});
   }
 
   std::cout << "mote-bench " << MOTE_BENCH_VERSION << " (" << MOTE_BENCH_GIT_HASH << "), " << cpu_model() << ", "

@@ -118,6 +118,36 @@ TEST_P(MhdTest, CleaningDampsTheDivergenceBlob) {
   EXPECT_LT(e[0], 0.9 * e0);  // the hyperbolic part alone already spreads it
 }
 
+// Brio-Wu (1.5D, gamma = 2, t = 0.1): L1 distances over |x| <= 0.5 from Mote's own reference at
+// 8x the resolution fall at about first order (shocks), and the plateaus match the tabulated
+// standard solution (within 7 % at nx = 400, within 3.5 % in the reference run).
+TEST_P(MhdTest, BrioWuAgainstReferenceAndPlateaus) {
+  static const problems::BrioWuProfile ref = [] {
+    auto r = app::run_in_memory(problems::briowu_spec(), {"setup.nx=1600"}, ExecutionSpace::serial());
+    return problems::briowu_profile(*r.solver);
+  }();
+  for (const auto& q : problems::briowu_plateaus(ref)) {
+    SCOPED_TRACE("reference " + q.name);
+    EXPECT_NEAR(q.measured, q.expected, 0.035 * std::fabs(q.expected));
+  }
+  std::vector<std::vector<double>> l1;
+  for (int nx : {200, 400}) {
+    auto run = app::run_in_memory(problems::briowu_spec(), {"setup.nx=" + std::to_string(nx)}, ex);
+    ASSERT_NEAR(run.solver->time(), 0.1, 1e-12);
+    const auto p = problems::briowu_profile(*run.solver);
+    l1.push_back(problems::briowu_l1(p, ref));
+    std::printf("brio-wu nx %d: L1 rho %.3g P %.3g vx %.3g vy %.3g By %.3g\n", nx, l1.back()[0], l1.back()[1],
+                l1.back()[2], l1.back()[3], l1.back()[4]);
+    if (nx == 400)
+      for (const auto& q : problems::briowu_plateaus(p)) {
+        SCOPED_TRACE(q.name);
+        EXPECT_NEAR(q.measured, q.expected, 0.07 * std::fabs(q.expected));
+      }
+  }
+  for (int q = 0; q < 5; ++q) EXPECT_GT(l1[0][q] / l1[1][q], 1.6) << "quantity " << q;
+  EXPECT_LT(l1[1][0], 0.012);
+}
+
 // Every space gives the serial bits (Orszag-Tang, 10 steps, with resistivity switch and cleaning).
 TEST_P(MhdTest, BitIdenticalToSerial) {
   const std::vector<std::string> ov = {"setup.nx=24", "run.nmax=10"};

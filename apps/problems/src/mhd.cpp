@@ -1,7 +1,10 @@
 // The MHD test problems (PHYSICS.md section 7, MHD tests): the circularly polarised Alfven wave at
 // 30 degrees in 2D (Toth 2000), and the Orszag-Tang vortex (2D). Both use mhd.enabled = true.
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "mote/problems/problems.hpp"
 
@@ -221,6 +224,170 @@ double divb_energy(const Solver& solver) {
     e += 0.5 * ps.data(f.m)[i] / ps.data(f.rho)[i] * hd * hd;
   }
   return e;
+}
+
+app::AppSpec briowu_spec() {
+  app::AppSpec spec;
+  spec.name = "mote-briowu";
+  spec.description = "Brio-Wu MHD shock tube (1.5D, gamma = 2) against plateau values and Mote's own 8x reference";
+  spec.defaults.tmax = 0.1;
+  spec.defaults.dtout = 0.05;
+  spec.defaults.gamma = 2.0;
+  spec.defaults.mhd = true;
+  spec.defaults.mhd_sigma = 0.3;
+  spec.add_keys = [](config::Schema& s) {
+    s.add_int("setup.nx", 400, "particles per unit length", "resolution of the dense (left) state", 8);
+    s.add_string("setup.reference", "", "CSV profile of a reference run (briowu.csv of a finer run): L1 errors against it");
+  };
+  spec.configure = [](const config::Scene& sc) {
+    SolverConfig c = app::solver_config_from_scene(sc, 1);
+    c.box_lo = {-1.0};
+    c.box_hi = {1.0};
+    c.periodic = {true};
+    return c;
+  };
+  spec.setup = [](Solver& s, const config::Scene& sc) {
+    if (!s.mhd().enabled) throw config::ConfigError(sc.source() + ": key 'mhd.enabled' must be true for mote-briowu");
+    const double dxL = 1.0 / sc.get_int("setup.nx"), dxR = 8 * dxL, rhoL = 1, rhoR = 0.125;
+    const double hfact = s.params().hfact;
+    app::add_particles(s, app::cubic_lattice(1, {-1.0}, {0.0}, dxL), rhoL * dxL, hfact * dxL);
+    app::add_particles(s, app::cubic_lattice(1, {0.0}, {1.0}, dxR), rhoL * dxL, hfact * dxR);
+    ParticleSet& ps = s.particles();
+    const HydroFields& f = s.fields();
+    const double gam = s.params().gamma;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const bool left = ps.data(f.x, 0)[i] < 0;
+      ps.data(f.B, 0)[i] = Real(0.75);
+      ps.data(f.B, 1)[i] = Real(left ? 1 : -1);
+      if (f.u.valid()) ps.data(f.u)[i] = static_cast<Real>(left ? 1.0 / ((gam - 1) * rhoL) : 0.1 / ((gam - 1) * rhoR));
+    }
+  };
+  spec.analyse = [](Solver& s, const config::Scene& sc, const std::string& out) {
+    const BrioWuProfile p = briowu_profile(s);
+    const std::string csv = out + "/briowu.csv";
+    std::vector<std::vector<double>> rows;
+    for (std::size_t i = 0; i < p.x.size(); ++i) rows.push_back({p.x[i], p.rho[i], p.P[i], p.vx[i], p.vy[i], p.By[i]});
+    app::write_csv(csv, {"Brio-Wu shock tube at t = " + std::to_string(s.time())}, {"x", "rho", "P", "vx", "vy", "By"}, rows);
+    std::cout << "briowu: plateaus at t = " << s.time() << ":";
+    for (const auto& q : briowu_plateaus(p)) std::cout << " " << q.name << " " << q.measured << " (" << q.expected << ")";
+    std::cout << "\nwrote " << csv << "\n";
+    app::plot_profile(csv, out + "/briowu.png", "Brio-Wu shock tube, t = " + std::to_string(s.time()));
+    const std::string ref = sc.get_string("setup.reference");
+    if (!ref.empty()) {
+      const BrioWuProfile r = briowu_read(ref);
+      const auto e = briowu_l1(p, r);
+      std::cout << "briowu: L1 (|x| <= 0.5) against " << ref << ": rho " << e[0] << " P " << e[1] << " vx " << e[2]
+                << " vy " << e[3] << " By " << e[4] << "\n";
+    }
+    return 0;
+  };
+  return spec;
+}
+
+BrioWuProfile briowu_profile(const Solver& solver) {
+  auto& s = const_cast<Solver&>(solver);
+  const ParticleSet& ps = s.particles();
+  const HydroFields& f = s.fields();
+  std::vector<std::size_t> order(ps.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ps.data(f.x, 0)[a] < ps.data(f.x, 0)[b]; });
+  BrioWuProfile p;
+  const double gam = s.params().gamma;
+  for (std::size_t i : order) {
+    p.x.push_back(ps.data(f.x, 0)[i]);
+    p.rho.push_back(ps.data(f.rho)[i]);
+    p.P.push_back((gam - 1) * double(ps.data(f.rho)[i]) * ps.data(f.u)[i]);
+    p.vx.push_back(ps.data(f.v, 0)[i]);
+    p.vy.push_back(ps.data(f.vout, 0)[i]);
+    p.By.push_back(ps.data(f.B, 1)[i]);
+  }
+  return p;
+}
+
+BrioWuProfile briowu_read(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw config::ConfigError(path + ": cannot read the reference profile (key 'setup.reference')");
+  BrioWuProfile p;
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header) {  // the column names
+      header = false;
+      continue;
+    }
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream is(line);
+    double v[6];
+    for (double& x : v)
+      if (!(is >> x)) throw config::ConfigError(path + ": expected 6 numbers per row (x, rho, P, vx, vy, By), got '" + line + "'");
+    p.x.push_back(v[0]);
+    p.rho.push_back(v[1]);
+    p.P.push_back(v[2]);
+    p.vx.push_back(v[3]);
+    p.vy.push_back(v[4]);
+    p.By.push_back(v[5]);
+  }
+  if (p.x.size() < 2) throw config::ConfigError(path + ": the reference profile has fewer than 2 rows");
+  return p;
+}
+
+// Volume-weighted L1 distance over |x| <= 0.5 of each quantity from the reference, interpolated
+// linearly in the reference's sorted positions.
+std::vector<double> briowu_l1(const BrioWuProfile& p, const BrioWuProfile& ref) {
+  auto interp = [&](const std::vector<double>& y, double x) {
+    const auto it = std::lower_bound(ref.x.begin(), ref.x.end(), x);
+    if (it == ref.x.begin()) return y.front();
+    if (it == ref.x.end()) return y.back();
+    const std::size_t k = it - ref.x.begin();
+    const double w = (x - ref.x[k - 1]) / (ref.x[k] - ref.x[k - 1]);
+    return (1 - w) * y[k - 1] + w * y[k];
+  };
+  const std::vector<const std::vector<double>*> mine = {&p.rho, &p.P, &p.vx, &p.vy, &p.By};
+  const std::vector<const std::vector<double>*> theirs = {&ref.rho, &ref.P, &ref.vx, &ref.vy, &ref.By};
+  std::vector<double> out(5, 0.0);
+  double vol = 0;
+  for (std::size_t i = 0; i + 1 < p.x.size(); ++i) {
+    const double xm = 0.5 * (p.x[i] + p.x[i + 1]);
+    if (std::fabs(xm) > 0.5) continue;
+    const double w = p.x[i + 1] - p.x[i];
+    vol += w;
+    for (int q = 0; q < 5; ++q) {
+      const double a = 0.5 * ((*mine[q])[i] + (*mine[q])[i + 1]);
+      out[q] += w * std::fabs(a - interp(*theirs[q], xm));
+    }
+  }
+  for (double& e : out) e /= vol;
+  return out;
+}
+
+// Plateau medians at t = 0.1 against the tabulated standard solution (Ryu & Jones 1995 / Brio &
+// Wu 1988, as tabulated in splash's exact_mhdshock): between the fast rarefaction and the slow
+// compound wave, either side of the contact (x = 0.06), and between the contact and the slow
+// shock; windows set inside each plateau, clear of the wave fronts.
+std::vector<BrioWuPlateau> briowu_plateaus(const BrioWuProfile& p) {
+  auto median = [&](const std::vector<double>& y, double a, double b) {
+    std::vector<double> v;
+    for (std::size_t i = 0; i < p.x.size(); ++i)
+      if (p.x[i] >= a && p.x[i] <= b) v.push_back(y[i]);
+    if (v.empty()) return std::nan("");
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  const double c = 1 / std::sqrt(4 * pi);
+  return {
+      {"rho(-0.075,-0.04)", median(p.rho, -0.075, -0.04), 0.67623},
+      {"vx(-0.075,-0.04)", median(p.vx, -0.075, -0.04), 0.63721},
+      {"By(-0.075,-0.04)", median(p.By, -0.075, -0.04), 2.1 * c},
+      {"rho(0.01,0.045)", median(p.rho, 0.01, 0.045), 0.6962},
+      {"P(0.01,0.13)", median(p.P, 0.01, 0.13), 0.516},
+      {"vx(0.01,0.13)", median(p.vx, 0.01, 0.13), 0.600},
+      {"vy(0.01,0.13)", median(p.vy, 0.01, 0.13), -1.584},
+      {"By(0.01,0.13)", median(p.By, 0.01, 0.13), -1.9 * c},
+      {"rho(0.08,0.13)", median(p.rho, 0.08, 0.13), 0.2352},
+      {"rho(0.17,0.31)", median(p.rho, 0.17, 0.31), 0.117},
+      {"By(0.17,0.31)", median(p.By, 0.17, 0.31), -3.25 * c},
+  };
 }
 
 }  // namespace mote::problems

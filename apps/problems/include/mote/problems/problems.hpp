@@ -74,6 +74,22 @@ double alfvenwave_error(const Solver& s, const config::Scene& sc);
 // ORSZAGTANG (2D, or a 3D slab with setup.nz layers; MHD): the Orszag-Tang vortex.
 app::AppSpec orszagtang_spec();
 
+// BRIOWU (1.5D MHD shock tube, gamma = 2, t = 0.1): the profile sorted in x, L1 distances over
+// |x| <= 0.5 from a reference profile (rho, P, vx, vy, By), and plateau medians against the
+// tabulated standard solution.
+struct BrioWuProfile {
+  std::vector<double> x, rho, P, vx, vy, By;
+};
+struct BrioWuPlateau {
+  std::string name;
+  double measured, expected;
+};
+app::AppSpec briowu_spec();
+BrioWuProfile briowu_profile(const Solver& s);
+BrioWuProfile briowu_read(const std::string& csv_path);
+std::vector<double> briowu_l1(const BrioWuProfile& p, const BrioWuProfile& ref);
+std::vector<BrioWuPlateau> briowu_plateaus(const BrioWuProfile& p);
+
 // DIVBLOB (2D, MHD): a blob of div B != 0 advected at v = (1, 1) (Dedner et al. 2002; TP2012);
 // divb_energy: the divergence energy sum_a (m_a/rho_a) (h_a div B_a)^2 / 2.
 app::AppSpec divblob_spec();
