@@ -148,6 +148,64 @@ TEST_P(MhdTest, BrioWuAgainstReferenceAndPlateaus) {
   EXPECT_LT(l1[1][0], 0.012);
 }
 
+// Non-ideal MHD on the 1.5D field B_y = A sin(2 pi x) (mote-mhdwave), ideal dissipation off.
+struct WaveRun {
+  double amplitude, exact;
+  long long nderivs, substeps;
+};
+WaveRun wave(const std::vector<std::string>& more, const ExecutionSpace& ex) {
+  std::vector<std::string> ov = {"mhd.resistivity=none"};
+  ov.insert(ov.end(), more.begin(), more.end());
+  auto r = app::run_in_memory(problems::mhdwave_spec(), ov, ex);
+  return {problems::mhdwave_amplitude(*r.solver), problems::mhdwave_exact(r.scene, r.solver->mhd(), r.solver->time()),
+          r.solver->nderivs(), r.solver->sts_substeps()};
+}
+
+// Ohmic diffusion of the profile (B_x = 0): A exp(-eta k^2 t), the rate within 1 %.
+TEST_P(MhdTest, OhmicDecayOfAFieldProfile) {
+  const WaveRun w = wave({"setup.Bx=0", "mhd.eta_ohm=0.02", "run.tmax=0.5"}, ex);
+  const double k2t = 4 * M_PI * M_PI * 0.02 * 0.5;  // eta k^2 t
+  const double rate_err = std::log(w.exact / w.amplitude) / k2t;
+  std::printf("ohmic decay: amplitude %.6g, analytic %.6g, relative rate error %.2e\n", w.amplitude, w.exact, rate_err);
+  EXPECT_LT(std::fabs(rate_err), 0.01);
+}
+
+// Ambipolar diffusion in the strong-coupling form (eta_A = B^2/(gamma_AD rho_i rho) = 0.02)
+// damps the standing Alfven wave at g = eta_A k^2 / 2: the measured rate within 2 % of it.
+TEST_P(MhdTest, AmbipolarDampsTheAlfvenWave) {
+  const WaveRun w = wave({"mhd.gamma_ad=50", "mhd.rho_ion=1", "run.tmax=1"}, ex);
+  const double g = 0.5 * 0.02 * 4 * M_PI * M_PI;
+  const double rate_err = std::log(w.exact / w.amplitude) / (g * 1.0);
+  std::printf("ambipolar wave: amplitude %.6g, analytic %.6g, relative damping-rate error %.2e\n", w.amplitude, w.exact, rate_err);
+  EXPECT_LT(std::fabs(rate_err), 0.02);
+}
+
+// The Hall term splits the standing wave into the whistler and ion-cyclotron branches
+// (w = -d +- sqrt(k^2 v_A^2 + d^2), d = eta_H k^2 / 2); at t = 0.6 the amplitude is within 2 % of A
+// of that solution, far from the ideal cos(k v_A t).
+TEST_P(MhdTest, HallSplitsTheAlfvenWave) {
+  const WaveRun w = wave({"mhd.eta_hall=0.05", "run.tmax=0.6", "setup.nx=64"}, ex);
+  const double A = 1e-3, ideal = A * std::cos(2 * M_PI * 0.6);
+  std::printf("hall wave: amplitude %.6g, analytic %.6g, ideal %.6g\n", w.amplitude, w.exact, ideal);
+  EXPECT_NEAR(w.amplitude, w.exact, 0.02 * A);
+  EXPECT_GT(std::fabs(w.exact - ideal), 0.1 * A);
+}
+
+// Super-time-stepping the Ohmic term gives the explicit answer within 1 % at several times fewer
+// evaluations (a full derivative evaluation or an STS substep each count one).
+TEST_P(MhdTest, SuperTimeSteppingMatchesExplicitSteps) {
+  const std::vector<std::string> ov = {"setup.Bx=0", "mhd.eta_ohm=0.2", "run.tmax=0.05"};
+  const WaveRun e = wave(ov, ex);
+  std::vector<std::string> o2 = ov;
+  o2.push_back("mhd.sts=true");
+  const WaveRun s = wave(o2, ex);
+  const long long ne = e.nderivs + e.substeps, ns = s.nderivs + s.substeps;
+  std::printf("STS: explicit %.6g in %lld evaluations, STS %.6g in %lld (%lld steps + %lld substeps), analytic %.6g\n",
+              e.amplitude, ne, s.amplitude, ns, s.nderivs, s.substeps, e.exact);
+  EXPECT_NEAR(s.amplitude, e.amplitude, 0.01 * std::fabs(e.amplitude));
+  EXPECT_LT(3 * ns, ne);
+}
+
 // Every space gives the serial bits (Orszag-Tang, 10 steps, with resistivity switch and cleaning).
 TEST_P(MhdTest, BitIdenticalToSerial) {
   const std::vector<std::string> ov = {"setup.nx=24", "run.nmax=10"};

@@ -80,6 +80,11 @@ class HydroSolver final : public Solver {
       f_.Bpred = ps_.add_field({"Bpred", 3, false, false});
       f_.psipred = ps_.add_field({"psipred", 1, false, false});
       f_.cfast = ps_.add_field({"cfast", 1, false, false});
+      if (mhd_.nonideal()) {
+        f_.etaO = ps_.add_field({"eta_OR", 1, true, false});
+        f_.etaH = ps_.add_field({"eta_HE", 1, true, false});
+        f_.etaA = ps_.add_field({"eta_AD", 1, true, false});
+      }
     }
     if (dust_.two_fluid()) {
       f_.tstop = ps_.add_field({"tstop", 1, true, false});  // smallest pair stopping time
@@ -286,6 +291,7 @@ class HydroSolver final : public Solver {
     copy_predictor(hdt);
     derivs(dt);
     kick(hdt);
+    if (mhd_.enabled && mhd_.sts && mhd_.parabolic()) super_time_step(dt);  // operator split
     time_ += dt;
     ++nsteps_;
     accrete();
@@ -953,9 +959,136 @@ class HydroSolver final : public Solver {
     });
     // the switch of the next evaluation (read by every pair of this one, so written after it)
     std::copy(alpha_new_.begin(), alpha_new_.end(), ps_.data(f_.alphaB));
+    // non-ideal terms: J on every particle first, then -curl E (Hall always; Ohmic and
+    // ambipolar here unless they are super-time-stepped)
+    if (mhd_.nonideal()) {
+      nonideal_coefficients(f_.Bpred);
+      current_density(f_.Bpred);
+      Real* dB[3] = {ps_.data(f_.dB, 0), ps_.data(f_.dB, 1), ps_.data(f_.dB, 2)};
+      nonideal_rates(f_.Bpred, !mhd_.sts, true, dB, f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr, false);
+    }
+  }
+
+  // eta_O, eta_H, eta_A per particle: constants, or the strong-coupling ambipolar form
+  // eta_A = |B|^2 / (gamma_AD rho_i rho)
+  void nonideal_coefficients(FieldRef Bf) {
+    const std::size_t n = ps_.size();
+    const Real* B[3] = {ps_.data(Bf, 0), ps_.data(Bf, 1), ps_.data(Bf, 2)};
+    const Real* rho = ps_.data(f_.rho);
+    Real *eo = ps_.data(f_.etaO), *eh = ps_.data(f_.etaH), *ea = ps_.data(f_.etaA);
+    const MhdParams p = mhd_;
+    parallel_for(ex_, "mhd::eta", n, [=](std::size_t i) {
+      eo[i] = p.eta_ohm;
+      eh[i] = p.eta_hall;
+      const Real b2 = B[0][i] * B[0][i] + B[1][i] * B[1][i] + B[2][i] * B[2][i];
+      ea[i] = p.gamma_ad > 0 ? b2 / (p.gamma_ad * p.rho_ion * rho[i]) : p.eta_ad;
+    });
+  }
+
+  void current_density(FieldRef Bf) {
+    visit_kernel(p_.kernel, [&](auto kern) {
+      CurlBFunctor<D, decltype(kern)> fn;
+      for (int d = 0; d < D; ++d) fn.x[d] = ps_.data(f_.x, d);
+      for (int i = 0; i < 3; ++i) {
+        fn.B[i] = ps_.data(Bf, i);
+        fn.J[i] = ps_.data(f_.curlB, i);
+      }
+      fn.m = ps_.data(f_.m);
+      fn.h = ps_.data(f_.h);
+      fn.rho = ps_.data(f_.rho);
+      fn.omega = ps_.data(f_.omega);
+      fn.off = list_.offsets();
+      fn.nbr = list_.indices();
+      fn.box = box_;
+      fn.type = types();
+      fn.ngas = ngas_;
+      parallel_for(ex_, "mhd::current", ps_.size(), fn);
+    });
+  }
+
+  void nonideal_rates(FieldRef Bf, bool ohm_ad, bool hall, Real* const dB[3], Real* dudt, bool assign) {
+    visit_kernel(p_.kernel, [&](auto kern) {
+      NonIdealFunctor<D, decltype(kern)> fn;
+      for (int d = 0; d < D; ++d) fn.x[d] = ps_.data(f_.x, d);
+      for (int i = 0; i < 3; ++i) {
+        fn.B[i] = ps_.data(Bf, i);
+        fn.J[i] = ps_.data(f_.curlB, i);
+        fn.dB[i] = dB[i];
+      }
+      fn.eta[0] = ps_.data(f_.etaO);
+      fn.eta[1] = ps_.data(f_.etaH);
+      fn.eta[2] = ps_.data(f_.etaA);
+      fn.ohm_ad = ohm_ad;
+      fn.hall = hall;
+      fn.m = ps_.data(f_.m);
+      fn.h = ps_.data(f_.h);
+      fn.rho = ps_.data(f_.rho);
+      fn.omega = ps_.data(f_.omega);
+      fn.off = list_.offsets();
+      fn.nbr = list_.indices();
+      fn.box = box_;
+      fn.type = types();
+      fn.ngas = ngas_;
+      fn.dudt = dudt;
+      fn.assign = assign;
+      parallel_for(ex_, "mhd::nonideal", ps_.size(), fn);
+    });
+  }
+
+  // The explicit step of the parabolic non-ideal terms, min_a c h_a^2 / (eta_O + eta_A)_a.
+  double parabolic_timestep() const {
+    const Real* h = ps_.data(f_.h);
+    const Real *eo = ps_.data(f_.etaO), *ea = ps_.data(f_.etaA);
+    const double c = mhd_.c_nonideal;
+    return parallel_reduce<Min<double>>(ex_, "mhd::timestep", ps_.size(), [=](std::size_t i, double& s) {
+      const double eta = double(eo[i]) + ea[i];
+      if (eta > 0) s = std::min(s, c * double(h[i]) * h[i] / eta);
+    });
+  }
+
+  // Super-time-stepping of the Ohmic and ambipolar terms over dt (Alexiades, Amiez & Gremaud
+  // 1996; PHYSICS.md section 6): N substeps tau_j = dt_par / ((nu - 1) cos((2j - 1) pi / (2N)) + nu + 1)
+  // whose sum, dt_par N / (2 sqrt nu) [(1 + sqrt nu)^2N - (1 - sqrt nu)^2N] / [(1 + sqrt nu)^2N + (1 - sqrt nu)^2N],
+  // is the first that reaches dt (dt_par is then scaled so the sum is dt exactly); each substep
+  // takes J and -curl E of the current field (two neighbour passes) at fixed positions and h.
+  void super_time_step(double dt) {
+    const std::size_t n = ps_.size();
+    nonideal_coefficients(f_.B);
+    const double dtp = parabolic_timestep();
+    const double nu = mhd_.sts_nu, snu = std::sqrt(nu);
+    auto total = [&](int N) {
+      const double a = std::pow(1 + snu, 2 * N), b = std::pow(1 - snu, 2 * N);
+      return dtp * N / (2 * snu) * (a - b) / (a + b);
+    };
+    int N = 1;
+    while (total(N) < dt && N < 1000) ++N;
+    const double scale = dt / total(N);
+    sts_dB_.resize(3 * n);
+    sts_du_.resize(n);
+    Real* dB[3] = {sts_dB_.data(), sts_dB_.data() + n, sts_dB_.data() + 2 * n};
+    Real* du = f_.u.valid() ? sts_du_.data() : nullptr;
+    const double pi = 3.141592653589793;
+    for (int j = 1; j <= N; ++j) {
+      const double tau = N == 1 ? dt : dtp * scale / ((nu - 1) * std::cos((2 * j - 1) * pi / (2 * N)) + nu + 1);
+      if (j > 1) nonideal_coefficients(f_.B);
+      current_density(f_.B);
+      nonideal_rates(f_.B, true, false, dB, du, true);
+      const Real t = Real(tau);
+      for (int c = 0; c < 3; ++c) {
+        Real* B = ps_.data(f_.B, c);
+        const Real* d = dB[c];
+        parallel_for(ex_, "mhd::sts", n, [=](std::size_t i) { B[i] += t * d[i]; });
+      }
+      if (du) {
+        Real* u = ps_.data(f_.u);
+        parallel_for(ex_, "mhd::sts", n, [=](std::size_t i) { u[i] += t * du[i]; });
+      }
+      ++sts_substeps_;
+    }
   }
 
   void derivs(double dt) {
+    ++nderivs_;
     divv_new_.resize(ps_.size());
     if (!list_valid()) rebuild();
     density();
@@ -1037,6 +1170,16 @@ class HydroSolver final : public Solver {
                                                         [=](std::size_t i, double& s) { s = std::min(s, double(ts[i])); });
       dt = std::min(dt, double(dust_.c_drag) * tsmin);
     }
+    if (mhd_.enabled && mhd_.nonideal()) {
+      // dt < c h^2 / eta: Hall always, Ohmic and ambipolar unless super-time-stepped
+      const Real *eo = ps_.data(f_.etaO), *eh = ps_.data(f_.etaH), *ea = ps_.data(f_.etaA);
+      const bool par = !mhd_.sts;
+      const double c = mhd_.c_nonideal;
+      dt = std::min(dt, parallel_reduce<Min<double>>(ex_, "mhd::timestep", n, [=](std::size_t i, double& s) {
+        const double eta = std::fabs(double(eh[i])) + (par ? double(eo[i]) + ea[i] : 0.0);
+        if (eta > 0) s = std::min(s, c * double(h[i]) * h[i] / eta);
+      }));
+    }
     if (dust_.diffuses()) {
       const double dtd = diffusion_timestep();
       if (dtd < dt) ++validity_.steps_diffusion_limited;
@@ -1081,7 +1224,7 @@ class HydroSolver final : public Solver {
   ExternalForces ext_;
   MhdParams mhd_;
   Real ch_ = 0;  // cleaning speed of the last evaluation
-  aligned_vector<Real> alpha_new_;
+  aligned_vector<Real> alpha_new_, sts_dB_, sts_du_;
   ExecutionSpace ex_;
   bool fixed_;
   Box<D> box_;

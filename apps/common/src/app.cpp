@@ -77,6 +77,14 @@ void add_common_keys(config::Schema& s, const CommonDefaults& df) {
                {"switch", "constant", "none"});
   s.add_real("mhd.alpha_B", 1.0, "", "artificial resistivity: the constant, or the cap of the switch", at_least(0.0));
   s.add_bool("mhd.tensile_correction", true, "subtract B div B from the magnetic force (Borve et al. 2001)");
+  s.add_real("mhd.eta_ohm", 0.0, "code length^2 / code time", "non-ideal: Ohmic resistivity eta_O", at_least(0.0));
+  s.add_real("mhd.eta_hall", 0.0, "code length^2 / code time", "non-ideal: Hall coefficient eta_H (either sign)");
+  s.add_real("mhd.eta_ad", 0.0, "code length^2 / code time", "non-ideal: ambipolar diffusion eta_A (constant)", at_least(0.0));
+  s.add_real("mhd.gamma_ad", 0.0, "1 / (code density code time)", "non-ideal: strong-coupling ambipolar drag coefficient (> 0: eta_A = B^2/(gamma_AD rho_i rho), replaces mhd.eta_ad)", at_least(0.0));
+  s.add_real("mhd.rho_ion", 1.0, "code density", "non-ideal: ion density for the strong-coupling ambipolar form", above(0.0));
+  s.add_real("mhd.c_nonideal", 0.15915494309189535, "", "non-ideal time step: dt < c h^2 / eta", above(0.0), at_most(1.0));
+  s.add_bool("mhd.sts", false, "non-ideal: Ohmic and ambipolar terms by super-time-stepping (Alexiades et al. 1996)");
+  s.add_real("mhd.sts_nu", 0.01, "", "super-time-stepping damping parameter nu", above(0.0), at_most(1.0));
   s.add_real_list("external.gravity", {0.0, 0.0, 0.0}, "code acceleration", "uniform gravity vector", 3, 3);
   s.add_real("external.point_mass", 0.0, "G M (code units)", "point mass at external.centre (0: none)", at_least(0.0));
   s.add_real("external.softening", 0.0, "code length", "point-mass softening", at_least(0.0));
@@ -155,6 +163,14 @@ SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
   c.mhd.resistivity = rs == "none" ? Resistivity::None : rs == "constant" ? Resistivity::Constant : Resistivity::Switch;
   c.mhd.alpha_B = sc.get_real("mhd.alpha_B");
   c.mhd.tensile_correction = sc.get_bool("mhd.tensile_correction");
+  c.mhd.eta_ohm = sc.get_real("mhd.eta_ohm");
+  c.mhd.eta_hall = sc.get_real("mhd.eta_hall");
+  c.mhd.eta_ad = sc.get_real("mhd.eta_ad");
+  c.mhd.gamma_ad = sc.get_real("mhd.gamma_ad");
+  c.mhd.rho_ion = sc.get_real("mhd.rho_ion");
+  c.mhd.c_nonideal = sc.get_real("mhd.c_nonideal");
+  c.mhd.sts = sc.get_bool("mhd.sts");
+  c.mhd.sts_nu = sc.get_real("mhd.sts_nu");
   if (c.mhd.enabled && c.dust.one_fluid())
     throw config::ConfigError(sc.source() + ": key 'dust.method' = " + dm +
                               " with mhd.enabled: the one-fluid dust methods do not carry the Lorentz force on the gas yet; use dust.method = two_fluid");

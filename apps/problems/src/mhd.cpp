@@ -226,6 +226,82 @@ double divb_energy(const Solver& solver) {
   return e;
 }
 
+app::AppSpec mhdwave_spec() {
+  app::AppSpec spec;
+  spec.name = "mote-mhdwave";
+  spec.description = "1.5D linear field B_y = A sin(2 pi x): a standing Alfven wave along B_x (damped by non-ideal terms), or Ohmic/ambipolar decay at B_x = 0";
+  spec.defaults.tmax = 2.0;
+  spec.defaults.dtout = 1.0;
+  spec.defaults.alpha = 0.0;
+  spec.defaults.alpha_u = 0.0;
+  spec.defaults.eos = "isothermal";
+  spec.defaults.kernel = "M6";
+  spec.defaults.tol_h = 1e-10;
+  spec.defaults.mhd = true;
+  spec.add_keys = [](config::Schema& s) {
+    s.add_int("setup.nx", 128, "particles per wavelength", "resolution (one wavelength, periodic)", 8);
+    s.add_real("setup.Bx", 1.0, "code field", "the uniform field along x (v_A = B_x at rho = 1; 0: pure diffusion)", config::at_least(0.0));
+    s.add_real("setup.amplitude", 1e-3, "code field", "amplitude A of B_y", above(0.0));
+  };
+  spec.configure = [](const config::Scene& sc) {
+    SolverConfig c = app::solver_config_from_scene(sc, 1);
+    c.box_lo = {0.0};
+    c.box_hi = {1.0};
+    c.periodic = {true};
+    return c;
+  };
+  spec.setup = [](Solver& s, const config::Scene& sc) {
+    if (!s.mhd().enabled) throw config::ConfigError(sc.source() + ": key 'mhd.enabled' must be true for mote-mhdwave");
+    const double dx = 1.0 / sc.get_int("setup.nx");
+    app::add_particles(s, app::cubic_lattice(1, {0.0}, {1.0}, dx), dx, s.params().hfact * dx);
+    ParticleSet& ps = s.particles();
+    const HydroFields& f = s.fields();
+    const double Bx = sc.get_real("setup.Bx"), A = sc.get_real("setup.amplitude");
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      ps.data(f.B, 0)[i] = static_cast<Real>(Bx);
+      ps.data(f.B, 1)[i] = static_cast<Real>(A * std::sin(2 * pi * ps.data(f.x, 0)[i]));
+      if (f.u.valid()) ps.data(f.u)[i] = 1;
+    }
+  };
+  spec.analyse = [](Solver& s, const config::Scene& sc, const std::string&) {
+    const double a = mhdwave_amplitude(s), e = mhdwave_exact(sc, s.mhd(), s.time());
+    std::cout << "mhdwave: amplitude of B_y at t = " << s.time() << ": " << a << ", analytic " << e << " (ratio "
+              << a / e << "); " << s.nderivs() << " derivative evaluations, " << s.sts_substeps() << " STS substeps\n";
+    return 0;
+  };
+  return spec;
+}
+
+double mhdwave_amplitude(const Solver& solver) {
+  auto& s = const_cast<Solver&>(solver);
+  const ParticleSet& ps = s.particles();
+  const HydroFields& f = s.fields();
+  double a = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    a += 2 * double(ps.data(f.m)[i]) / ps.data(f.rho)[i] * ps.data(f.B, 1)[i] * std::sin(2 * pi * ps.data(f.x, 0)[i]);
+  return a;
+}
+
+// The linear solution: with v_A = B_x (rho = 1) and eta = eta_O + eta_A (both act alike on a
+// current perpendicular to B), B_y'' + eta k^2 B_y' + v_A^2 k^2 B_y = 0 for the standing wave
+// started at rest, so B_y = A e^{-g t} [cos w t - (g/w) sin w t], g = eta k^2 / 2,
+// w = sqrt(v_A^2 k^2 - g^2) (B_x = 0: pure decay, A e^{-eta k^2 t}).
+double mhdwave_exact(const config::Scene& sc, const MhdParams& p, double t) {
+  const double k = 2 * pi, A = sc.get_real("setup.amplitude"), vA = sc.get_real("setup.Bx");
+  const double eta_a = p.gamma_ad > 0 ? vA * vA / (p.gamma_ad * p.rho_ion) : p.eta_ad;
+  const double eta = p.eta_ohm + eta_a;
+  if (vA == 0) return A * std::exp(-eta * k * k * t);
+  if (p.eta_hall != 0 && eta == 0) {
+    // Hall alone: for b = B_y + i B_z, w^2 + eta_H k^2 w - k^2 v_A^2 = 0, so w = -d +- W with
+    // d = eta_H k^2 / 2, W = sqrt(k^2 v_A^2 + d^2) (the whistler and ion-cyclotron branches);
+    // started at rest, B_y = A [(W - d) cos((W - d) t) + (W + d) cos((W + d) t)] / (2 W)
+    const double d = 0.5 * p.eta_hall * k * k, W = std::sqrt(k * k * vA * vA + d * d);
+    return A * ((W - d) * std::cos((W - d) * t) + (W + d) * std::cos((W + d) * t)) / (2 * W);
+  }
+  const double g = 0.5 * eta * k * k, w = std::sqrt(vA * vA * k * k - g * g);
+  return A * std::exp(-g * t) * (std::cos(w * t) - g / w * std::sin(w * t));
+}
+
 app::AppSpec briowu_spec() {
   app::AppSpec spec;
   spec.name = "mote-briowu";

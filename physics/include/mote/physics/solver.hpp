@@ -78,6 +78,7 @@ struct HydroFields {
   // out-of-plane velocity (3 - D components, 2.5D/1.5D) and its rate and predictor; div B, curl B,
   // the resistivity switch and the fast magnetosonic speed
   FieldRef B, dB, Bpred, psi, dpsi, psipred, vout, aout, voutpred, divB, curlB, alphaB, cfast;
+  FieldRef etaO, etaH, etaA;  // non-ideal MHD coefficients per particle
 };
 
 class Solver {
@@ -120,6 +121,10 @@ class Solver {
   // Particles removed inside external.accretion_radius of the point mass, and their mass.
   long long naccreted() const { return naccreted_; }
   double accreted_mass() const { return accreted_mass_; }
+  // Derivative evaluations (one per step, plus the one of initialise()) and super-time-stepping
+  // substeps of the parabolic non-ideal MHD terms (two neighbour passes each).
+  long long nderivs() const { return nderivs_; }
+  long long sts_substeps() const { return sts_substeps_; }
 
  protected:
   double time_ = 0, dt_next_ = 0;
@@ -127,6 +132,7 @@ class Solver {
   std::size_t npairs_ = 0;
   long long naccreted_ = 0;
   double accreted_mass_ = 0;
+  long long nderivs_ = 0, sts_substeps_ = 0;
   DustValidity validity_;
 };
 

@@ -90,6 +90,13 @@ BrioWuProfile briowu_read(const std::string& csv_path);
 std::vector<double> briowu_l1(const BrioWuProfile& p, const BrioWuProfile& ref);
 std::vector<BrioWuPlateau> briowu_plateaus(const BrioWuProfile& p);
 
+// MHDWAVE (1.5D, MHD): B_y = A sin(2 pi x) on a uniform B_x, started at rest: a standing Alfven
+// wave damped by Ohmic/ambipolar diffusion, or (B_x = 0) pure decay. The sin-projection of B_y
+// and the linear analytic amplitude.
+app::AppSpec mhdwave_spec();
+double mhdwave_amplitude(const Solver& s);
+double mhdwave_exact(const config::Scene& sc, const MhdParams& p, double t);
+
 // DIVBLOB (2D, MHD): a blob of div B != 0 advected at v = (1, 1) (Dedner et al. 2002; TP2012);
 // divb_energy: the divergence energy sum_a (m_a/rho_a) (h_a div B_a)^2 / 2.
 app::AppSpec divblob_spec();

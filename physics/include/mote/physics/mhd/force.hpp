@@ -27,6 +27,140 @@
 
 namespace mote {
 
+// Non-ideal electric field E = eta_O J + eta_H J x b - eta_A (J x b) x b (b = B/|B|); the
+// parabolic (Ohmic, ambipolar) and Hall parts can be taken separately. The Joule heating
+// (eta_O J^2 + eta_A |J x b|^2) / rho is returned in q (per unit volume, before the 1/rho).
+MOTE_INLINE void nonideal_emf(const Real* J, const Real* B, Real eo, Real eh, Real ea, Real* E, Real& q) {
+  const Real b2 = B[0] * B[0] + B[1] * B[1] + B[2] * B[2];
+  const Real binv = b2 > 0 ? 1 / std::sqrt(b2) : Real(0);
+  const Real b[3] = {B[0] * binv, B[1] * binv, B[2] * binv};
+  const Real jxb[3] = {J[1] * b[2] - J[2] * b[1], J[2] * b[0] - J[0] * b[2], J[0] * b[1] - J[1] * b[0]};
+  const Real jxbxb[3] = {jxb[1] * b[2] - jxb[2] * b[1], jxb[2] * b[0] - jxb[0] * b[2], jxb[0] * b[1] - jxb[1] * b[0]};
+  for (int i = 0; i < 3; ++i) E[i] = eo * J[i] + eh * jxb[i] - ea * jxbxb[i];
+  q = eo * (J[0] * J[0] + J[1] * J[1] + J[2] * J[2]) + ea * (jxb[0] * jxb[0] + jxb[1] * jxb[1] + jxb[2] * jxb[2]);
+}
+
+// Current density J = curl B in the difference form (the first pass of the non-ideal terms,
+// which need J on both particles of a pair).
+template <int D, class K>
+struct CurlBFunctor {
+  using Kern = KernelND<K, D>;
+  const Real* x[D];
+  const Real* B[3];
+  const Real* m;
+  const Real* h;
+  const Real* rho;
+  const Real* omega;
+  const std::uint64_t* off;
+  const LocalIndex* nbr;
+  Box<D> box;
+  const std::int8_t* type = nullptr;
+  LocalIndex ngas = 0;
+  Real* J[3];
+
+  MOTE_INLINE void operator()(std::size_t a) const {
+    Real c[3] = {0, 0, 0};
+    if (!type || type[a] == 1) {
+      const Real ha = h[a], hainv = 1 / ha;
+      std::uint64_t kbeg, kend;
+      phase_range(off, nbr, a, type ? ngas : 0, true, kbeg, kend);
+      for (std::uint64_t k = kbeg; k < kend; ++k) {
+        const LocalIndex b = nbr[k];
+        if (type && type[b] != 1) continue;
+        Real dx[D], r2 = 0;
+        for (int d = 0; d < D; ++d) {
+          dx[d] = box.wrap_dx(d, x[d][a] - x[d][b]);
+          r2 += dx[d] * dx[d];
+        }
+        if (r2 >= Kern::radius * Kern::radius * ha * ha || r2 <= 0) continue;
+        const Real r = std::sqrt(r2);
+        Real rh[3] = {0, 0, 0};
+        for (int d = 0; d < D; ++d) rh[d] = dx[d] / r;
+        const Real w = m[b] * Kern::grad(r, hainv);
+        const Real dB[3] = {B[0][a] - B[0][b], B[1][a] - B[1][b], B[2][a] - B[2][b]};
+        c[0] += w * (dB[1] * rh[2] - dB[2] * rh[1]);
+        c[1] += w * (dB[2] * rh[0] - dB[0] * rh[2]);
+        c[2] += w * (dB[0] * rh[1] - dB[1] * rh[0]);
+      }
+      const Real f = 1 / (omega[a] * rho[a]);
+      for (int i = 0; i < 3; ++i) c[i] *= f;
+    }
+    for (int i = 0; i < 3; ++i) J[i][a] = c[i];
+  }
+};
+
+// The non-ideal terms alone, dB_a/dt = rho_a sum_b m_b [E_a/(Omega_a rho_a^2) F_a + E_b/(Omega_b rho_b^2) F_b] x r_hat
+// (= -curl E in the symmetric form) and the heating du_a/dt = q_a / rho_a; written (not added) to
+// dB and dudt when `assign`, added otherwise. Used inside the MHD loop and alone in the
+// super-time-stepping substeps (parabolic terms only).
+template <int D, class K>
+struct NonIdealFunctor {
+  using Kern = KernelND<K, D>;
+  const Real* x[D];
+  const Real* B[3];
+  const Real* J[3];
+  const Real* m;
+  const Real* h;
+  const Real* rho;
+  const Real* omega;
+  const Real* eta[3];  // per particle eta_O, eta_H, eta_A
+  bool ohm_ad = true, hall = true;
+  const std::uint64_t* off;
+  const LocalIndex* nbr;
+  Box<D> box;
+  const std::int8_t* type = nullptr;
+  LocalIndex ngas = 0;
+  Real* dB[3];
+  Real* dudt = nullptr;
+  bool assign = false;
+
+  MOTE_INLINE void emf(std::size_t i, Real* E, Real& q) const {
+    const Real Ji[3] = {J[0][i], J[1][i], J[2][i]}, Bi[3] = {B[0][i], B[1][i], B[2][i]};
+    nonideal_emf(Ji, Bi, ohm_ad ? eta[0][i] : Real(0), hall ? eta[1][i] : Real(0), ohm_ad ? eta[2][i] : Real(0), E, q);
+  }
+
+  MOTE_INLINE void operator()(std::size_t a) const {
+    Real s[3] = {0, 0, 0}, qa = 0;
+    if (!type || type[a] == 1) {
+      const Real ha = h[a], hainv = 1 / ha;
+      Real Ea[3];
+      emf(a, Ea, qa);
+      const Real ra = 1 / (omega[a] * rho[a] * rho[a]);
+      std::uint64_t kbeg, kend;
+      phase_range(off, nbr, a, type ? ngas : 0, true, kbeg, kend);
+      for (std::uint64_t k = kbeg; k < kend; ++k) {
+        const LocalIndex b = nbr[k];
+        if (type && type[b] != 1) continue;
+        const Real hb = h[b];
+        Real dx[D], r2 = 0;
+        for (int d = 0; d < D; ++d) {
+          dx[d] = box.wrap_dx(d, x[d][a] - x[d][b]);
+          r2 += dx[d] * dx[d];
+        }
+        const Real hmax = ha > hb ? ha : hb;
+        if (r2 >= Kern::radius * Kern::radius * hmax * hmax || r2 <= 0) continue;
+        const Real r = std::sqrt(r2);
+        Real rh[3] = {0, 0, 0};
+        for (int d = 0; d < D; ++d) rh[d] = dx[d] / r;
+        const Real Fa = r < Kern::radius * ha ? Kern::grad(r, hainv) : Real(0);
+        const Real Fb = r < Kern::radius * hb ? Kern::grad(r, 1 / hb) : Real(0);
+        Real Eb[3], qb;
+        emf(b, Eb, qb);
+        const Real rb = 1 / (omega[b] * rho[b] * rho[b]);
+        Real Ebar[3];
+        for (int i = 0; i < 3; ++i) Ebar[i] = m[b] * (Ea[i] * ra * Fa + Eb[i] * rb * Fb);
+        s[0] += Ebar[1] * rh[2] - Ebar[2] * rh[1];
+        s[1] += Ebar[2] * rh[0] - Ebar[0] * rh[2];
+        s[2] += Ebar[0] * rh[1] - Ebar[1] * rh[0];
+      }
+      for (int i = 0; i < 3; ++i) s[i] *= rho[a];
+      qa /= rho[a];
+    }
+    for (int i = 0; i < 3; ++i) dB[i][a] = assign ? s[i] : dB[i][a] + s[i];
+    if (dudt) dudt[a] = assign ? qa : dudt[a] + qa;
+  }
+};
+
 template <int D, class K>
 struct MhdForceFunctor {
   using Kern = KernelND<K, D>;

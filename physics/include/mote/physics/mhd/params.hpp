@@ -18,6 +18,17 @@ struct MhdParams {
   Real overclean = 1;              // c_h = overclean * max_a c_fast,a
   Resistivity resistivity = Resistivity::Switch;
   Real alpha_B = 1;                // constant alpha_B, or the cap of the switch alpha_B = min(h |grad B| / |B|, alpha_B)
+  // Non-ideal MHD (Wurster, Price & Ayliffe 2014): E = eta_O J + eta_H J x b - eta_A (J x b) x b,
+  // b = B/|B|, dB/dt -= curl E; constant coefficients, or the strong-coupling ambipolar form
+  // eta_A = |B|^2 / (gamma_AD rho_i rho) where gamma_AD > 0.
+  Real eta_ohm = 0, eta_hall = 0, eta_ad = 0;
+  Real gamma_ad = 0, rho_ion = 1;
+  Real c_nonideal = Real(0.15915494309189535);  // dt < c h^2 / eta (1/(2 pi))
+  bool sts = false;  // Ohmic and ambipolar terms by super-time-stepping (Alexiades et al. 1996)
+  Real sts_nu = Real(0.01);  // STS damping parameter nu
+
+  bool nonideal() const { return eta_ohm != 0 || eta_hall != 0 || eta_ad != 0 || gamma_ad > 0; }
+  bool parabolic() const { return eta_ohm != 0 || eta_ad != 0 || gamma_ad > 0; }
 };
 
 }  // namespace mote
