@@ -206,6 +206,47 @@ TEST_P(MhdTest, SuperTimeSteppingMatchesExplicitSteps) {
   EXPECT_LT(3 * ns, ne);
 }
 
+// Dust with the field (a 2D slab so that B_y, v_y and the dust drag are in the plane): with
+// dust-to-gas 1 and strong drag the Alfven wave travels at B_x / sqrt(rho_g + rho_d), so the
+// standing wave's B_y at t = 0.5 is A cos(2 pi 0.5 / sqrt 2) = -0.606 A instead of the gas-only
+// -A. The full one fluid and the heavy fluid (t_s = 1e-3) give that within 2 % of A; at t_s = 0.01
+// two-fluid (dust particles) and the one fluid agree within 5 % of A.
+TEST_P(MhdTest, DustyAlfvenWaveSlowsToTheMixtureSpeed) {
+  auto amp = [&](const std::string& method, const std::string& ts) {
+    const std::vector<std::string> ov = {"setup.dim=2", "setup.nx=64", "mhd.resistivity=none", "setup.dust_to_gas=1",
+                                         "run.tmax=0.5", "dust.method=" + method, "dust.ts=" + ts};
+    auto r = app::run_in_memory(problems::mhdwave_spec(), ov, ex);
+    return problems::mhdwave_amplitude(*r.solver);
+  };
+  const double A = 1e-3, tight = A * std::cos(M_PI / std::sqrt(2.0));
+  const double one = amp("one_fluid", "0.001"), heavy = amp("heavy", "0.001");
+  const double one2 = amp("one_fluid", "0.01"), two2 = amp("two_fluid", "0.01");
+  std::printf("dusty alfven wave: tight coupling %.4g; one_fluid %.4g, heavy %.4g (t_s 1e-3); one_fluid %.4g, two_fluid %.4g (t_s 0.01)\n",
+              tight, one, heavy, one2, two2);
+  EXPECT_NEAR(one, tight, 0.02 * A);
+  EXPECT_NEAR(heavy, tight, 0.02 * A);
+  EXPECT_NEAR(two2, one2, 0.05 * A);
+  EXPECT_GT(std::fabs(two2 + A), 0.3 * A);  // far from the gas-only wave
+}
+
+// MHD rotor (2D, 50 per unit length): runs to t = 0.15 with the field wound up (magnetic energy
+// up 5-20 %), mean h|div B|/|B| below 1e-2 and max below 0.2, total energy within 1 %.
+TEST_P(MhdTest, RotorRunsStably) {
+  auto start = app::run_in_memory(problems::rotor_spec(), {"setup.nx=50", "run.tmax=0"}, ex);
+  const Diagnostics d0 = start.solver->diagnostics();
+  auto run = app::run_in_memory(problems::rotor_spec(), {"setup.nx=50"}, ex);
+  ASSERT_NEAR(run.solver->time(), 0.15, 1e-12);
+  EXPECT_NO_THROW(run.solver->check_finite());
+  const Diagnostics d = run.solver->diagnostics();
+  std::printf("rotor: magnetic energy %.4g -> %.4g, h|div B|/|B| mean %.3g max %.3g, energy %.6g -> %.6g\n", d0.emag, d.emag,
+              d.divb_mean, d.divb_max, d0.etot, d.etot);
+  EXPECT_GT(d.emag, 1.05 * d0.emag);
+  EXPECT_LT(d.emag, 1.2 * d0.emag);
+  EXPECT_LT(d.divb_mean, 1e-2);
+  EXPECT_LT(d.divb_max, 0.2);
+  EXPECT_NEAR(d.etot, d0.etot, 0.01 * d0.etot);
+}
+
 // Every space gives the serial bits (Orszag-Tang, 10 steps, with resistivity switch and cleaning).
 TEST_P(MhdTest, BitIdenticalToSerial) {
   const std::vector<std::string> ov = {"setup.nx=24", "run.nmax=10"};

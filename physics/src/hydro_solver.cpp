@@ -955,6 +955,13 @@ class HydroSolver final : public Solver {
       fn.divB = ps_.data(f_.divB);
       fn.alpha_out = alpha_new_.data();
       fn.dudt = f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr;
+      if (dust_.full_one_fluid()) {
+        fn.eps = ps_.data(f_.eps);
+        for (int d = 0; d < D; ++d) {
+          fn.deltav[d] = ps_.data(f_.deltavpred, d);
+          fn.ddeltav[d] = ps_.data(f_.ddeltav, d);
+        }
+      }
       parallel_for(ex_, "mhd::force", n, fn);
     });
     // the switch of the next evaluation (read by every pair of this one, so written after it)

@@ -171,9 +171,9 @@ SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
   c.mhd.c_nonideal = sc.get_real("mhd.c_nonideal");
   c.mhd.sts = sc.get_bool("mhd.sts");
   c.mhd.sts_nu = sc.get_real("mhd.sts_nu");
-  if (c.mhd.enabled && c.dust.one_fluid())
-    throw config::ConfigError(sc.source() + ": key 'dust.method' = " + dm +
-                              " with mhd.enabled: the one-fluid dust methods do not carry the Lorentz force on the gas yet; use dust.method = two_fluid");
+  if (c.mhd.enabled && c.dust.diffuses())
+    throw config::ConfigError(sc.source() + ": key 'dust.method' = tva with mhd.enabled: the terminal velocity would need the "
+                              "Lorentz force on the gas; use dust.method = one_fluid, heavy or two_fluid");
   const auto g = sc.get_real_list("external.gravity");
   for (int d = 0; d < 3; ++d) c.external.g[d] = static_cast<Real>(g[d]);
   c.external.uniform = g[0] != 0 || g[1] != 0 || g[2] != 0;

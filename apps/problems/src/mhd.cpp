@@ -167,6 +167,60 @@ app::AppSpec orszagtang_spec() {
   return spec;
 }
 
+app::AppSpec rotor_spec() {
+  app::AppSpec spec;
+  spec.name = "mote-rotor";
+  spec.description = "MHD rotor (Balsara & Spicer 1999): a dense disc spinning in a magnetised medium, 2D periodic [-0.5, 0.5]^2";
+  spec.defaults.tmax = 0.15;
+  spec.defaults.dtout = 0.05;
+  spec.defaults.gamma = 1.4;
+  spec.defaults.mhd = true;
+  spec.defaults.mhd_sigma = 0.3;
+  spec.add_keys = [](config::Schema& s) {
+    s.add_int("setup.nx", 100, "particles per unit length", "resolution of the ambient medium (the disc: sqrt(10) times finer)", 8);
+  };
+  spec.configure = [](const config::Scene& sc) {
+    SolverConfig c = app::solver_config_from_scene(sc, 2);
+    c.box_lo = {-0.5, -0.5};
+    c.box_hi = {0.5, 0.5};
+    c.periodic = {true, true};
+    return c;
+  };
+  // rho = 10 and solid rotation (v = 2 at r = 0.1) inside r = 0.1, rho = 1 at rest outside, P = 1,
+  // B_x = 5/sqrt(4 pi); equal-mass particles, the disc on a lattice sqrt(10) times finer.
+  spec.setup = [](Solver& s, const config::Scene& sc) {
+    if (!s.mhd().enabled) throw config::ConfigError(sc.source() + ": key 'mhd.enabled' must be true for mote-rotor");
+    const double dx = 1.0 / sc.get_int("setup.nx"), r0 = 0.1, mass = dx * dx;
+    std::vector<std::vector<double>> outer, inner;
+    for (const auto& p : app::cubic_lattice(2, s.box_lo(), s.box_hi(), dx))
+      if (p[0] * p[0] + p[1] * p[1] >= r0 * r0) outer.push_back(p);
+    const double di = dx / std::sqrt(10.0);
+    for (const auto& p : app::cubic_lattice(2, {-r0, -r0}, {r0, r0}, di))
+      if (p[0] * p[0] + p[1] * p[1] < r0 * r0) inner.push_back(p);
+    const double hf = s.params().hfact;
+    app::add_particles(s, outer, mass, hf * dx);
+    app::add_particles(s, inner, mass, hf * di);
+    ParticleSet& ps = s.particles();
+    const HydroFields& f = s.fields();
+    const double gam = s.params().gamma, B0 = 5 / std::sqrt(4 * pi), omega = 2 / r0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const double x = ps.data(f.x, 0)[i], y = ps.data(f.x, 1)[i];
+      const bool in = i >= outer.size();
+      ps.data(f.v, 0)[i] = static_cast<Real>(in ? -omega * y : 0.0);
+      ps.data(f.v, 1)[i] = static_cast<Real>(in ? omega * x : 0.0);
+      ps.data(f.B, 0)[i] = static_cast<Real>(B0);
+      if (f.u.valid()) ps.data(f.u)[i] = static_cast<Real>(1.0 / ((gam - 1) * (in ? 10.0 : 1.0)));
+    }
+  };
+  spec.analyse = [](Solver& s, const config::Scene&, const std::string&) {
+    const Diagnostics d = s.diagnostics();
+    std::cout << "rotor: t = " << s.time() << ", h|div B|/|B| mean " << d.divb_mean << " max " << d.divb_max
+              << ", magnetic energy " << d.emag << ", total energy " << d.etot << "\n";
+    return 0;
+  };
+  return spec;
+}
+
 app::AppSpec divblob_spec() {
   app::AppSpec spec;
   spec.name = "mote-divblob";
@@ -240,24 +294,32 @@ app::AppSpec mhdwave_spec() {
   spec.defaults.mhd = true;
   spec.add_keys = [](config::Schema& s) {
     s.add_int("setup.nx", 128, "particles per wavelength", "resolution (one wavelength, periodic)", 8);
+    s.add_int("setup.dim", 1, "", "1: B_y and v_y out of the line (1.5D); 2: a slab 8 particles thick, B_y and v_y in the plane (so drag and Delta v act on them)", 1, 2);
     s.add_real("setup.Bx", 1.0, "code field", "the uniform field along x (v_A = B_x at rho = 1; 0: pure diffusion)", config::at_least(0.0));
     s.add_real("setup.amplitude", 1e-3, "code field", "amplitude A of B_y", above(0.0));
+    s.add_real("setup.dust_to_gas", 0.0, "", "dust-to-gas ratio (with a dust method; gas density 1)", config::at_least(0.0));
   };
   spec.configure = [](const config::Scene& sc) {
-    SolverConfig c = app::solver_config_from_scene(sc, 1);
-    c.box_lo = {0.0};
-    c.box_hi = {1.0};
-    c.periodic = {true};
+    const int dim = static_cast<int>(sc.get_int("setup.dim"));
+    SolverConfig c = app::solver_config_from_scene(sc, dim);
+    c.box_lo = {0.0, 0.0};
+    c.box_hi = {1.0, 8.0 / sc.get_int("setup.nx")};
+    c.periodic = {true, true};
     return c;
   };
   spec.setup = [](Solver& s, const config::Scene& sc) {
     if (!s.mhd().enabled) throw config::ConfigError(sc.source() + ": key 'mhd.enabled' must be true for mote-mhdwave");
-    const double dx = 1.0 / sc.get_int("setup.nx");
-    app::add_particles(s, app::cubic_lattice(1, {0.0}, {1.0}, dx), dx, s.params().hfact * dx);
+    const int dim = s.dim();
+    const double dx = 1.0 / sc.get_int("setup.nx"), d2g = sc.get_real("setup.dust_to_gas"), vol = std::pow(dx, dim);
+    const bool one = s.dust().one_fluid(), two = s.dust().two_fluid();
+    app::add_particles(s, app::cubic_lattice(dim, s.box_lo(), s.box_hi(), dx), (one ? 1 + d2g : 1.0) * vol, s.params().hfact * dx);
+    if (two && d2g > 0) app::add_dust_lattice(s, s.box_lo(), s.box_hi(), dx, d2g * vol, s.params().hfact * dx);
     ParticleSet& ps = s.particles();
     const HydroFields& f = s.fields();
     const double Bx = sc.get_real("setup.Bx"), A = sc.get_real("setup.amplitude");
     for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (one) ps.data(f.eps)[i] = static_cast<Real>(d2g / (1 + d2g));
+      if (ps.itype[i] != 1) continue;  // dust particles carry no field
       ps.data(f.B, 0)[i] = static_cast<Real>(Bx);
       ps.data(f.B, 1)[i] = static_cast<Real>(A * std::sin(2 * pi * ps.data(f.x, 0)[i]));
       if (f.u.valid()) ps.data(f.u)[i] = 1;
@@ -278,7 +340,8 @@ double mhdwave_amplitude(const Solver& solver) {
   const HydroFields& f = s.fields();
   double a = 0;
   for (std::size_t i = 0; i < ps.size(); ++i)
-    a += 2 * double(ps.data(f.m)[i]) / ps.data(f.rho)[i] * ps.data(f.B, 1)[i] * std::sin(2 * pi * ps.data(f.x, 0)[i]);
+    if (ps.itype[i] == 1) a += 2 * double(ps.data(f.m)[i]) / ps.data(f.rho)[i] * ps.data(f.B, 1)[i] * std::sin(2 * pi * ps.data(f.x, 0)[i]);
+  if (s.dim() == 2) a /= s.box_hi()[1] - s.box_lo()[1];
   return a;
 }
 

@@ -97,6 +97,9 @@ app::AppSpec mhdwave_spec();
 double mhdwave_amplitude(const Solver& s);
 double mhdwave_exact(const config::Scene& sc, const MhdParams& p, double t);
 
+// ROTOR (2D, MHD): Balsara & Spicer (1999) as in ndspmhd (no taper), gamma = 1.4, t = 0.15.
+app::AppSpec rotor_spec();
+
 // DIVBLOB (2D, MHD): a blob of div B != 0 advected at v = (1, 1) (Dedner et al. 2002; TP2012);
 // divb_energy: the divergence energy sum_a (m_a/rho_a) (h_a div B_a)^2 / 2.
 app::AppSpec divblob_spec();

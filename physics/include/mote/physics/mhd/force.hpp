@@ -189,6 +189,11 @@ struct MhdForceFunctor {
   Real* curlB[3];
   Real* alpha_out;    // the switch for the next evaluation
   Real* dudt = nullptr;  // resistive heating added
+  // full one-fluid dust: the field is frozen into the gas (v_g = v - eps Delta v in the induction
+  // equation) and the Lorentz force acts on the gas (Delta v gets -a_L / (1 - eps))
+  const Real* eps = nullptr;
+  const Real* deltav[D] = {};
+  Real* ddeltav[D] = {};
 
   MOTE_INLINE void operator()(std::size_t a) const {
     const bool active = !type || type[a] == 1;
@@ -208,7 +213,7 @@ struct MhdForceFunctor {
     Real Ba[3], va[3];
     for (int i = 0; i < 3; ++i) {
       Ba[i] = B[i][a];
-      va[i] = v[i][a];
+      va[i] = v[i][a] - (eps && i < D ? eps[a] * deltav[i][a] : Real(0));
     }
     const Real B2a = Ba[0] * Ba[0] + Ba[1] * Ba[1] + Ba[2] * Ba[2];
     const Real psia = ch * psi[a];
@@ -238,7 +243,7 @@ struct MhdForceFunctor {
       Real Bb[3], vab[3], dBab[3];
       for (int i = 0; i < 3; ++i) {
         Bb[i] = B[i][b];
-        vab[i] = va[i] - v[i][b];
+        vab[i] = va[i] - (v[i][b] - (eps && i < D ? eps[b] * deltav[i][b] : Real(0)));
         dBab[i] = Ba[i] - Bb[i];
       }
       const Real B2b = Bb[0] * Bb[0] + Bb[1] * Bb[1] + Bb[2] * Bb[2];
@@ -274,8 +279,12 @@ struct MhdForceFunctor {
     const Real f = 1 / (omega[a] * rhoa);
     for (int i = 0; i < 3; ++i) {
       const Real ai = fm[i] - (p.tensile_correction ? Ba[i] * fdiv : Real(0));
-      if (i < D) acc[i][a] += ai;
-      else acc[i][a] = ai;
+      if (i < D) {
+        acc[i][a] += ai;
+        if (eps) ddeltav[i][a] -= ai / (1 - eps[a]);
+      } else {
+        acc[i][a] = ai;
+      }
       dB[i][a] = -f * (ind1[i] - Ba[i] * ind2) - rhoa * gpsi[i] + rhoa * res[i];
       curlB[i][a] = f * curl[i];
     }
