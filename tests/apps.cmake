@@ -10,7 +10,8 @@ set(_mote_app_bins
   MOTE_SOUNDWAVE_BIN="$<TARGET_FILE:mote-soundwave>"
   MOTE_SEDOV_BIN="$<TARGET_FILE:mote-sedov>"
   MOTE_BOX_BIN="$<TARGET_FILE:mote-box>"
-  MOTE_STUDY_BIN="$<TARGET_FILE:mote-study>")
+  MOTE_STUDY_BIN="$<TARGET_FILE:mote-study>"
+  MOTE_ORSZAGTANG_BIN="$<TARGET_FILE:mote-orszagtang>")
 
 add_executable(test_apps ${CMAKE_CURRENT_LIST_DIR}/test_apps.cpp)
 target_include_directories(test_apps PRIVATE ${CMAKE_CURRENT_LIST_DIR})
@@ -24,7 +25,7 @@ add_executable(test_reproducible ${CMAKE_CURRENT_LIST_DIR}/test_reproducible.cpp
 target_include_directories(test_reproducible PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 target_link_libraries(test_reproducible PRIVATE GTest::gtest GTest::gtest_main mote_problems mote_flags)
 target_compile_definitions(test_reproducible PRIVATE ${_mote_app_bins})
-add_dependencies(test_reproducible mote-sod mote-box)
+add_dependencies(test_reproducible mote-sod mote-box mote-orszagtang)
 # OMP_WAIT_POLICY=passive: with as many OpenMP threads as cores on a loaded machine (parallel ctest,
 # shared CI), libgomp's spinning barriers slowed the openmp_x2 cases from 25 ms to 15-20 s.
 # The results are the same bits either way.

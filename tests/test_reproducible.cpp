@@ -249,5 +249,13 @@ TEST_F(Restart, DustyBox3DEveryMethodBitIdentical) {
         {"--backend", "serial"});
 }
 
+// MHD: the field, psi/c_h, the resistivity switch, the out-of-plane velocity and their rates are
+// restart fields (Orszag-Tang, 2D, with non-ideal Hall and Ohmic terms on).
+TEST_F(Restart, OrszagTangMhdBitIdentical) {
+  check(MOTE_ORSZAGTANG_BIN,
+        {"setup.nx=24", "run.tmax=0.04", "run.dtout=0.02", "mhd.eta_ohm=1e-4", "mhd.eta_hall=1e-4"},
+        {"--backend", "serial"});
+}
+
 }  // namespace
 }  // namespace mote

@@ -37,6 +37,16 @@ io::Snapshot make_snapshot(const Solver& solver, const std::string& scene_toml) 
   snap.header_int["nstep"] = solver.nsteps();
   snap.header_int["isink"] = 0;
   snap.header_int["ieos"] = p.eos == Eos::Adiabatic ? 2 : (p.eos == Eos::Isothermal ? 1 : 3);
+  if (solver.mhd().enabled) {
+    // SPMHD parameters under Phantom's header names (B in units with mu_0 = 1: umagfd = 1)
+    const MhdParams& mp = solver.mhd();
+    snap.header_real["alphaB"] = mp.alpha_B;
+    snap.header_real["psidecayfac"] = mp.sigma;
+    snap.header_real["overcleanfac"] = mp.overclean;
+    snap.header_real["eta_ohm"] = mp.eta_ohm;
+    snap.header_real["eta_hall"] = mp.eta_hall;
+    snap.header_real["eta_ad"] = mp.eta_ad;
+  }
   const DustParams& dp = solver.dust();
   if (dp.method != DustMethod::None) {
     // grain properties (Phantom's header names), the method and the drag law
