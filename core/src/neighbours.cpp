@@ -49,11 +49,14 @@ CellGrid<D> NeighbourList<D>::make_grid(const ExecutionSpace& ex, const Real* co
       ex, "neigh::rmax", n, [&](std::size_t i, Real& m) { m = rad[i] > m ? rad[i] : m; });
   const Real rmin = parallel_reduce<Min<Real>>(
       ex, "neigh::rmax", n, [&](std::size_t i, Real& m) { m = rad[i] < m ? rad[i] : m; });
-  // Cells of half the smallest radius, but no smaller than an eighth of the largest: each
-  // particle then searches ceil(rad/cell) cells each way, so dense regions are not swamped by
-  // candidates from cells sized for the sparse ones (candidates per neighbour: about 3.7 at two
-  // cells per radius against 6.4 at one).
-  const Real target = std::max(rmin, Real(0.125) * rmax);
+  // Where the radii differ by less than a factor of 2 (a box after the first steps, the MHD
+  // slab), cells of the largest radius: every particle searches one cell each way (27 in 3D);
+  // cells of the smallest radius made it search two each way (125 cells of nearly the same size),
+  // which tripled the build of a disordered box (mote-bench --set setup.vrandom=1: list builds
+  // 1.9e5 -> 4.2e5 particles/s). Where they differ more (discs), cells of the smallest radius,
+  // but no smaller than an eighth of the largest, so dense regions are not swamped by candidates
+  // from cells sized for the sparse ones. Each particle searches ceil(rad/cell) cells each way.
+  const Real target = rmin >= Real(0.5) * rmax ? rmax : std::max(rmin, Real(0.125) * rmax);
   for (int d = 0; d < D; ++d) {
     g.periodic[d] = box.periodic[d];
     Real lo, hi;
