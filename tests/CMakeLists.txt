@@ -41,6 +41,7 @@ if(MOTE_BUILD_APPS)
   target_link_libraries(test_disc PRIVATE mote_problems)
   mote_gtest(test_mhd validation test_mhd.cpp)
   target_link_libraries(test_mhd PRIVATE mote_problems)
+  target_compile_definitions(test_mhd PRIVATE MOTE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   include(${CMAKE_CURRENT_SOURCE_DIR}/apps.cmake)
 endif()
 

@@ -247,6 +247,52 @@ TEST_P(MhdTest, RotorRunsStably) {
   EXPECT_NEAR(d.etot, d0.etot, 0.01 * d0.etot);
 }
 
+// The shipped MHD scene files load with their apps' schemas and run (every item from a scene file).
+TEST_P(MhdTest, ShippedSceneFilesRun) {
+  const std::string dir = std::string(MOTE_SOURCE_DIR) + "/scenes/";
+  {
+    const auto spec = problems::mhdwave_spec();
+    const config::Scene sc = config::Scene::load(app::make_schema(spec), dir + "ambipolar_wave.toml", {"run.tmax=0.5"});
+    const SolverConfig c = spec.configure(sc);
+    EXPECT_TRUE(c.mhd.enabled && c.mhd.sts);
+    EXPECT_EQ(c.mhd.gamma_ad, Real(50));
+    auto s = make_solver(c, ex);
+    spec.setup(*s, sc);
+    s->initialise();
+    while (s->time() < 0.5 - 1e-12) s->step(0.5 - s->time());
+    const double a = problems::mhdwave_amplitude(*s), e = problems::mhdwave_exact(sc, s->mhd(), s->time());
+    EXPECT_NEAR(a, e, 0.005 * 1e-3);
+    EXPECT_GT(s->sts_substeps(), 0);
+  }
+  {
+    const auto spec = problems::orszagtang_spec();
+    const config::Scene sc = config::Scene::load(app::make_schema(spec), dir + "orszagtang.toml", {"setup.nx=16"});
+    const SolverConfig c = spec.configure(sc);
+    EXPECT_TRUE(c.mhd.enabled && c.mhd.cleaning);
+    EXPECT_EQ(c.mhd.resistivity, Resistivity::Switch);
+  }
+}
+
+// The constrained cleaning (conjugate div B and grad psi): its hyperbolic part moves energy between
+// the field and psi and conserves the sum E + E_psi (to 1 % of what it moved); the parabolic part
+// (sigma > 0) only removes energy. Divergence blob, no resistivity.
+TEST_P(MhdTest, CleaningConservesOrDissipatesEnergy) {
+  auto run = [&](const std::string& sigma) {
+    auto r = app::run_in_memory(problems::divblob_spec(), {"setup.nx=32", "mhd.resistivity=none", "mhd.sigma=" + sigma}, ex);
+    return r.solver->diagnostics();
+  };
+  auto r0 = app::run_in_memory(problems::divblob_spec(), {"setup.nx=32", "run.tmax=0"}, ex);
+  const Diagnostics d0 = r0.solver->diagnostics(), h = run("0"), p = run("0.3");
+  const double moved = d0.emag - h.emag;
+  const double drift = (h.etot + h.epsi) - (d0.etot + d0.epsi), lost = (p.etot + p.epsi) - (d0.etot + d0.epsi);
+  std::printf("cleaning energy: sigma 0 moves %.3g from the field to psi, E + E_psi changes by %.2e; sigma 0.3 changes it by %.3g\n",
+              moved, drift, lost);
+  EXPECT_GT(moved, 0);
+  EXPECT_NEAR(h.epsi, moved, 0.05 * moved);
+  EXPECT_LT(std::fabs(drift), 0.01 * moved);
+  EXPECT_LT(lost, -0.5 * moved);
+}
+
 // Every space gives the serial bits (Orszag-Tang, 10 steps, with resistivity switch and cleaning).
 TEST_P(MhdTest, BitIdenticalToSerial) {
   const std::vector<std::string> ov = {"setup.nx=24", "run.nmax=10"};
