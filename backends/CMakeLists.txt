@@ -28,7 +28,9 @@ if(MOTE_ENABLE_CUDA_CHECK)
             ${CMAKE_SOURCE_DIR}/physics/include/mote/physics/kernels.hpp
             ${CMAKE_SOURCE_DIR}/physics/include/mote/physics/hydro/density.hpp
             ${CMAKE_SOURCE_DIR}/physics/include/mote/physics/hydro/force.hpp
+            ${CMAKE_SOURCE_DIR}/physics/include/mote/physics/mhd/force.hpp
+            ${CMAKE_SOURCE_DIR}/physics/include/mote/physics/mhd/params.hpp
             ${CMAKE_SOURCE_DIR}/core/include/mote/core/box.hpp
-    COMMENT "nvcc: compiling the density loop body for sm_90 (compile-only check)")
+    COMMENT "nvcc: compiling the density, hydro force and MHD loop bodies for sm_90 (compile-only check)")
   add_custom_target(mote_cuda_check ALL DEPENDS ${_cu_obj})
 endif()

@@ -1,8 +1,10 @@
 // Compile-only proof that Mote's loop bodies are device-clean: the density functor (Newton-Raphson
 // h iteration over a CSR neighbour list, every kernel) and the hydro force functor are compiled for
-// the GPU by nvcc. Nothing here runs; the device backend proper is a later piece of work.
+// the GPU by nvcc, and so are the MHD loops (ideal SPMHD, the current pass, the non-ideal terms).
+// Nothing here runs; the device backend proper is a later piece of work.
 #include "mote/physics/hydro/density.hpp"
 #include "mote/physics/hydro/force.hpp"
+#include "mote/physics/mhd/force.hpp"
 #include "mote/physics/kernels.hpp"
 
 namespace mote {
@@ -31,5 +33,14 @@ template void launch_density<3, WendlandC2Kernel>(const DensityFunctor<3, Wendla
 template void launch_density<3, WendlandC4Kernel>(const DensityFunctor<3, WendlandC4Kernel>&, std::size_t);
 template void launch_density<3, WendlandC6Kernel>(const DensityFunctor<3, WendlandC6Kernel>&, std::size_t);
 template void launch_force<3, M4Kernel>(const HydroForceFunctor<3, M4Kernel>&, std::size_t);
+
+template <class F>
+void launch(const F& f, std::size_t n) {
+  for_each_particle<<<static_cast<unsigned>((n + 127) / 128), 128>>>(f, n);
+}
+template void launch<MhdForceFunctor<3, M4Kernel>>(const MhdForceFunctor<3, M4Kernel>&, std::size_t);
+template void launch<MhdForceFunctor<2, M6Kernel>>(const MhdForceFunctor<2, M6Kernel>&, std::size_t);
+template void launch<CurlBFunctor<3, M4Kernel>>(const CurlBFunctor<3, M4Kernel>&, std::size_t);
+template void launch<NonIdealFunctor<3, M4Kernel>>(const NonIdealFunctor<3, M4Kernel>&, std::size_t);
 
 }  // namespace mote
