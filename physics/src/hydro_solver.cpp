@@ -926,6 +926,19 @@ class HydroSolver final : public Solver {
   void mhd_loop() {
     const std::size_t n = ps_.size();
     alpha_new_.resize(n);
+    rfac_.resize(n);
+    hinv_.resize(n);
+    {
+      const Real* h = ps_.data(f_.h);
+      const Real* rho = ps_.data(f_.rho);
+      const Real* om = ps_.data(f_.omega);
+      Real* rf = rfac_.data();
+      Real* hi = hinv_.data();
+      parallel_for(ex_, "mhd::factors", n, [=](std::size_t i) {
+        rf[i] = 1 / (om[i] * rho[i] * rho[i]);
+        hi[i] = 1 / h[i];
+      });
+    }
     visit_kernel(p_.kernel, [&](auto kern) {
       MhdForceFunctor<D, decltype(kern)> fn;
       for (int d = 0; d < D; ++d) fn.x[d] = ps_.data(f_.x, d);
@@ -944,6 +957,8 @@ class HydroSolver final : public Solver {
       fn.cfast = ps_.data(f_.cfast);
       fn.divv = ps_.data(f_.divv);
       fn.alpha_in = mhd_.resistivity == Resistivity::Switch ? ps_.data(f_.alphaB) : nullptr;
+      fn.rfac = rfac_.data();
+      fn.hinv = hinv_.data();
       fn.off = list_.offsets();
       fn.nbr = list_.indices();
       fn.box = box_;
@@ -1231,7 +1246,7 @@ class HydroSolver final : public Solver {
   ExternalForces ext_;
   MhdParams mhd_;
   Real ch_ = 0;  // cleaning speed of the last evaluation
-  aligned_vector<Real> alpha_new_, sts_dB_, sts_du_;
+  aligned_vector<Real> alpha_new_, sts_dB_, sts_du_, rfac_, hinv_;
   ExecutionSpace ex_;
   bool fixed_;
   Box<D> box_;

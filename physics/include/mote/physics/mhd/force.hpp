@@ -175,6 +175,8 @@ struct MhdForceFunctor {
   const Real* cfast;  // fast magnetosonic speed sqrt(c_s^2 + B^2/rho)
   const Real* divv;   // velocity divergence of this evaluation
   const Real* alpha_in;  // alpha_B of the previous evaluation (switch), or null (constant)
+  const Real* rfac;   // per particle 1/(Omega rho^2) and 1/h, computed once per launch (no
+  const Real* hinv;   // division per pair)
   const std::uint64_t* off;
   const LocalIndex* nbr;
   Box<D> box;
@@ -208,8 +210,8 @@ struct MhdForceFunctor {
       alpha_out[a] = 0;
       return;
     }
-    const Real ha = h[a], hainv = 1 / ha;
-    const Real rhoa = rho[a], ra = 1 / (omega[a] * rhoa * rhoa);
+    const Real ha = h[a], hainv = hinv[a];
+    const Real rhoa = rho[a], ra = rfac[a];
     Real Ba[3], va[3];
     for (int i = 0; i < 3; ++i) {
       Ba[i] = B[i][a];
@@ -238,8 +240,8 @@ struct MhdForceFunctor {
       Real rh[3] = {0, 0, 0};
       for (int d = 0; d < D; ++d) rh[d] = dx[d] * rinv;
       const Real Fa = r < Kern::radius * ha ? Kern::grad(r, hainv) : Real(0);
-      const Real Fb = r < Kern::radius * hb ? Kern::grad(r, 1 / hb) : Real(0);
-      const Real mb = m[b], rb = 1 / (omega[b] * rho[b] * rho[b]);
+      const Real Fb = r < Kern::radius * hb ? Kern::grad(r, hinv[b]) : Real(0);
+      const Real mb = m[b], rb = rfac[b];
       Real Bb[3], vab[3], dBab[3];
       for (int i = 0; i < 3; ++i) {
         Bb[i] = B[i][b];
