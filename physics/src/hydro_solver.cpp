@@ -204,17 +204,9 @@ class HydroSolver final : public Solver {
         fn.x[d] = ps_.data(f_.x, d);
         fn.v[d] = xi.data() + d * n;
       }
-      fn.m = ps_.data(f_.m);
-      fn.h = ps_.data(f_.h);
-      fn.rho = ps_.data(f_.rho);
-      fn.omega = ps_.data(f_.omega);
-      fn.off = list_.offsets();
-      fn.nbr = list_.indices();
-      fn.box = box_;
+      fill_pair_inputs(fn);
       fn.divv = div.data();
       fn.curlv = nullptr;
-      fn.type = types();
-      fn.ngas = ngas_;
       parallel_for(ex_, "dust::validity", n, fn);
     });
     const Real* dd = div.data();
@@ -907,6 +899,20 @@ class HydroSolver final : public Solver {
     }
   }
 
+  // The inputs every pair loop over the list shares (same member names in each functor).
+  template <class F>
+  void fill_pair_inputs(F& fn) const {
+    fn.m = ps_.data(f_.m);
+    fn.h = ps_.data(f_.h);
+    fn.rho = ps_.data(f_.rho);
+    fn.omega = ps_.data(f_.omega);
+    fn.off = list_.offsets();
+    fn.nbr = list_.indices();
+    fn.box = box_;
+    fn.type = types();
+    fn.ngas = ngas_;
+  }
+
   // Fast magnetosonic speed per particle, sqrt(c_s^2 + |B|^2/rho) (the signal speed of the
   // viscosity and the Courant step), and the cleaning speed c_h = overclean * its maximum.
   void fast_speed() {
@@ -950,22 +956,14 @@ class HydroSolver final : public Solver {
         fn.curlB[i] = ps_.data(f_.curlB, i);
       }
       fn.psi = ps_.data(f_.psipred);
-      fn.m = ps_.data(f_.m);
-      fn.h = ps_.data(f_.h);
-      fn.rho = ps_.data(f_.rho);
-      fn.omega = ps_.data(f_.omega);
+      fill_pair_inputs(fn);
       fn.cfast = ps_.data(f_.cfast);
       fn.divv = ps_.data(f_.divv);
       fn.alpha_in = mhd_.resistivity == Resistivity::Switch ? ps_.data(f_.alphaB) : nullptr;
       fn.rfac = rfac_.data();
       fn.hinv = hinv_.data();
-      fn.off = list_.offsets();
-      fn.nbr = list_.indices();
-      fn.box = box_;
       fn.ch = ch_;
       fn.p = mhd_;
-      fn.type = types();
-      fn.ngas = ngas_;
       fn.dpsi = ps_.data(f_.dpsi);
       fn.divB = ps_.data(f_.divB);
       fn.alpha_out = alpha_new_.data();
@@ -1015,15 +1013,7 @@ class HydroSolver final : public Solver {
         fn.B[i] = ps_.data(Bf, i);
         fn.J[i] = ps_.data(f_.curlB, i);
       }
-      fn.m = ps_.data(f_.m);
-      fn.h = ps_.data(f_.h);
-      fn.rho = ps_.data(f_.rho);
-      fn.omega = ps_.data(f_.omega);
-      fn.off = list_.offsets();
-      fn.nbr = list_.indices();
-      fn.box = box_;
-      fn.type = types();
-      fn.ngas = ngas_;
+      fill_pair_inputs(fn);
       parallel_for(ex_, "mhd::current", ps_.size(), fn);
     });
   }
@@ -1042,15 +1032,7 @@ class HydroSolver final : public Solver {
       fn.eta[2] = ps_.data(f_.etaA);
       fn.ohm_ad = ohm_ad;
       fn.hall = hall;
-      fn.m = ps_.data(f_.m);
-      fn.h = ps_.data(f_.h);
-      fn.rho = ps_.data(f_.rho);
-      fn.omega = ps_.data(f_.omega);
-      fn.off = list_.offsets();
-      fn.nbr = list_.indices();
-      fn.box = box_;
-      fn.type = types();
-      fn.ngas = ngas_;
+      fill_pair_inputs(fn);
       fn.dudt = dudt;
       fn.assign = assign;
       parallel_for(ex_, "mhd::nonideal", ps_.size(), fn);

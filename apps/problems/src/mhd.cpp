@@ -37,20 +37,44 @@ struct AlfvenState {
 AlfvenState alfven_at(double xpar, double amp) {
   return {amp * std::sin(2 * pi * xpar), amp * std::cos(2 * pi * xpar)};
 }
+// What every MHD spec shares: the field on, sigma for 2D, and the apps' checks and reports.
+app::AppSpec mhd_base(const char* name, const char* description, double tmax, double dtout) {
+  app::AppSpec spec;
+  spec.name = name;
+  spec.description = description;
+  spec.defaults.tmax = tmax;
+  spec.defaults.dtout = dtout;
+  spec.defaults.mhd = true;
+  spec.defaults.mhd_sigma = 0.3;
+  return spec;
+}
+
+SolverConfig periodic_box(const config::Scene& sc, int dim, std::vector<double> lo, std::vector<double> hi) {
+  SolverConfig c = app::solver_config_from_scene(sc, dim);
+  c.box_lo = std::move(lo);
+  c.box_hi = std::move(hi);
+  c.periodic = {true, true, true};
+  return c;
+}
+
+void require_mhd(const Solver& s, const config::Scene& sc, const std::string& app) {
+  if (!s.mhd().enabled) throw config::ConfigError(sc.source() + ": key 'mhd.enabled' must be true for " + app);
+}
+
+int report_mhd(const char* name, Solver& s) {
+  const Diagnostics d = s.diagnostics();
+  std::cout << name << ": t = " << s.time() << ", h|div B|/|B| mean " << d.divb_mean << " max " << d.divb_max
+            << ", magnetic energy " << d.emag << ", cleaning energy " << d.epsi << ", total energy " << d.etot << "\n";
+  return 0;
+}
 }  // namespace
 
 app::AppSpec alfvenwave_spec() {
-  app::AppSpec spec;
-  spec.name = "mote-alfvenwave";
-  spec.description = "circularly polarised Alfven wave at 30 degrees in 2D (Toth 2000) against its exact translation";
-  spec.defaults.tmax = 1.0;
-  spec.defaults.dtout = 0.5;
+  app::AppSpec spec = mhd_base("mote-alfvenwave", "circularly polarised Alfven wave at 30 degrees in 2D (Toth 2000) against its exact translation", 1.0, 0.5);
   spec.defaults.alpha = 0.0;
   spec.defaults.alpha_u = 0.0;
   spec.defaults.kernel = "M6";
   spec.defaults.tol_h = 1e-10;
-  spec.defaults.mhd = true;
-  spec.defaults.mhd_sigma = 0.3;
   spec.add_keys = [](config::Schema& s) {
     s.add_int("setup.nx", 32, "particles per row", "resolution: rows of setup.nx particles (2 nx rows, hexagonal lattice)", 8);
     s.add_real("setup.amplitude", 0.1, "", "transverse field and velocity amplitude", above(0.0));
@@ -63,8 +87,7 @@ app::AppSpec alfvenwave_spec() {
     return c;
   };
   spec.setup = [](Solver& s, const config::Scene& sc) {
-    if (!s.mhd().enabled)
-      throw config::ConfigError(sc.source() + ": key 'mhd.enabled' must be true for mote-alfvenwave");
+    require_mhd(s, sc, "mote-alfvenwave");
     const int nx = static_cast<int>(sc.get_int("setup.nx"));
     const auto pts = hex_lattice(s.box_lo(), s.box_hi(), nx);
     const auto lo = s.box_lo(), hi = s.box_hi();
@@ -116,13 +139,7 @@ double alfvenwave_error(const Solver& solver, const config::Scene& sc) {
 }
 
 app::AppSpec orszagtang_spec() {
-  app::AppSpec spec;
-  spec.name = "mote-orszagtang";
-  spec.description = "Orszag-Tang vortex (2D periodic [0,1]^2, or a 3D slab of setup.nz layers)";
-  spec.defaults.tmax = 0.5;
-  spec.defaults.dtout = 0.1;
-  spec.defaults.mhd = true;
-  spec.defaults.mhd_sigma = 0.3;
+  app::AppSpec spec = mhd_base("mote-orszagtang", "Orszag-Tang vortex (2D periodic [0,1]^2, or a 3D slab of setup.nz layers)", 0.5, 0.1);
   spec.add_keys = [](config::Schema& s) {
     s.add_int("setup.nx", 64, "particles per unit length", "square lattice resolution", 8);
     s.add_int("setup.nz", 0, "layers", "3D slab: this many layers in z, periodic (0: 2D)", 0);
@@ -137,8 +154,7 @@ app::AppSpec orszagtang_spec() {
     return c;
   };
   spec.setup = [](Solver& s, const config::Scene& sc) {
-    if (!s.mhd().enabled)
-      throw config::ConfigError(sc.source() + ": key 'mhd.enabled' must be true for mote-orszagtang");
+    require_mhd(s, sc, "mote-orszagtang");
     const int dim = s.dim();
     const double dx = 1.0 / sc.get_int("setup.nx");
     const double rho0 = 25 / (36 * pi), P0 = 5 / (12 * pi), B0 = 1 / std::sqrt(4 * pi);
@@ -158,38 +174,23 @@ app::AppSpec orszagtang_spec() {
       if (f.u.valid()) ps.data(f.u)[i] = static_cast<Real>(P0 / ((gam - 1) * rho0));
     }
   };
-  spec.analyse = [](Solver& s, const config::Scene&, const std::string&) {
-    const Diagnostics d = s.diagnostics();
-    std::cout << "orszagtang: t = " << s.time() << ", h|div B|/|B| mean " << d.divb_mean << " max " << d.divb_max
-              << ", magnetic energy " << d.emag << ", total energy " << d.etot << "\n";
-    return 0;
-  };
+  spec.analyse = [](Solver& s, const config::Scene&, const std::string&) { return report_mhd("orszagtang", s); };
   return spec;
 }
 
 app::AppSpec rotor_spec() {
-  app::AppSpec spec;
-  spec.name = "mote-rotor";
-  spec.description = "MHD rotor (Balsara & Spicer 1999): a dense disc spinning in a magnetised medium, 2D periodic [-0.5, 0.5]^2";
-  spec.defaults.tmax = 0.15;
-  spec.defaults.dtout = 0.05;
+  app::AppSpec spec = mhd_base("mote-rotor", "MHD rotor (Balsara & Spicer 1999): a dense disc spinning in a magnetised medium, 2D periodic [-0.5, 0.5]^2", 0.15, 0.05);
   spec.defaults.gamma = 1.4;
-  spec.defaults.mhd = true;
-  spec.defaults.mhd_sigma = 0.3;
   spec.add_keys = [](config::Schema& s) {
     s.add_int("setup.nx", 100, "particles per unit length", "resolution of the ambient medium (the disc: sqrt(10) times finer)", 8);
   };
   spec.configure = [](const config::Scene& sc) {
-    SolverConfig c = app::solver_config_from_scene(sc, 2);
-    c.box_lo = {-0.5, -0.5};
-    c.box_hi = {0.5, 0.5};
-    c.periodic = {true, true};
-    return c;
+    return periodic_box(sc, 2, {-0.5, -0.5}, {0.5, 0.5});
   };
   // rho = 10 and solid rotation (v = 2 at r = 0.1) inside r = 0.1, rho = 1 at rest outside, P = 1,
   // B_x = 5/sqrt(4 pi); equal-mass particles, the disc on a lattice sqrt(10) times finer.
   spec.setup = [](Solver& s, const config::Scene& sc) {
-    if (!s.mhd().enabled) throw config::ConfigError(sc.source() + ": key 'mhd.enabled' must be true for mote-rotor");
+    require_mhd(s, sc, "mote-rotor");
     const double dx = 1.0 / sc.get_int("setup.nx"), r0 = 0.1, mass = dx * dx;
     std::vector<std::vector<double>> outer, inner;
     for (const auto& p : app::cubic_lattice(2, s.box_lo(), s.box_hi(), dx))
@@ -212,37 +213,22 @@ app::AppSpec rotor_spec() {
       if (f.u.valid()) ps.data(f.u)[i] = static_cast<Real>(1.0 / ((gam - 1) * (in ? 10.0 : 1.0)));
     }
   };
-  spec.analyse = [](Solver& s, const config::Scene&, const std::string&) {
-    const Diagnostics d = s.diagnostics();
-    std::cout << "rotor: t = " << s.time() << ", h|div B|/|B| mean " << d.divb_mean << " max " << d.divb_max
-              << ", magnetic energy " << d.emag << ", total energy " << d.etot << "\n";
-    return 0;
-  };
+  spec.analyse = [](Solver& s, const config::Scene&, const std::string&) { return report_mhd("rotor", s); };
   return spec;
 }
 
 app::AppSpec divblob_spec() {
-  app::AppSpec spec;
-  spec.name = "mote-divblob";
-  spec.description = "divergence-cleaning test: a blob of div B != 0 advected through a periodic 2D box (Dedner et al. 2002)";
-  spec.defaults.tmax = 0.1;
-  spec.defaults.dtout = 0.05;
+  app::AppSpec spec = mhd_base("mote-divblob", "divergence-cleaning test: a blob of div B != 0 advected through a periodic 2D box (Dedner et al. 2002)", 0.1, 0.05);
   spec.defaults.alpha = 0.0;
   spec.defaults.alpha_u = 0.0;
-  spec.defaults.mhd = true;
-  spec.defaults.mhd_sigma = 0.3;
   spec.add_keys = [](config::Schema& s) {
     s.add_int("setup.nx", 50, "particles per unit length", "square lattice resolution on [-0.5, 1.5]^2", 8);
   };
   spec.configure = [](const config::Scene& sc) {
-    SolverConfig c = app::solver_config_from_scene(sc, 2);
-    c.box_lo = {-0.5, -0.5};
-    c.box_hi = {1.5, 1.5};
-    c.periodic = {true, true};
-    return c;
+    return periodic_box(sc, 2, {-0.5, -0.5}, {1.5, 1.5});
   };
   spec.setup = [](Solver& s, const config::Scene& sc) {
-    if (!s.mhd().enabled) throw config::ConfigError(sc.source() + ": key 'mhd.enabled' must be true for mote-divblob");
+    require_mhd(s, sc, "mote-divblob");
     const double dx = 1.0 / sc.get_int("setup.nx");
     const auto pts = app::cubic_lattice(2, s.box_lo(), s.box_hi(), dx);
     app::add_particles(s, pts, 4.0 / pts.size(), s.params().hfact * dx);
@@ -281,17 +267,12 @@ double divb_energy(const Solver& solver) {
 }
 
 app::AppSpec mhdwave_spec() {
-  app::AppSpec spec;
-  spec.name = "mote-mhdwave";
-  spec.description = "1.5D linear field B_y = A sin(2 pi x): a standing Alfven wave along B_x (damped by non-ideal terms), or Ohmic/ambipolar decay at B_x = 0";
-  spec.defaults.tmax = 2.0;
-  spec.defaults.dtout = 1.0;
+  app::AppSpec spec = mhd_base("mote-mhdwave", "1.5D linear field B_y = A sin(2 pi x): a standing Alfven wave along B_x (damped by non-ideal terms), or Ohmic/ambipolar decay at B_x = 0", 2.0, 1.0);
   spec.defaults.alpha = 0.0;
   spec.defaults.alpha_u = 0.0;
   spec.defaults.eos = "isothermal";
   spec.defaults.kernel = "M6";
   spec.defaults.tol_h = 1e-10;
-  spec.defaults.mhd = true;
   spec.add_keys = [](config::Schema& s) {
     s.add_int("setup.nx", 128, "particles per wavelength", "resolution (one wavelength, periodic)", 8);
     s.add_int("setup.dim", 1, "", "1: B_y and v_y out of the line (1.5D); 2: a slab 8 particles thick, B_y and v_y in the plane (so drag and Delta v act on them)", 1, 2);
@@ -308,7 +289,7 @@ app::AppSpec mhdwave_spec() {
     return c;
   };
   spec.setup = [](Solver& s, const config::Scene& sc) {
-    if (!s.mhd().enabled) throw config::ConfigError(sc.source() + ": key 'mhd.enabled' must be true for mote-mhdwave");
+    require_mhd(s, sc, "mote-mhdwave");
     const int dim = s.dim();
     const double dx = 1.0 / sc.get_int("setup.nx"), d2g = sc.get_real("setup.dust_to_gas"), vol = std::pow(dx, dim);
     const bool one = s.dust().one_fluid(), two = s.dust().two_fluid();
@@ -366,14 +347,8 @@ double mhdwave_exact(const config::Scene& sc, const MhdParams& p, double t) {
 }
 
 app::AppSpec briowu_spec() {
-  app::AppSpec spec;
-  spec.name = "mote-briowu";
-  spec.description = "Brio-Wu MHD shock tube (1.5D, gamma = 2) against plateau values and Mote's own 8x reference";
-  spec.defaults.tmax = 0.1;
-  spec.defaults.dtout = 0.05;
+  app::AppSpec spec = mhd_base("mote-briowu", "Brio-Wu MHD shock tube (1.5D, gamma = 2) against plateau values and Mote's own 8x reference", 0.1, 0.05);
   spec.defaults.gamma = 2.0;
-  spec.defaults.mhd = true;
-  spec.defaults.mhd_sigma = 0.3;
   spec.add_keys = [](config::Schema& s) {
     s.add_int("setup.nx", 400, "particles per unit length", "resolution of the dense (left) state", 8);
     s.add_string("setup.reference", "", "CSV profile of a reference run (briowu.csv of a finer run): L1 errors against it");
@@ -386,7 +361,7 @@ app::AppSpec briowu_spec() {
     return c;
   };
   spec.setup = [](Solver& s, const config::Scene& sc) {
-    if (!s.mhd().enabled) throw config::ConfigError(sc.source() + ": key 'mhd.enabled' must be true for mote-briowu");
+    require_mhd(s, sc, "mote-briowu");
     const double dxL = 1.0 / sc.get_int("setup.nx"), dxR = 8 * dxL, rhoL = 1, rhoR = 0.125;
     const double hfact = s.params().hfact;
     app::add_particles(s, app::cubic_lattice(1, {-1.0}, {0.0}, dxL), rhoL * dxL, hfact * dxL);
