@@ -40,6 +40,29 @@ MOTE_INLINE void nonideal_emf(const Real* J, const Real* B, Real eo, Real eh, Re
   q = eo * (J[0] * J[0] + J[1] * J[1] + J[2] * J[2]) + ea * (jxb[0] * jxb[0] + jxb[1] * jxb[1] + jxb[2] * jxb[2]);
 }
 
+// A pair inside the larger of the two smoothing spheres: the unit separation r_hat (a 3-vector,
+// zero beyond D) and the kernel gradients dW/dr at h_a and at h_b (zero outside each support).
+struct PairGeometry {
+  Real r, rh[3], Fa, Fb;
+};
+template <int D, class Kern>
+MOTE_INLINE bool pair_geometry(const Real* const* x, const Box<D>& box, std::size_t a, std::size_t b, Real ha,
+                               Real hainv, Real hb, Real hbinv, PairGeometry& g) {
+  Real dx[D], r2 = 0;
+  for (int d = 0; d < D; ++d) {
+    dx[d] = box.wrap_dx(d, x[d][a] - x[d][b]);
+    r2 += dx[d] * dx[d];
+  }
+  const Real hmax = ha > hb ? ha : hb;
+  if (r2 >= Kern::radius * Kern::radius * hmax * hmax || r2 <= 0) return false;
+  g.r = std::sqrt(r2);
+  const Real rinv = 1 / g.r;
+  for (int d = 0; d < 3; ++d) g.rh[d] = d < D ? dx[d] * rinv : Real(0);
+  g.Fa = g.r < Kern::radius * ha ? Kern::grad(g.r, hainv) : Real(0);
+  g.Fb = g.r < Kern::radius * hb ? Kern::grad(g.r, hbinv) : Real(0);
+  return true;
+}
+
 // Current density J = curl B in the difference form (the first pass of the non-ideal terms,
 // which need J on both particles of a pair).
 template <int D, class K>
@@ -131,19 +154,10 @@ struct NonIdealFunctor {
       for (std::uint64_t k = kbeg; k < kend; ++k) {
         const LocalIndex b = nbr[k];
         if (type && type[b] != 1) continue;
-        const Real hb = h[b];
-        Real dx[D], r2 = 0;
-        for (int d = 0; d < D; ++d) {
-          dx[d] = box.wrap_dx(d, x[d][a] - x[d][b]);
-          r2 += dx[d] * dx[d];
-        }
-        const Real hmax = ha > hb ? ha : hb;
-        if (r2 >= Kern::radius * Kern::radius * hmax * hmax || r2 <= 0) continue;
-        const Real r = std::sqrt(r2);
-        Real rh[3] = {0, 0, 0};
-        for (int d = 0; d < D; ++d) rh[d] = dx[d] / r;
-        const Real Fa = r < Kern::radius * ha ? Kern::grad(r, hainv) : Real(0);
-        const Real Fb = r < Kern::radius * hb ? Kern::grad(r, 1 / hb) : Real(0);
+        PairGeometry g;
+        if (!pair_geometry<D, Kern>(x, box, a, b, ha, hainv, h[b], 1 / h[b], g)) continue;
+        const Real* rh = g.rh;
+        const Real Fa = g.Fa, Fb = g.Fb;
         Real Eb[3], qb;
         emf(b, Eb, qb);
         const Real rb = 1 / (omega[b] * rho[b] * rho[b]);
@@ -228,19 +242,10 @@ struct MhdForceFunctor {
     for (std::uint64_t k = kbeg; k < kend; ++k) {
       const LocalIndex b = nbr[k];
       if (type && type[b] != 1) continue;
-      const Real hb = h[b];
-      Real dx[D], r2 = 0;
-      for (int d = 0; d < D; ++d) {
-        dx[d] = box.wrap_dx(d, x[d][a] - x[d][b]);
-        r2 += dx[d] * dx[d];
-      }
-      const Real hmax = ha > hb ? ha : hb;
-      if (r2 >= Kern::radius * Kern::radius * hmax * hmax || r2 <= 0) continue;
-      const Real r = std::sqrt(r2), rinv = 1 / r;
-      Real rh[3] = {0, 0, 0};
-      for (int d = 0; d < D; ++d) rh[d] = dx[d] * rinv;
-      const Real Fa = r < Kern::radius * ha ? Kern::grad(r, hainv) : Real(0);
-      const Real Fb = r < Kern::radius * hb ? Kern::grad(r, hinv[b]) : Real(0);
+      PairGeometry g;
+      if (!pair_geometry<D, Kern>(x, box, a, b, ha, hainv, h[b], hinv[b], g)) continue;
+      const Real* rh = g.rh;
+      const Real Fa = g.Fa, Fb = g.Fb;
       const Real mb = m[b], rb = rfac[b];
       Real Bb[3], vab[3], dBab[3];
       for (int i = 0; i < 3; ++i) {
