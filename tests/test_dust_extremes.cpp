@@ -140,7 +140,8 @@ TEST_P(DustExtremesTest, AutoAvoidsOneFluidThroughStrongShocks) {
 
 // Dust with inertia in a settling column (St = 0.6 at the midplane, about 28 at the surface): dust
 // from the surface falls through the slower dust below within about a quarter orbit. Run long
-// enough for that (t_run = 3 / Omega; without the refusal h collapsed at t = 2.0 at 400 particles)
+// enough for that (t_run = 3 / Omega; without the refusal the run stopped at t = 1.96 at 400
+// particles, one particle's h running away)
 // the full one fluid is refused before the first step, naming the stream crossing and two_fluid;
 // to t = 1 it runs bounded (the free surface folds on 2 % of the dust mass, below the 10 % bar);
 // auto takes two-fluid at t_run = 3, which runs bounded.

@@ -155,7 +155,7 @@ class HydroSolver final : public Solver {
   // single-valued. Dust with inertia (t_s not small against the time it takes to fall through the
   // structure) overshoots: streams from different places cross (in a settling column, dust from
   // the surface at St ~ 10 reaches the midplane in about a quarter orbit and runs into the slower
-  // dust below; eps leaves [0, 1] and h collapses). The estimate: the ballistic displacement of the
+  // dust below; eps leaves [0, 1] and the run stops). The estimate: the ballistic displacement of the
   // dust relative to the gas, xi = (1 - eps)(Delta v tau + F tau^2 / 2), over
   // tau = t_s t_run / (t_s + t_run) (about min(t_s, t_run), smooth where t_s crosses t_run), with F
   // the non-stiff rate of Delta v; the streams cross where the map x -> x + xi folds, -div xi >= 1.
@@ -169,7 +169,7 @@ class HydroSolver final : public Solver {
     // are one-sided there) folds on a few particles whatever t_run, a share that falls with
     // resolution (dustysettle, t_run = 1: 6 %, 2 %, 0.2 % at 100, 400, 3200 particles, and those
     // runs are accurate); crossing in the bulk takes 11 to 26 % from t_run = 1.4 to 3, where the
-    // runs go wrong (h collapses at t = 1.7 to 2.2)
+    // runs go wrong and stop at t = 1.7 to 2.2 (the time step collapses, or one particle's h runs away)
     if (c.mass_fraction < 0.1) return;
     std::ostringstream os;
     os.precision(3);
@@ -221,7 +221,6 @@ class HydroSolver final : public Solver {
     c.mass_fraction = md > 0 ? mf / md : 0;
     return c;
   }
-
 
   // The full one fluid carries one velocity for the mixture: where a flow converges supersonically
   // (a shock forms) while the dust is not in terminal velocity (t_s above the time step), dust
@@ -660,17 +659,9 @@ class HydroSolver final : public Solver {
         fn.x[d] = ps_.data(f_.x, d);
         fn.v[d] = ps_.data(f_.vpred, d);
       }
-      fn.m = ps_.data(f_.m);
-      fn.h = ps_.data(f_.h);
-      fn.rho = ps_.data(f_.rho);
-      fn.omega = ps_.data(f_.omega);
-      fn.off = list_.offsets();
-      fn.nbr = list_.indices();
-      fn.box = box_;
+      fill_pair_inputs(fn);
       fn.divv = divv_new_.data();
       fn.curlv = f_.curlv.valid() ? ps_.data(f_.curlv) : nullptr;
-      fn.type = types();
-      fn.ngas = ngas_;
       parallel_for(ex_, "hydro::divv", n, fn);
     });
   }
@@ -979,11 +970,10 @@ class HydroSolver final : public Solver {
     });
     // the switch of the next evaluation (read by every pair of this one, so written after it)
     std::copy(alpha_new_.begin(), alpha_new_.end(), ps_.data(f_.alphaB));
-    // non-ideal terms: J on every particle first, then -curl E (Hall always; Ohmic and
-    // ambipolar here unless they are super-time-stepped)
+    // non-ideal terms, -curl E (Hall always; Ohmic and ambipolar here unless they are
+    // super-time-stepped), from J = curl B of every particle, which the MHD loop has just written
     if (mhd_.nonideal()) {
       nonideal_coefficients(f_.Bpred);
-      current_density(f_.Bpred);
       Real* dB[3] = {ps_.data(f_.dB, 0), ps_.data(f_.dB, 1), ps_.data(f_.dB, 2)};
       nonideal_rates(f_.Bpred, !mhd_.sts, true, dB, f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr, false);
     }

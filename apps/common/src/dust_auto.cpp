@@ -192,10 +192,13 @@ DustChoice choose_dust_method(const AppSpec& spec, const config::Scene& scene, c
       c, dp.c_drag,
       [&](const std::string& m) { return !(m == "one_fluid" && !one_fluid_refusal.empty()) && accepts(spec, scene, m); },
       scene.source() + ": key 'dust.method' = auto: " + spec.name);
-  if (!one_fluid_refusal.empty() && chosen.method == "two_fluid")
-    chosen.reason += one_fluid_refusal.find("streams would cross") != std::string::npos
-                         ? "; one_fluid refused: dust streams would cross within the run"
-                         : "; one_fluid refused: supersonic convergence with t_s above the time step";
+  if (!one_fluid_refusal.empty() && chosen.method == "two_fluid") {
+    // the refusal's condition: its message up to the first bracket, after the method's name
+    std::string why = one_fluid_refusal;
+    const std::string prefix = "dust.method = one_fluid: ";
+    if (why.rfind(prefix, 0) == 0) why = why.substr(prefix.size());
+    chosen.reason += "; one_fluid refused: " + why.substr(0, why.find(" ("));
+  }
   return chosen;
 }
 

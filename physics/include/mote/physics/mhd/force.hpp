@@ -63,8 +63,8 @@ MOTE_INLINE bool pair_geometry(const Real* const* x, const Box<D>& box, std::siz
   return true;
 }
 
-// Current density J = curl B in the difference form (the first pass of the non-ideal terms,
-// which need J on both particles of a pair).
+// Current density J = curl B in the difference form, for the super-time-stepping substeps (in a
+// full evaluation the MHD loop writes it); the non-ideal terms need J on both particles of a pair.
 template <int D, class K>
 struct CurlBFunctor {
   using Kern = KernelND<K, D>;
@@ -90,16 +90,10 @@ struct CurlBFunctor {
       for (std::uint64_t k = kbeg; k < kend; ++k) {
         const LocalIndex b = nbr[k];
         if (type && type[b] != 1) continue;
-        Real dx[D], r2 = 0;
-        for (int d = 0; d < D; ++d) {
-          dx[d] = box.wrap_dx(d, x[d][a] - x[d][b]);
-          r2 += dx[d] * dx[d];
-        }
-        if (r2 >= Kern::radius * Kern::radius * ha * ha || r2 <= 0) continue;
-        const Real r = std::sqrt(r2);
-        Real rh[3] = {0, 0, 0};
-        for (int d = 0; d < D; ++d) rh[d] = dx[d] / r;
-        const Real w = m[b] * Kern::grad(r, hainv);
+        PairGeometry g;  // gather: inside a's own support
+        if (!pair_geometry<D, Kern>(x, box, a, b, ha, hainv, ha, hainv, g)) continue;
+        const Real* rh = g.rh;
+        const Real w = m[b] * g.Fa;
         const Real dB[3] = {B[0][a] - B[0][b], B[1][a] - B[1][b], B[2][a] - B[2][b]};
         c[0] += w * (dB[1] * rh[2] - dB[2] * rh[1]);
         c[1] += w * (dB[2] * rh[0] - dB[0] * rh[2]);
