@@ -966,6 +966,14 @@ class HydroSolver final : public Solver {
           fn.ddeltav[d] = ps_.data(f_.ddeltav, d);
         }
       }
+#if MOTE_HAVE_SIMD
+      if (!fn.eps) {  // the SIMD pair loop reads packed records (the full one fluid: scalar)
+        mhd_pack_.resize(n * fn.stride);
+        Real* out = mhd_pack_.data();
+        parallel_for(ex_, "mhd::pack", n, [fn, out](std::size_t a) { fn.pack(a, out); });
+        fn.rec = out;
+      }
+#endif
       parallel_for(ex_, "mhd::force", n, fn);
     });
     // the switch of the next evaluation (read by every pair of this one, so written after it)
@@ -1227,6 +1235,7 @@ class HydroSolver final : public Solver {
   NeighbourList<D> list_;
   aligned_vector<Real> divv_new_;
   aligned_vector<Real> pack_;  // packed neighbour records of the SIMD force loop
+  aligned_vector<Real> mhd_pack_;  // and of the SIMD MHD loop
   LocalIndex ngas_ = 0;        // two-fluid: particles [0, ngas_) are gas after each rebuild (0: no phases)
   bool rebuild_next_ = true;
 };

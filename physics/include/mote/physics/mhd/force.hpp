@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "mote/backends/build_config.hpp"
 #include "mote/core/box.hpp"
 #include "mote/core/neighbours.hpp"
 #include "mote/core/types.hpp"
@@ -205,6 +206,12 @@ struct MhdForceFunctor {
   const Real* deltav[D] = {};
   Real* ddeltav[D] = {};
 
+  // The pair sums of one particle (what the scalar and the SIMD pair loops both produce).
+  struct Sums {
+    Real fm[3] = {0, 0, 0}, fdiv = 0, ind1[3] = {0, 0, 0}, ind2 = 0, divsum = 0, curl[3] = {0, 0, 0};
+    Real grad[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, gpsi[3] = {0, 0, 0}, res[3] = {0, 0, 0}, du_res = 0;
+  };
+
   MOTE_INLINE void operator()(std::size_t a) const {
     const bool active = !type || type[a] == 1;
     if (!active) {
@@ -218,6 +225,16 @@ struct MhdForceFunctor {
       alpha_out[a] = 0;
       return;
     }
+    Sums s;
+#if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
+    if (rec && !eps) simd_pairs(a, s);
+    else
+#endif
+      scalar_pairs(a, s);
+    finish(a, s);
+  }
+
+  MOTE_INLINE void scalar_pairs(std::size_t a, Sums& s) const {
     const Real ha = h[a], hainv = hinv[a];
     const Real rhoa = rho[a], ra = rfac[a];
     Real Ba[3], va[3];
@@ -229,8 +246,6 @@ struct MhdForceFunctor {
     const Real psia = ch * psi[a];
     const Real alpha_a = alpha_in ? alpha_in[a] : p.alpha_B;
     const bool resist = p.resistivity != Resistivity::None;
-    Real fm[3] = {0, 0, 0}, fdiv = 0, ind1[3] = {0, 0, 0}, ind2 = 0, divsum = 0, curl[3] = {0, 0, 0};
-    Real grad[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, gpsi[3] = {0, 0, 0}, res[3] = {0, 0, 0}, du_res = 0;
     std::uint64_t kbeg, kend;
     phase_range(off, nbr, a, type ? ngas : 0, true, kbeg, kend);
     for (std::uint64_t k = kbeg; k < kend; ++k) {
@@ -254,57 +269,214 @@ struct MhdForceFunctor {
       const Real dBr = dBab[0] * rh[0] + dBab[1] * rh[1] + dBab[2] * rh[2];
       const Real wa = mb * ra * Fa, wb = mb * rb * Fb;
       for (int i = 0; i < 3; ++i) {
-        fm[i] += (Ba[i] * Bar - Real(0.5) * B2a * rh[i]) * wa + (Bb[i] * Bbr - Real(0.5) * B2b * rh[i]) * wb;
-        ind1[i] += mb * vab[i] * Bar * Fa;
-        for (int j = 0; j < D; ++j) grad[i][j] += mb * dBab[i] * rh[j] * Fa;
+        s.fm[i] += (Ba[i] * Bar - Real(0.5) * B2a * rh[i]) * wa + (Bb[i] * Bbr - Real(0.5) * B2b * rh[i]) * wb;
+        s.ind1[i] += mb * vab[i] * Bar * Fa;
+        for (int j = 0; j < D; ++j) s.grad[i][j] += mb * dBab[i] * rh[j] * Fa;
       }
-      fdiv += Bar * wa + Bbr * wb;
-      ind2 += mb * vabr * Fa;
-      divsum += mb * dBr * Fa;
-      curl[0] += mb * Fa * (dBab[1] * rh[2] - dBab[2] * rh[1]);
-      curl[1] += mb * Fa * (dBab[2] * rh[0] - dBab[0] * rh[2]);
-      curl[2] += mb * Fa * (dBab[0] * rh[1] - dBab[1] * rh[0]);
+      s.fdiv += Bar * wa + Bbr * wb;
+      s.ind2 += mb * vabr * Fa;
+      s.divsum += mb * dBr * Fa;
+      s.curl[0] += mb * Fa * (dBab[1] * rh[2] - dBab[2] * rh[1]);
+      s.curl[1] += mb * Fa * (dBab[2] * rh[0] - dBab[0] * rh[2]);
+      s.curl[2] += mb * Fa * (dBab[0] * rh[1] - dBab[1] * rh[0]);
       if (p.cleaning) {
-        const Real g = psia * wa + ch * psi[b] * wb;
-        for (int i = 0; i < 3; ++i) gpsi[i] += g * rh[i];
+        const Real gp = psia * wa + ch * psi[b] * wb;
+        for (int i = 0; i < 3; ++i) s.gpsi[i] += gp * rh[i];
       }
       if (resist) {
         const Real alpha_b = alpha_in ? alpha_in[b] : p.alpha_B;
         const Real rhobar = Real(0.5) * (rhoa + rho[b]);
         const Real coef = mb * Real(0.5) * (alpha_a + alpha_b) * Real(0.5) * (cfast[a] + cfast[b]) *
                           Real(0.5) * (Fa + Fb) / (rhobar * rhobar);
-        for (int i = 0; i < 3; ++i) res[i] += coef * dBab[i];
-        du_res -= Real(0.5) * coef * (dBab[0] * dBab[0] + dBab[1] * dBab[1] + dBab[2] * dBab[2]);
+        for (int i = 0; i < 3; ++i) s.res[i] += coef * dBab[i];
+        s.du_res -= Real(0.5) * coef * (dBab[0] * dBab[0] + dBab[1] * dBab[1] + dBab[2] * dBab[2]);
       }
     }
+  }
+
+  MOTE_INLINE void finish(std::size_t a, const Sums& s) const {
+    const Real ha = h[a], hainv = hinv[a], rhoa = rho[a];
+    Real Ba[3];
+    for (int i = 0; i < 3; ++i) Ba[i] = B[i][a];
     const Real f = 1 / (omega[a] * rhoa);
     for (int i = 0; i < 3; ++i) {
-      const Real ai = fm[i] - (p.tensile_correction ? Ba[i] * fdiv : Real(0));
+      const Real ai = s.fm[i] - (p.tensile_correction ? Ba[i] * s.fdiv : Real(0));
       if (i < D) {
         acc[i][a] += ai;
         if (eps) ddeltav[i][a] -= ai / (1 - eps[a]);
       } else {
         acc[i][a] = ai;
       }
-      dB[i][a] = -f * (ind1[i] - Ba[i] * ind2) - rhoa * gpsi[i] + rhoa * res[i];
-      curlB[i][a] = f * curl[i];
+      dB[i][a] = -f * (s.ind1[i] - Ba[i] * s.ind2) - rhoa * s.gpsi[i] + rhoa * s.res[i];
+      curlB[i][a] = f * s.curl[i];
     }
-    const Real div = -f * divsum;
+    const Real div = -f * s.divsum;
     divB[a] = div;
     dpsi[a] = p.cleaning ? -ch * div - psi[a] * p.sigma * ch * hainv - Real(0.5) * psi[a] * divv[a] : Real(0);
-    if (dudt) dudt[a] += du_res;
+    if (dudt) dudt[a] += s.du_res;
+    const bool resist = p.resistivity != Resistivity::None;
     if (p.resistivity == Resistivity::Switch) {
       Real g2 = 0;
       for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < D; ++j) g2 += grad[i][j] * grad[i][j];
+        for (int j = 0; j < D; ++j) g2 += s.grad[i][j] * s.grad[i][j];
       const Real gB = std::fabs(f) * std::sqrt(g2);
-      const Real Bmag = std::sqrt(B2a);
+      const Real Bmag = std::sqrt(Ba[0] * Ba[0] + Ba[1] * Ba[1] + Ba[2] * Ba[2]);
       const Real al = Bmag > 0 ? ha * gB / Bmag : (gB > 0 ? p.alpha_B : Real(0));
       alpha_out[a] = al < p.alpha_B ? al : p.alpha_B;
     } else {
       alpha_out[a] = resist ? p.alpha_B : Real(0);
     }
   }
+
+  // Packed neighbour record (CPU SIMD path), as in the hydro loop: what the pair loop reads of
+  // particle b in one 16-double record, built once per evaluation by pack().
+  enum Slot : int { sx = 0, sv = 3, sB = 6, spsi = 9, sm, shinv, srf, srho, scf, salpha, nslots };
+  static constexpr int stride = 16;
+  static_assert(nslots == stride, "record layout");
+  const Real* rec = nullptr;  // n * stride, or null: the scalar path
+
+  MOTE_INLINE void pack(std::size_t a, Real* out) const {
+    Real* r = out + a * stride;
+    for (int d = 0; d < 3; ++d) {
+      r[sx + d] = d < D ? x[d][a] : Real(0);
+      r[sv + d] = v[d][a];
+      r[sB + d] = B[d][a];
+    }
+    r[spsi] = psi[a];
+    r[sm] = (!type || type[a] == 1) ? m[a] : Real(0);  // dust carries no field
+    r[shinv] = hinv[a];
+    r[srf] = rfac[a];
+    r[srho] = rho[a];
+    r[scf] = cfast[a];
+    r[salpha] = alpha_in ? alpha_in[a] : p.alpha_B;
+  }
+
+#if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
+  // The pair sums a SIMD vector of neighbours at a time (gas and dust alike outside the full one
+  // fluid, which takes the scalar path): neighbour records gathered into aligned buffers, pairs
+  // outside both supports and padding get m_b = 0, lanes summed in a fixed order (the same bits on
+  // every CPU backend and thread count). div B and curl B are read off the gradient tensor
+  // sum_b m_b (B_a - B_b) r_hat F_a (its trace and antisymmetric part).
+  MOTE_INLINE void simd_pairs(std::size_t a, Sums& s) const {
+    constexpr int chunk = 32;
+    alignas(64) Real buf[nslots][chunk];
+    const Real* ra_ = rec + a * stride;
+    const Real hainv = ra_[shinv], ra = ra_[srf], rhoa = ra_[srho], cfa = ra_[scf], alpha_a = ra_[salpha];
+    const Real psia = ch * ra_[spsi];
+    const Real rad2 = Kern::radius * Kern::radius;
+    const bool resist = p.resistivity != Resistivity::None;
+    Real Ba[3], va[3], xa_[3];
+    for (int i = 0; i < 3; ++i) {
+      Ba[i] = ra_[sB + i];
+      va[i] = ra_[sv + i];
+      xa_[i] = ra_[sx + i];
+    }
+    const Real B2a = Ba[0] * Ba[0] + Ba[1] * Ba[1] + Ba[2] * Ba[2];
+    RealV fm[3], ind1[3], grad[3][D], gpsi[3], res[3], fdiv(Real(0)), ind2(Real(0)), du_res(Real(0));
+    for (int i = 0; i < 3; ++i) {
+      fm[i] = ind1[i] = gpsi[i] = res[i] = RealV(Real(0));
+      for (int j = 0; j < D; ++j) grad[i][j] = RealV(Real(0));
+    }
+    RealV Lv[D], halfL[D];
+    for (int d = 0; d < D; ++d) {
+      Lv[d] = RealV(box.hi[d] - box.lo[d]);
+      halfL[d] = Real(0.5) * Lv[d];
+    }
+    std::uint64_t kbeg, kend;
+    phase_range(off, nbr, a, type ? ngas : 0, true, kbeg, kend);
+    for (std::uint64_t k0 = kbeg; k0 < kend; k0 += chunk) {
+      const int nk = static_cast<int>(kend - k0 < chunk ? kend - k0 : chunk);
+      for (int k = 0; k < nk; ++k) {
+        const Real* rb = rec + static_cast<std::size_t>(nbr[k0 + k]) * stride;
+        for (int j = 0; j < nslots; ++j) buf[j][k] = rb[j];
+      }
+      const int npad = (nk + simd_width - 1) / simd_width * simd_width;
+      for (int k = nk; k < npad; ++k) {
+        for (int j = 0; j < nslots; ++j) buf[j][k] = Real(1);
+        buf[sm][k] = 0;
+      }
+      for (int k = 0; k < npad; k += simd_width) {
+        RealV rh[3], r2(Real(0));
+        for (int d = 0; d < 3; ++d) rh[d] = RealV(Real(0));
+        for (int d = 0; d < D; ++d) {
+          rh[d] = xa_[d] - load_aligned(buf[sx + d] + k);
+          if (box.periodic[d]) {
+            stdx::where(rh[d] > halfL[d], rh[d]) -= Lv[d];
+            stdx::where(rh[d] < -halfL[d], rh[d]) += Lv[d];
+          }
+          r2 += rh[d] * rh[d];
+        }
+        const RealV hbinv = load_aligned(buf[shinv] + k);
+        const auto in = (r2 > Real(0)) && ((r2 * (hainv * hainv) < rad2) || (r2 * (hbinv * hbinv) < rad2));
+        RealV mb = load_aligned(buf[sm] + k);
+        stdx::where(!in, mb) = Real(0);
+        stdx::where(!in, r2) = Real(1);
+        const RealV r = stdx::sqrt(r2);
+        const RealV rinv = Real(1) / r;
+        for (int d = 0; d < D; ++d) rh[d] *= rinv;
+        const RealV Fa = Kern::gradv(r, hainv);
+        const RealV Fb = Kern::gradvh(r, hbinv);
+        const RealV mFa = mb * Fa;
+        const RealV wa = ra * mFa, wb = mb * load_aligned(buf[srf] + k) * Fb;
+        RealV Bb[3], vab[3], dBab[3];
+        for (int i = 0; i < 3; ++i) {
+          Bb[i] = load_aligned(buf[sB + i] + k);
+          vab[i] = va[i] - load_aligned(buf[sv + i] + k);
+          dBab[i] = Ba[i] - Bb[i];
+        }
+        RealV B2b = Bb[0] * Bb[0], Bar = Ba[0] * rh[0], Bbr = Bb[0] * rh[0], vabr = vab[0] * rh[0];
+        for (int i = 1; i < 3; ++i) {
+          B2b += Bb[i] * Bb[i];
+          if (i < D) {
+            Bar += Ba[i] * rh[i];
+            Bbr += Bb[i] * rh[i];
+            vabr += vab[i] * rh[i];
+          }
+        }
+        const RealV half_B2a_wa = Real(0.5) * B2a * wa, half_B2b_wb = Real(0.5) * B2b * wb;
+        const RealV Bar_wa = Bar * wa, Bbr_wb = Bbr * wb, mFa_Bar = mFa * Bar;
+        for (int i = 0; i < 3; ++i) {
+          fm[i] += Ba[i] * Bar_wa + Bb[i] * Bbr_wb;
+          if (i < D) fm[i] -= (half_B2a_wa + half_B2b_wb) * rh[i];
+          ind1[i] += vab[i] * mFa_Bar;
+          const RealV dBm = dBab[i] * mFa;
+          for (int j = 0; j < D; ++j) grad[i][j] += dBm * rh[j];
+        }
+        fdiv += Bar_wa + Bbr_wb;
+        ind2 += mFa * vabr;
+        if (p.cleaning) {
+          const RealV gp = psia * wa + ch * load_aligned(buf[spsi] + k) * wb;
+          for (int d = 0; d < D; ++d) gpsi[d] += gp * rh[d];
+        }
+        if (resist) {
+          const RealV rhobar = Real(0.5) * (rhoa + load_aligned(buf[srho] + k));
+          const RealV coef = mb * (Real(0.125) * (alpha_a + load_aligned(buf[salpha] + k))) *
+                             (cfa + load_aligned(buf[scf] + k)) * (Fa + Fb) / (rhobar * rhobar);
+          for (int i = 0; i < 3; ++i) res[i] += coef * dBab[i];
+          du_res -= Real(0.5) * coef * (dBab[0] * dBab[0] + dBab[1] * dBab[1] + dBab[2] * dBab[2]);
+        }
+      }
+    }
+    for (int l = 0; l < simd_width; ++l) {
+      for (int i = 0; i < 3; ++i) {
+        s.fm[i] += fm[i][l];
+        s.ind1[i] += ind1[i][l];
+        s.gpsi[i] += gpsi[i][l];
+        s.res[i] += res[i][l];
+        for (int j = 0; j < D; ++j) s.grad[i][j] += grad[i][j][l];
+      }
+      s.fdiv += fdiv[l];
+      s.ind2 += ind2[l];
+      s.du_res += du_res[l];
+    }
+    // div B = trace, curl B = the antisymmetric part (components beyond D of r_hat are zero)
+    auto gr = [&](int i, int j) { return j < D ? s.grad[i][j] : Real(0); };
+    for (int i = 0; i < D; ++i) s.divsum += s.grad[i][i];
+    s.curl[0] = gr(1, 2) - gr(2, 1);
+    s.curl[1] = gr(2, 0) - gr(0, 2);
+    s.curl[2] = gr(0, 1) - gr(1, 0);
+  }
+#endif
 };
 
 }  // namespace mote
