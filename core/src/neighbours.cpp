@@ -3,6 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 #include <sstream>
 #include <tuple>
 
@@ -38,6 +42,72 @@ std::uint64_t morton_key(const int* c) {
   else if constexpr (D == 2) return spread2(c[0]) | (spread2(c[1]) << 1);
   else return spread3(c[0]) | (spread3(c[1]) << 1) | (spread3(c[2]) << 2);
 }
+
+// Bits l of `in` and `far` for the W candidates m0 + l of a gather buffer: r^2 < r2max, and
+// r^2 >= the candidate's own squared radius. AVX compares where the build has them (4 doubles
+// or 8 floats per instruction), a plain loop otherwise; both give the same bits.
+template <int D, int W>
+inline void block_bits(const Real* xi, const Real* const* bx, const Real* brad2, std::size_t m0, Real r2max,
+                       unsigned& in, unsigned& far) {
+#if defined(__AVX__)
+  constexpr int L = static_cast<int>(32 / sizeof(Real));  // lanes per 256-bit register
+  static_assert(W % L == 0, "block of whole registers");
+  in = far = 0;
+  for (int h = 0; h < W / L; ++h) {
+    const std::size_t m = m0 + static_cast<std::size_t>(h * L);
+#ifndef MOTE_USE_FLOAT
+    {
+      __m256d r2 = _mm256_setzero_pd();
+      for (int d = 0; d < D; ++d) {
+        const __m256d dx = _mm256_sub_pd(_mm256_set1_pd(xi[d]), _mm256_loadu_pd(bx[d] + m));
+        r2 = _mm256_add_pd(r2, _mm256_mul_pd(dx, dx));
+      }
+      in |= static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(r2, _mm256_set1_pd(r2max), _CMP_LT_OQ))) << (h * L);
+      far |= static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(r2, _mm256_loadu_pd(brad2 + m), _CMP_GE_OQ))) << (h * L);
+    }
+#else
+    {
+      __m256 r2 = _mm256_setzero_ps();
+      for (int d = 0; d < D; ++d) {
+        const __m256 dx = _mm256_sub_ps(_mm256_set1_ps(xi[d]), _mm256_loadu_ps(bx[d] + m));
+        r2 = _mm256_add_ps(r2, _mm256_mul_ps(dx, dx));
+      }
+      in |= static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(r2, _mm256_set1_ps(r2max), _CMP_LT_OQ))) << (h * L);
+      far |= static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(r2, _mm256_loadu_ps(brad2 + m), _CMP_GE_OQ))) << (h * L);
+    }
+#endif
+  }
+#else
+  in = far = 0;
+  for (int l = 0; l < W; ++l) {
+    Real r2 = 0;
+    for (int d = 0; d < D; ++d) {
+      const Real dx = xi[d] - bx[d][m0 + l];
+      r2 += dx * dx;
+    }
+    in |= static_cast<unsigned>(r2 < r2max) << l;
+    far |= static_cast<unsigned>(r2 >= brad2[m0 + l]) << l;
+  }
+#endif
+}
+
+#if defined(__AVX2__)
+// compress8[mask]: the positions of mask's set bits in increasing order, then zeros (the lane
+// permutation that packs a block's selected candidates to its front).
+struct Compress8 {
+  alignas(64) std::uint8_t t[256][8];
+  Compress8() {
+    for (unsigned mask = 0; mask < 256; ++mask) {
+      int k = 0;
+      for (int l = 0; l < 8; ++l) t[mask][l] = 0;
+      for (int l = 0; l < 8; ++l)
+        if (mask & (1u << l)) t[mask][k++] = static_cast<std::uint8_t>(l);
+    }
+  }
+  const std::uint8_t* operator[](unsigned mask) const { return t[mask]; }
+};
+const Compress8 compress8;
+#endif
 
 }  // namespace
 
@@ -161,10 +231,16 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     rs[k] = rad[cparts[k]];
   });
 
-  // Gather pass over one cell: for each particle i of cell c, calls emit(i, j) for every j != i
-  // with r_ij < rad_i. Candidates of all cells within ceil(max rad in c / cell) are copied with
-  // their periodic image shift into a contiguous buffer, so the distance loop needs no wrapping
-  // (minimum image is used only in a dimension whose search range spans the whole periodic box).
+  // Gather pass over one cell: for each particle i of cell c, calls emit(i, cand, scan), where
+  // scan(take) calls take(m0, in, extra) for every block of W candidates of the cell's buffer
+  // (particle indices cand[m0 .. m0 + W)): bit l of `in` says r_ij < rad_i (j != i) for candidate
+  // m0 + l, bit l of `extra` that it is also at or beyond the candidate's own radius (so i belongs
+  // to E_cand). Candidates of all cells within ceil(max rad in c / cell) are copied with their
+  // periodic image shift into a contiguous buffer, padded to a whole block with far-away points,
+  // so the distance loop needs no wrapping (minimum image is used only in a dimension whose
+  // search range spans the whole periodic box) and compiles to SIMD compares; the bits are then
+  // taken a set bit at a time, so the cost of a list entry is paid only for neighbours.
+  constexpr int W = 8;
   struct Span {
     LocalIndex begin, end;
     Real shift[D];
@@ -234,13 +310,22 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     for (int d = 0; d < D; ++d) bx[d].clear();
     bj.clear();
     brad2.clear();
-    for (const Span& sp : spans)
+    std::size_t self_base = 0;  // where cell c itself (shift 0, listed once) starts in the buffer
+    for (const Span& sp : spans) {
+      if (sp.begin == cb) self_base = bj.size();
       for (LocalIndex k = sp.begin; k < sp.end; ++k) {
         for (int d = 0; d < D; ++d) bx[d].push_back(xs[d][k] + sp.shift[d]);
         bj.push_back(cparts[k]);
         brad2.push_back(rs[k] * rs[k]);
       }
+    }
     const std::size_t nb = bj.size();
+    const std::size_t nbp = (nb + W - 1) / W * W;
+    for (std::size_t m = nb; m < nbp; ++m) {  // padding: never inside anyone's radius
+      for (int d = 0; d < D; ++d) bx[d].push_back(std::numeric_limits<Real>::max());
+      bj.push_back(0);
+      brad2.push_back(0);
+    }
     bool any_whole = false;
     for (int d = 0; d < D; ++d) any_whole = any_whole || whole[d];
     const Real* bxp[D];
@@ -250,35 +335,31 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     for (LocalIndex k = cb; k < ce; ++k) {
       const LocalIndex i = cparts[k];
       const Real r2max = rs[k] * rs[k];
+      const std::size_t self = self_base + (k - cb);
       Real xi[D];
       for (int d = 0; d < D; ++d) xi[d] = xs[d][k];
-      if (!any_whole) {
-        // common case: straight distances, vectorisable
-        emit(i, bjp, [&](auto&& take) {
-          for (std::size_t m = 0; m < nb; ++m) {
-            Real r2 = 0;
-            for (int d = 0; d < D; ++d) {
-              const Real dx = xi[d] - bxp[d][m];
-              r2 += dx * dx;
+      emit(i, bjp, [&](auto&& take) {
+        for (std::size_t m0 = 0; m0 < nbp; m0 += W) {
+          unsigned in = 0, far = 0;
+          if (!any_whole) {
+            // common case: straight distances (the padding's overflow to inf compares false)
+            block_bits<D, W>(xi, bxp, brp, m0, r2max, in, far);
+          } else {
+            for (int l = 0; l < W; ++l) {
+              Real r2 = 0;
+              for (int d = 0; d < D; ++d) {
+                Real dx = xi[d] - bxp[d][m0 + l];
+                if (whole[d]) dx = box.wrap_dx(d, dx);
+                r2 += dx * dx;
+              }
+              in |= static_cast<unsigned>(r2 < r2max && m0 + l < nb) << l;
+              far |= static_cast<unsigned>(r2 >= brp[m0 + l]) << l;
             }
-            const bool in = (r2 < r2max) & (bjp[m] != i);  // bitwise: no branches, vectorisable
-            take(m, in, in & (r2 >= brp[m]));
           }
-        });
-      } else {
-        emit(i, bjp, [&](auto&& take) {
-          for (std::size_t m = 0; m < nb; ++m) {
-            Real r2 = 0;
-            for (int d = 0; d < D; ++d) {
-              Real dx = xi[d] - bxp[d][m];
-              if (whole[d]) dx = box.wrap_dx(d, dx);
-              r2 += dx * dx;
-            }
-            const bool in = (r2 < r2max) & (bjp[m] != i);  // bitwise: no branches, vectorisable
-            take(m, in, in & (r2 >= brp[m]));
-          }
-        });
-      }
+          if (self >= m0 && self < m0 + W) in &= ~(1u << (self - m0));
+          take(m0, in, in & far);
+        }
+      });
     }
   };
 
@@ -300,9 +381,9 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     std::uint64_t ecnt = 0;
     gather_cell(c, [&](LocalIndex i, const LocalIndex*, auto&& scan) {
       LocalIndex cnt = 0, ext = 0;
-      scan([&](std::size_t, bool in, bool extra) {
-        cnt += static_cast<LocalIndex>(in);
-        ext += static_cast<LocalIndex>(extra);
+      scan([&](std::size_t, unsigned in, unsigned extra) {
+        cnt += static_cast<LocalIndex>(__builtin_popcount(in));
+        ext += static_cast<LocalIndex>(__builtin_popcount(extra));
       });
       counts[i] = cnt;
       ecnt += ext;
@@ -327,25 +408,30 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
   std::vector<std::pair<LocalIndex, LocalIndex>> extras(etotal);
   auto* ep = extras.data();
   parallel_for(ex, "neigh::fill", nc, [&](std::size_t c) {
-    thread_local std::vector<LocalIndex> tmp, etmp;
     std::uint64_t e = cex[c];
+    thread_local std::vector<LocalIndex> row;
     gather_cell(c, [&](LocalIndex i, const LocalIndex* cand, auto&& scan) {
-      // branch-free compaction into scratch rows, then one copy into place
-      if (tmp.size() < n + 1) {
-        tmp.resize(n + 1);
-        etmp.resize(n + 1);
-      }
-      LocalIndex* t = tmp.data();
-      LocalIndex* et = etmp.data();
-      std::size_t cnt = 0, ecnt = 0;
-      scan([&](std::size_t m, bool in, bool extra) {
-        t[cnt] = cand[m];
-        cnt += static_cast<std::size_t>(in);
-        et[ecnt] = cand[m];
-        ecnt += static_cast<std::size_t>(extra);
+#if defined(__AVX2__)
+      // branch-free compaction: the block's 8 indices permuted so the selected come first and
+      // stored whole into a scratch row (the 8-lane store may run past G_i), then copied
+      const std::size_t cnt = go[i + 1] - go[i];
+      if (row.size() < cnt + W) row.resize(cnt + W + 256);
+      LocalIndex* t = row.data();
+      scan([&](std::size_t m0, unsigned in, unsigned extra) {
+        const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(cand + m0));
+        const __m256i perm = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(compress8[in])));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(t), _mm256_permutevar8x32_epi32(v, perm));
+        t += __builtin_popcount(in);
+        for (; extra; extra &= extra - 1) ep[e++] = {cand[m0 + static_cast<unsigned>(__builtin_ctz(extra))], i};
       });
-      std::copy(t, t + cnt, idx + go[i]);
-      for (std::size_t k = 0; k < ecnt; ++k) ep[e++] = {et[k], i};
+      std::copy(row.data(), row.data() + cnt, idx + go[i]);
+#else
+      LocalIndex* t = idx + go[i];  // the count pass sized G_i exactly
+      scan([&](std::size_t m0, unsigned in, unsigned extra) {
+        for (; in; in &= in - 1) *t++ = cand[m0 + static_cast<unsigned>(__builtin_ctz(in))];
+        for (; extra; extra &= extra - 1) ep[e++] = {cand[m0 + static_cast<unsigned>(__builtin_ctz(extra))], i};
+      });
+#endif
     });
     if (!contiguous)
       for (LocalIndex k = cstart[c]; k < cstart[c + 1]; ++k) {
