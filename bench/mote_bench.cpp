@@ -409,9 +409,10 @@ Result run_config(const Config& c, const Options& o) {
       r.rebuilds += s->nrebuilds() - rb0;
       step_s.push_back(wall / o.steps);
       dens_s.push_back(prof.seconds("hydro::density") / o.steps);
-      // the force phase: hydro (or hydro + one-fluid dust) loop plus the two-fluid drag loop
+      // the force phase: hydro (or hydro + one-fluid dust) loop plus the two-fluid drag loop, and
+      // the MHD terms (riding on the hydro loop, or alone)
       force_s.push_back((prof.seconds("hydro::force") + prof.seconds("hydro+dust::force") + prof.seconds("dust::drag") +
-                         prof.seconds("mhd::force")) /
+                         prof.seconds("hydro+mhd::force") + prof.seconds("mhd::force")) /
                         o.steps);
       neigh_frac.push_back(sum_labels(prof, [](const std::string& l) { return l.rfind("neigh::", 0) == 0; }) / wall);
       for (const auto& [label, e] : prof.entries()) phases[label].push_back(e.seconds / o.steps);

@@ -792,6 +792,18 @@ class HydroSolver final : public Solver {
         Real* out = pack_.data();
         parallel_for(ex_, "hydro::pack", n, [fn, out](std::size_t a) { fn.pack(a, out); });
         fn.rec = out;
+        if (mhd_.enabled) {
+          // the MHD terms ride on the same pair loop, reading their own records alongside
+          HydroMhdForceFunctor<D, decltype(kern), Dust> both{fn, mhd_functor(kern)};
+          mhd_pack_.resize(n * both.mhd.stride);
+          Real* mout = mhd_pack_.data();
+          const auto& mf = both.mhd;
+          parallel_for(ex_, "mhd::pack", n, [mf, mout](std::size_t a) { mf.pack(a, mout); });
+          both.mhd.rec = mout;
+          parallel_for(ex_, "hydro+mhd::force", n, both);
+          mhd_fused_ = true;
+          return;
+        }
       }
 #endif
       parallel_for(ex_, Dust == DustTerms::None ? "hydro::force" : "hydro+dust::force", n, fn);
@@ -856,6 +868,8 @@ class HydroSolver final : public Solver {
 
   void force() {
     const std::size_t n = ps_.size();
+    mhd_fused_ = false;
+    if (mhd_.enabled) mhd_factors();
     switch (dust_.method) {
       case DustMethod::None: force_loop<DustTerms::None>(); break;
       case DustMethod::TwoFluid:
@@ -920,62 +934,63 @@ class HydroSolver final : public Solver {
     ch_ = Real(mhd_.overclean * cmax);
   }
 
-  void mhd_loop() {
+  // Per particle 1/(Omega rho^2) and 1/h for the MHD pair loop (no division per pair).
+  void mhd_factors() {
     const std::size_t n = ps_.size();
     alpha_new_.resize(n);
     rfac_.resize(n);
     hinv_.resize(n);
-    {
-      const Real* h = ps_.data(f_.h);
-      const Real* rho = ps_.data(f_.rho);
-      const Real* om = ps_.data(f_.omega);
-      Real* rf = rfac_.data();
-      Real* hi = hinv_.data();
-      parallel_for(ex_, "mhd::factors", n, [=](std::size_t i) {
-        rf[i] = 1 / (om[i] * rho[i] * rho[i]);
-        hi[i] = 1 / h[i];
-      });
-    }
-    visit_kernel(p_.kernel, [&](auto kern) {
-      MhdForceFunctor<D, decltype(kern)> fn;
-      for (int d = 0; d < D; ++d) fn.x[d] = ps_.data(f_.x, d);
-      for (int i = 0; i < 3; ++i) {
-        fn.v[i] = i < D ? ps_.data(f_.vpred, i) : ps_.data(f_.voutpred, i - D);
-        fn.acc[i] = i < D ? ps_.data(f_.a, i) : ps_.data(f_.aout, i - D);
-        fn.B[i] = ps_.data(f_.Bpred, i);
-        fn.dB[i] = ps_.data(f_.dB, i);
-        fn.curlB[i] = ps_.data(f_.curlB, i);
-      }
-      fn.psi = ps_.data(f_.psipred);
-      fill_pair_inputs(fn);
-      fn.cfast = ps_.data(f_.cfast);
-      fn.divv = ps_.data(f_.divv);
-      fn.alpha_in = mhd_.resistivity == Resistivity::Switch ? ps_.data(f_.alphaB) : nullptr;
-      fn.rfac = rfac_.data();
-      fn.hinv = hinv_.data();
-      fn.ch = ch_;
-      fn.p = mhd_;
-      fn.dpsi = ps_.data(f_.dpsi);
-      fn.divB = ps_.data(f_.divB);
-      fn.alpha_out = alpha_new_.data();
-      fn.dudt = f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr;
-      if (dust_.full_one_fluid()) {
-        fn.eps = ps_.data(f_.eps);
-        for (int d = 0; d < D; ++d) {
-          fn.deltav[d] = ps_.data(f_.deltavpred, d);
-          fn.ddeltav[d] = ps_.data(f_.ddeltav, d);
-        }
-      }
-#if MOTE_HAVE_SIMD
-      if (!fn.eps) {  // the SIMD pair loop reads packed records (the full one fluid: scalar)
-        mhd_pack_.resize(n * fn.stride);
-        Real* out = mhd_pack_.data();
-        parallel_for(ex_, "mhd::pack", n, [fn, out](std::size_t a) { fn.pack(a, out); });
-        fn.rec = out;
-      }
-#endif
-      parallel_for(ex_, "mhd::force", n, fn);
+    const Real* h = ps_.data(f_.h);
+    const Real* rho = ps_.data(f_.rho);
+    const Real* om = ps_.data(f_.omega);
+    Real* rf = rfac_.data();
+    Real* hi = hinv_.data();
+    parallel_for(ex_, "mhd::factors", n, [=](std::size_t i) {
+      rf[i] = 1 / (om[i] * rho[i] * rho[i]);
+      hi[i] = 1 / h[i];
     });
+  }
+
+  template <class K>
+  MhdForceFunctor<D, K> mhd_functor(K) {
+    MhdForceFunctor<D, K> fn;
+    for (int d = 0; d < D; ++d) fn.x[d] = ps_.data(f_.x, d);
+    for (int i = 0; i < 3; ++i) {
+      fn.v[i] = i < D ? ps_.data(f_.vpred, i) : ps_.data(f_.voutpred, i - D);
+      fn.acc[i] = i < D ? ps_.data(f_.a, i) : ps_.data(f_.aout, i - D);
+      fn.B[i] = ps_.data(f_.Bpred, i);
+      fn.dB[i] = ps_.data(f_.dB, i);
+      fn.curlB[i] = ps_.data(f_.curlB, i);
+    }
+    fn.psi = ps_.data(f_.psipred);
+    fill_pair_inputs(fn);
+    fn.cfast = ps_.data(f_.cfast);
+    fn.divv = ps_.data(f_.divv);
+    fn.alpha_in = mhd_.resistivity == Resistivity::Switch ? ps_.data(f_.alphaB) : nullptr;
+    fn.rfac = rfac_.data();
+    fn.hinv = hinv_.data();
+    fn.ch = ch_;
+    fn.p = mhd_;
+    fn.dpsi = ps_.data(f_.dpsi);
+    fn.divB = ps_.data(f_.divB);
+    fn.alpha_out = alpha_new_.data();
+    fn.dudt = f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr;
+    if (dust_.full_one_fluid()) {
+      fn.eps = ps_.data(f_.eps);
+      for (int d = 0; d < D; ++d) {
+        fn.deltav[d] = ps_.data(f_.deltavpred, d);
+        fn.ddeltav[d] = ps_.data(f_.ddeltav, d);
+      }
+    }
+    return fn;
+  }
+
+  // The MHD terms: alone and scalar unless they rode on the hydro SIMD loop (mhd_fused_), then
+  // the switch, and the non-ideal terms.
+  void mhd_loop() {
+    const std::size_t n = ps_.size();
+    if (!mhd_fused_)
+      visit_kernel(p_.kernel, [&](auto kern) { parallel_for(ex_, "mhd::force", n, mhd_functor(kern)); });
     // the switch of the next evaluation (read by every pair of this one, so written after it)
     std::copy(alpha_new_.begin(), alpha_new_.end(), ps_.data(f_.alphaB));
     // non-ideal terms, -curl E (Hall always; Ohmic and ambipolar here unless they are
@@ -1235,7 +1250,8 @@ class HydroSolver final : public Solver {
   NeighbourList<D> list_;
   aligned_vector<Real> divv_new_;
   aligned_vector<Real> pack_;  // packed neighbour records of the SIMD force loop
-  aligned_vector<Real> mhd_pack_;  // and of the SIMD MHD loop
+  aligned_vector<Real> mhd_pack_;  // and of the MHD terms riding on it
+  bool mhd_fused_ = false;         // this evaluation's MHD terms rode on the hydro loop
   LocalIndex ngas_ = 0;        // two-fluid: particles [0, ngas_) are gas after each rebuild (0: no phases)
   bool rebuild_next_ = true;
 };

@@ -25,6 +25,13 @@ MOTE_INLINE T signal_speed(Real ca, const T& cb, Real beta, const U& vdotr) {
 }
 }  // namespace hydro
 
+// A pair loop riding on the hydro SIMD loop (the MHD terms): gathers its own record slots of each
+// neighbour alongside the hydro record, and takes the pair geometry the hydro loop has computed.
+// NoPairExtra: nothing rides.
+struct NoPairExtra {
+  static constexpr bool active = false;
+};
+
 // What the force loop does for dust: nothing, the heavy-fluid (zeroth-order) one-fluid mixture,
 // or the terminal-velocity approximation evolving eps or s = sqrt(eps rho).
 // Full: the one-fluid formulation with the differential velocity Delta v (Laibe & Price 2014b).
@@ -70,6 +77,13 @@ struct HydroForceFunctor {
   Real* ddv[D] = {};             // Full: d Delta v/dt without the -Delta v/t_s decay
 
   MOTE_INLINE void operator()(std::size_t a) const {
+    NoPairExtra none;
+    run(a, none);
+  }
+
+  // The whole evaluation of particle a; xt's terms are summed in the same SIMD pair loop.
+  template <class X>
+  MOTE_INLINE void run(std::size_t a, [[maybe_unused]] X& xt) const {
     const Real ha = h[a], hainv = 1 / ha;
     const Real pa = P[a] / (omega[a] * rho[a] * rho[a]);
     const Real ca = cs[a];
@@ -97,7 +111,7 @@ struct HydroForceFunctor {
     phase_range(off, nbr, a, type ? ngas : 0, true, kbeg, kend);
 #if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
     if (!full && rec) {
-      if (active) simd_pairs(a, fa, du_p, du_diss, vsig_a, dd, du_dust);
+      if (active) simd_pairs(a, fa, du_p, du_diss, vsig_a, dd, du_dust, xt);
     } else
 #endif
     for (std::uint64_t k = kbeg; k < kend && active; ++k) {
@@ -258,8 +272,9 @@ struct HydroForceFunctor {
   // are gathered into short aligned buffers, the pair terms are evaluated a SIMD vector at a time
   // (pairs outside both supports, and padding, get m_b = 0), and the lanes are summed in a fixed
   // order, so every CPU backend and thread count gets the same bits.
+  template <class X>
   MOTE_INLINE void simd_pairs(std::size_t a, Real* fa, Real& du_p, Real& du_diss, Real& vsig_a, Real& dd,
-                              Real& du_dust) const {
+                              Real& du_dust, [[maybe_unused]] X& xt) const {
     constexpr int chunk = 32;
     constexpr int nbuf = diffuse ? nslots : nslots - 3;
     alignas(64) Real buf[nbuf][chunk];
@@ -289,11 +304,13 @@ struct HydroForceFunctor {
       for (int k = 0; k < nk; ++k) {
         const Real* rb = rec + static_cast<std::size_t>(nbr[k0 + k]) * stride;
         for (int j = 0; j < nbuf; ++j) buf[j][k] = rb[j];
+        if constexpr (X::active) xt.gather(k, nbr[k0 + k]);
       }
       const int npad = (nk + simd_width - 1) / simd_width * simd_width;
       for (int k = nk; k < npad; ++k) {
         for (int j = 0; j < nbuf; ++j) buf[j][k] = Real(1);
         buf[sm][k] = 0;
+        if constexpr (X::active) xt.pad(k);
       }
       for (int k = 0; k < npad; k += simd_width) {
         RealV dxv[D], r2(Real(0)), vdotr(Real(0));
@@ -338,6 +355,11 @@ struct HydroForceFunctor {
         }
         fr *= rinv;
         for (int d = 0; d < D; ++d) vfa[d] += fr * dxv[d];
+        if constexpr (X::active) {
+          RealV vb[D];
+          for (int d = 0; d < D; ++d) vb[d] = load_aligned(buf[sv + d] + k);
+          xt.lanes(k, dxv, rinv, mb, Fa, Fb, vb, cb, rhob);
+        }
         if constexpr (diffuse) {
           const RealV grad2 = (Pa - Pb) * (Real(-2) * Fbar * rinv) * mb / rhob;
           const RealV deps_ab = Real(0.5) * (Da + load_aligned(buf[sD] + k)) * grad2 / rhoa;

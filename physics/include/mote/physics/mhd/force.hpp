@@ -23,6 +23,7 @@
 #include "mote/core/box.hpp"
 #include "mote/core/neighbours.hpp"
 #include "mote/core/types.hpp"
+#include "mote/physics/hydro/force.hpp"
 #include "mote/physics/kernels.hpp"
 #include "mote/physics/mhd/params.hpp"
 
@@ -212,25 +213,26 @@ struct MhdForceFunctor {
     Real grad[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, gpsi[3] = {0, 0, 0}, res[3] = {0, 0, 0}, du_res = 0;
   };
 
-  MOTE_INLINE void operator()(std::size_t a) const {
-    const bool active = !type || type[a] == 1;
-    if (!active) {
-      for (int i = 0; i < 3; ++i) {
-        if (i >= D) acc[i][a] = 0;
-        dB[i][a] = 0;
-        curlB[i][a] = 0;
-      }
-      dpsi[a] = 0;
-      divB[a] = 0;
-      alpha_out[a] = 0;
-      return;
+  MOTE_INLINE bool active(std::size_t a) const { return !type || type[a] == 1; }
+
+  // A particle without a field (two-fluid dust): every output zero.
+  MOTE_INLINE void zero(std::size_t a) const {
+    for (int i = 0; i < 3; ++i) {
+      if (i >= D) acc[i][a] = 0;
+      dB[i][a] = 0;
+      curlB[i][a] = 0;
     }
+    dpsi[a] = 0;
+    divB[a] = 0;
+    alpha_out[a] = 0;
+  }
+
+  // Alone, after the hydro loop: the scalar pair loop (the SIMD path rides on the hydro loop,
+  // HydroMhdForceFunctor).
+  MOTE_INLINE void operator()(std::size_t a) const {
+    if (!active(a)) return zero(a);
     Sums s;
-#if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
-    if (rec && !eps) simd_pairs(a, s);
-    else
-#endif
-      scalar_pairs(a, s);
+    scalar_pairs(a, s);
     finish(a, s);
   }
 
@@ -328,135 +330,111 @@ struct MhdForceFunctor {
     }
   }
 
-  // Packed neighbour record (CPU SIMD path), as in the hydro loop: what the pair loop reads of
-  // particle b in one 16-double record, built once per evaluation by pack().
-  enum Slot : int { sx = 0, sv = 3, sB = 6, spsi = 9, sm, shinv, srf, srho, scf, salpha, nslots };
-  static constexpr int stride = 16;
-  static_assert(nslots == stride, "record layout");
-  const Real* rec = nullptr;  // n * stride, or null: the scalar path
+  // Packed neighbour record of the MHD terms (CPU SIMD path), read alongside the hydro record
+  // (which holds x, v in the plane, m, 1/h, the fast speed and rho): 8 doubles per particle.
+  enum Slot : int { sB = 0, spsi = 3, srf, salpha, svout, nslots = 8 };
+  static constexpr int stride = nslots;
+  Real* rec = nullptr;
 
   MOTE_INLINE void pack(std::size_t a, Real* out) const {
     Real* r = out + a * stride;
-    for (int d = 0; d < 3; ++d) {
-      r[sx + d] = d < D ? x[d][a] : Real(0);
-      r[sv + d] = v[d][a];
-      r[sB + d] = B[d][a];
-    }
+    for (int i = 0; i < 3; ++i) r[sB + i] = B[i][a];
     r[spsi] = psi[a];
-    r[sm] = (!type || type[a] == 1) ? m[a] : Real(0);  // dust carries no field
-    r[shinv] = hinv[a];
     r[srf] = rfac[a];
-    r[srho] = rho[a];
-    r[scf] = cfast[a];
     r[salpha] = alpha_in ? alpha_in[a] : p.alpha_B;
+    for (int i = 0; i < 2; ++i) r[svout + i] = D + i < 3 ? v[D + i][a] : Real(0);  // out of plane
   }
+};
 
 #if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
-  // The pair sums a SIMD vector of neighbours at a time (gas and dust alike outside the full one
-  // fluid, which takes the scalar path): neighbour records gathered into aligned buffers, pairs
-  // outside both supports and padding get m_b = 0, lanes summed in a fixed order (the same bits on
-  // every CPU backend and thread count). div B and curl B are read off the gradient tensor
-  // sum_b m_b (B_a - B_b) r_hat F_a (its trace and antisymmetric part).
-  MOTE_INLINE void simd_pairs(std::size_t a, Sums& s) const {
-    constexpr int chunk = 32;
-    alignas(64) Real buf[nslots][chunk];
-    const Real* ra_ = rec + a * stride;
-    const Real hainv = ra_[shinv], ra = ra_[srf], rhoa = ra_[srho], cfa = ra_[scf], alpha_a = ra_[salpha];
-    const Real psia = ch * ra_[spsi];
-    const Real rad2 = Kern::radius * Kern::radius;
-    const bool resist = p.resistivity != Resistivity::None;
-    Real Ba[3], va[3], xa_[3];
+// The MHD pair terms a SIMD vector of neighbours at a time, riding on the hydro SIMD loop
+// (HydroForceFunctor::simd_pairs calls gather, pad and lanes): the hydro loop supplies the
+// separation, 1/r, m_b (zero outside both supports and in padding), F_a, F_b, v_b in the plane,
+// the fast speed and rho of the neighbours; lanes are summed in a fixed order (the same bits on
+// every CPU backend and thread count). div B and curl B are read off the gradient tensor
+// sum_b m_b (B_a - B_b) r_hat F_a (its trace and antisymmetric part).
+template <int D, class K>
+struct MhdPairLanes {
+  using F = MhdForceFunctor<D, K>;
+  static constexpr bool active = true;
+  static constexpr int chunk = 32;  // the hydro loop's chunk
+  const F& f;
+  alignas(64) Real buf[F::nslots][chunk];
+  Real Ba[3], va[3], B2a, psia, ra, rhoa, cfa, alpha_a;
+  bool resist;
+  RealV fm[3], ind1[3], grad[3][D], gpsi[3], res[3], fdiv, ind2, du_res;
+
+  MOTE_INLINE MhdPairLanes(const F& fn, std::size_t a) : f(fn) {
+    const Real* r = f.rec + a * F::stride;
     for (int i = 0; i < 3; ++i) {
-      Ba[i] = ra_[sB + i];
-      va[i] = ra_[sv + i];
-      xa_[i] = ra_[sx + i];
+      Ba[i] = r[F::sB + i];
+      va[i] = f.v[i][a];
     }
-    const Real B2a = Ba[0] * Ba[0] + Ba[1] * Ba[1] + Ba[2] * Ba[2];
-    RealV fm[3], ind1[3], grad[3][D], gpsi[3], res[3], fdiv(Real(0)), ind2(Real(0)), du_res(Real(0));
+    B2a = Ba[0] * Ba[0] + Ba[1] * Ba[1] + Ba[2] * Ba[2];
+    psia = f.ch * r[F::spsi];
+    ra = r[F::srf];
+    rhoa = f.rho[a];
+    cfa = f.cfast[a];
+    alpha_a = r[F::salpha];
+    resist = f.p.resistivity != Resistivity::None;
+    fdiv = ind2 = du_res = RealV(Real(0));
     for (int i = 0; i < 3; ++i) {
       fm[i] = ind1[i] = gpsi[i] = res[i] = RealV(Real(0));
       for (int j = 0; j < D; ++j) grad[i][j] = RealV(Real(0));
     }
-    RealV Lv[D], halfL[D];
-    for (int d = 0; d < D; ++d) {
-      Lv[d] = RealV(box.hi[d] - box.lo[d]);
-      halfL[d] = Real(0.5) * Lv[d];
+  }
+  MOTE_INLINE void gather(int k, std::size_t b) {
+    const Real* r = f.rec + b * F::stride;
+    for (int j = 0; j < F::nslots; ++j) buf[j][k] = r[j];
+  }
+  MOTE_INLINE void pad(int k) {
+    for (int j = 0; j < F::nslots; ++j) buf[j][k] = Real(1);
+  }
+  MOTE_INLINE void lanes(int k, const RealV* dx, const RealV& rinv, const RealV& mb, const RealV& Fa, const RealV& Fb,
+                         const RealV* vbp, const RealV& cfb, const RealV& rhob) {
+    RealV rh[D];
+    for (int d = 0; d < D; ++d) rh[d] = dx[d] * rinv;
+    const RealV mFa = mb * Fa;
+    const RealV wa = ra * mFa, wb = mb * load_aligned(buf[F::srf] + k) * Fb;
+    RealV Bb[3], vab[3], dBab[3];
+    for (int i = 0; i < 3; ++i) {
+      Bb[i] = load_aligned(buf[F::sB + i] + k);
+      vab[i] = va[i] - (i < D ? vbp[i] : load_aligned(buf[F::svout + (i - D)] + k));
+      dBab[i] = Ba[i] - Bb[i];
     }
-    std::uint64_t kbeg, kend;
-    phase_range(off, nbr, a, type ? ngas : 0, true, kbeg, kend);
-    for (std::uint64_t k0 = kbeg; k0 < kend; k0 += chunk) {
-      const int nk = static_cast<int>(kend - k0 < chunk ? kend - k0 : chunk);
-      for (int k = 0; k < nk; ++k) {
-        const Real* rb = rec + static_cast<std::size_t>(nbr[k0 + k]) * stride;
-        for (int j = 0; j < nslots; ++j) buf[j][k] = rb[j];
-      }
-      const int npad = (nk + simd_width - 1) / simd_width * simd_width;
-      for (int k = nk; k < npad; ++k) {
-        for (int j = 0; j < nslots; ++j) buf[j][k] = Real(1);
-        buf[sm][k] = 0;
-      }
-      for (int k = 0; k < npad; k += simd_width) {
-        RealV rh[3], r2(Real(0));
-        for (int d = 0; d < 3; ++d) rh[d] = RealV(Real(0));
-        for (int d = 0; d < D; ++d) {
-          rh[d] = xa_[d] - load_aligned(buf[sx + d] + k);
-          if (box.periodic[d]) {
-            stdx::where(rh[d] > halfL[d], rh[d]) -= Lv[d];
-            stdx::where(rh[d] < -halfL[d], rh[d]) += Lv[d];
-          }
-          r2 += rh[d] * rh[d];
-        }
-        const RealV hbinv = load_aligned(buf[shinv] + k);
-        const auto in = (r2 > Real(0)) && ((r2 * (hainv * hainv) < rad2) || (r2 * (hbinv * hbinv) < rad2));
-        RealV mb = load_aligned(buf[sm] + k);
-        stdx::where(!in, mb) = Real(0);
-        stdx::where(!in, r2) = Real(1);
-        const RealV r = stdx::sqrt(r2);
-        const RealV rinv = Real(1) / r;
-        for (int d = 0; d < D; ++d) rh[d] *= rinv;
-        const RealV Fa = Kern::gradv(r, hainv);
-        const RealV Fb = Kern::gradvh(r, hbinv);
-        const RealV mFa = mb * Fa;
-        const RealV wa = ra * mFa, wb = mb * load_aligned(buf[srf] + k) * Fb;
-        RealV Bb[3], vab[3], dBab[3];
-        for (int i = 0; i < 3; ++i) {
-          Bb[i] = load_aligned(buf[sB + i] + k);
-          vab[i] = va[i] - load_aligned(buf[sv + i] + k);
-          dBab[i] = Ba[i] - Bb[i];
-        }
-        RealV B2b = Bb[0] * Bb[0], Bar = Ba[0] * rh[0], Bbr = Bb[0] * rh[0], vabr = vab[0] * rh[0];
-        for (int i = 1; i < 3; ++i) {
-          B2b += Bb[i] * Bb[i];
-          if (i < D) {
-            Bar += Ba[i] * rh[i];
-            Bbr += Bb[i] * rh[i];
-            vabr += vab[i] * rh[i];
-          }
-        }
-        const RealV half_B2a_wa = Real(0.5) * B2a * wa, half_B2b_wb = Real(0.5) * B2b * wb;
-        const RealV Bar_wa = Bar * wa, Bbr_wb = Bbr * wb, mFa_Bar = mFa * Bar;
-        for (int i = 0; i < 3; ++i) {
-          fm[i] += Ba[i] * Bar_wa + Bb[i] * Bbr_wb;
-          if (i < D) fm[i] -= (half_B2a_wa + half_B2b_wb) * rh[i];
-          ind1[i] += vab[i] * mFa_Bar;
-          const RealV dBm = dBab[i] * mFa;
-          for (int j = 0; j < D; ++j) grad[i][j] += dBm * rh[j];
-        }
-        fdiv += Bar_wa + Bbr_wb;
-        ind2 += mFa * vabr;
-        if (p.cleaning) {
-          const RealV gp = psia * wa + ch * load_aligned(buf[spsi] + k) * wb;
-          for (int d = 0; d < D; ++d) gpsi[d] += gp * rh[d];
-        }
-        if (resist) {
-          const RealV rhobar = Real(0.5) * (rhoa + load_aligned(buf[srho] + k));
-          const RealV coef = mb * (Real(0.125) * (alpha_a + load_aligned(buf[salpha] + k))) *
-                             (cfa + load_aligned(buf[scf] + k)) * (Fa + Fb) / (rhobar * rhobar);
-          for (int i = 0; i < 3; ++i) res[i] += coef * dBab[i];
-          du_res -= Real(0.5) * coef * (dBab[0] * dBab[0] + dBab[1] * dBab[1] + dBab[2] * dBab[2]);
-        }
+    RealV B2b = Bb[0] * Bb[0], Bar = Ba[0] * rh[0], Bbr = Bb[0] * rh[0], vabr = vab[0] * rh[0];
+    for (int i = 1; i < 3; ++i) {
+      B2b += Bb[i] * Bb[i];
+      if (i < D) {
+        Bar += Ba[i] * rh[i];
+        Bbr += Bb[i] * rh[i];
+        vabr += vab[i] * rh[i];
       }
     }
+    const RealV half_B2 = Real(0.5) * (B2a * wa + B2b * wb);
+    const RealV Bar_wa = Bar * wa, Bbr_wb = Bbr * wb, mFa_Bar = mFa * Bar;
+    for (int i = 0; i < 3; ++i) {
+      fm[i] += Ba[i] * Bar_wa + Bb[i] * Bbr_wb;
+      if (i < D) fm[i] -= half_B2 * rh[i];
+      ind1[i] += vab[i] * mFa_Bar;
+      const RealV dBm = dBab[i] * mFa;
+      for (int j = 0; j < D; ++j) grad[i][j] += dBm * rh[j];
+    }
+    fdiv += Bar_wa + Bbr_wb;
+    ind2 += mFa * vabr;
+    if (f.p.cleaning) {
+      const RealV gp = psia * wa + f.ch * load_aligned(buf[F::spsi] + k) * wb;
+      for (int d = 0; d < D; ++d) gpsi[d] += gp * rh[d];
+    }
+    if (resist) {
+      const RealV rhobar = Real(0.5) * (rhoa + rhob);
+      const RealV coef = mb * (Real(0.125) * (alpha_a + load_aligned(buf[F::salpha] + k))) * (cfa + cfb) * (Fa + Fb) /
+                         (rhobar * rhobar);
+      for (int i = 0; i < 3; ++i) res[i] += coef * dBab[i];
+      du_res -= Real(0.5) * coef * (dBab[0] * dBab[0] + dBab[1] * dBab[1] + dBab[2] * dBab[2]);
+    }
+  }
+  MOTE_INLINE void reduce(typename F::Sums& s) const {
     for (int l = 0; l < simd_width; ++l) {
       for (int i = 0; i < 3; ++i) {
         s.fm[i] += fm[i][l];
@@ -476,7 +454,27 @@ struct MhdForceFunctor {
     s.curl[1] = gr(2, 0) - gr(0, 2);
     s.curl[2] = gr(0, 1) - gr(1, 0);
   }
-#endif
 };
+
+// Hydro and MHD forces in one SIMD pair loop (every dust form but the full one fluid): per
+// particle, the hydro evaluation with the MHD lanes riding on it, then the MHD sums added.
+template <int D, class K, DustTerms Dust>
+struct HydroMhdForceFunctor {
+  HydroForceFunctor<D, K, Dust> hydro;
+  MhdForceFunctor<D, K> mhd;
+  MOTE_INLINE void operator()(std::size_t a) const {
+    if (!mhd.active(a)) {
+      hydro(a);
+      mhd.zero(a);
+      return;
+    }
+    MhdPairLanes<D, K> lanes(mhd, a);
+    hydro.run(a, lanes);
+    typename MhdForceFunctor<D, K>::Sums s;
+    lanes.reduce(s);
+    mhd.finish(a, s);
+  }
+};
+#endif
 
 }  // namespace mote
