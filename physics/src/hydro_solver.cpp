@@ -22,6 +22,7 @@ class HydroSolver final : public Solver {
  public:
   HydroSolver(const SolverConfig& cfg, const ExecutionSpace& ex)
       : p_(cfg.hydro), dust_(cfg.dust), ext_(cfg.external), mhd_(cfg.mhd), ex_(ex), fixed_(cfg.fixed_particles) {
+    skin_ = p_.skin;
     for (int d = 0; d < D; ++d) {
       box_.lo[d] = static_cast<Real>(cfg.box_lo.at(d));
       box_.hi[d] = static_cast<Real>(cfg.box_hi.at(d));
@@ -109,6 +110,7 @@ class HydroSolver final : public Solver {
   // and the list: those are rebuilt here from the snapshot's state, the same way in both runs.
   void force_rebuild() override {
     rebuild_next_ = true;
+    skin_ = p_.skin;
     ngas_ = 0;  // until the rebuild orders the phases again
     if (drag_rate_.valid()) {
       copy_predictor(0);
@@ -558,14 +560,34 @@ class HydroSolver final : public Solver {
     const Real worst = parallel_reduce<Max<Real>>(ex_, "neigh::check", n, [=](std::size_t i, Real& s) {
       s = std::max(s, R * h[i] + disp(i) + maxdisp - rl[i]);
     });
+    ++steps_on_list_;
+    if (worst > 0) {
+      // how far pairs have approached since the build, per step, in units of R h
+      const Real q = parallel_reduce<Max<Real>>(ex_, "neigh::check", n, [=](std::size_t i, Real& s) {
+        s = std::max(s, (disp(i) + maxdisp) / (R * h[i]));
+      });
+      adapt_skin(q / Real(steps_on_list_));
+    }
     return worst <= 0;
   }
+
+  // The skin of the next list. The configured skin (neighbours.skin) buys steps without a
+  // rebuild while pairs approach by less than skin R h in total; where the flow outruns it (pairs
+  // approach by more than half of it in one step: the Orszag-Tang slab moves 0.3 h a step) the
+  // list is rebuilt every step whatever the skin, and every loop would pay for the larger list for
+  // nothing: the next list then takes skin_fast, just enough for h to grow within one density
+  // iteration. Decided from positions only, so every backend and thread count (and a restart,
+  // which starts again from the configured skin, as the run it continues does after writing
+  // the snapshot) builds the same lists.
+  static constexpr Real skin_fast = Real(0.03);
+  void adapt_skin(Real per_step) { skin_ = 2 * per_step > p_.skin ? std::min(p_.skin, skin_fast) : p_.skin; }
 
   void rebuild() {
     check_finite();  // a NaN position or h would otherwise surface as a neighbour-search error
     const std::size_t n = ps_.size();
     const Real R = kernel_radius(p_.kernel);
-    const Real fac = R * (1 + (p_.cache_neighbours ? p_.skin : Real(0)));
+    const Real fac = R * (1 + (p_.cache_neighbours ? skin_ : Real(0)));
+    steps_on_list_ = 0;
     auto positions = [&](const Real* x[D]) {
       for (int d = 0; d < D; ++d) x[d] = ps_.data(f_.x, d);
     };
@@ -1251,7 +1273,9 @@ class HydroSolver final : public Solver {
   aligned_vector<Real> divv_new_;
   aligned_vector<Real> pack_;  // packed neighbour records of the SIMD force loop
   aligned_vector<Real> mhd_pack_;  // and of the MHD terms riding on it
-  bool mhd_fused_ = false;         // this evaluation's MHD terms rode on the hydro loop
+  bool mhd_fused_ = false;
+  Real skin_ = Real(0.1);          // the skin of the next list build (adapt_skin)
+  long long steps_on_list_ = 0;    // validity checks passed on the current list         // this evaluation's MHD terms rode on the hydro loop
   LocalIndex ngas_ = 0;        // two-fluid: particles [0, ngas_) are gas after each rebuild (0: no phases)
   bool rebuild_next_ = true;
 };
