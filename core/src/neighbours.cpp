@@ -245,7 +245,7 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     LocalIndex begin, end;
     Real shift[D];
   };
-  auto gather_cell = [&](std::size_t c, auto&& emit) {
+  auto gather_cell = [&](std::size_t c, bool coords, auto&& emit) {
     const LocalIndex cb = cstart[c], ce = cstart[c + 1];
     if (cb == ce) return;
     thread_local std::vector<Span> spans;
@@ -314,17 +314,25 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     for (const Span& sp : spans) {
       if (sp.begin == cb) self_base = bj.size();
       for (LocalIndex k = sp.begin; k < sp.end; ++k) {
-        for (int d = 0; d < D; ++d) bx[d].push_back(xs[d][k] + sp.shift[d]);
+        if (coords) {
+          for (int d = 0; d < D; ++d) bx[d].push_back(xs[d][k] + sp.shift[d]);
+          brad2.push_back(rs[k] * rs[k]);
+        }
         bj.push_back(cparts[k]);
-        brad2.push_back(rs[k] * rs[k]);
       }
     }
     const std::size_t nb = bj.size();
     const std::size_t nbp = (nb + W - 1) / W * W;
     for (std::size_t m = nb; m < nbp; ++m) {  // padding: never inside anyone's radius
-      for (int d = 0; d < D; ++d) bx[d].push_back(std::numeric_limits<Real>::max());
+      if (coords) {
+        for (int d = 0; d < D; ++d) bx[d].push_back(std::numeric_limits<Real>::max());
+        brad2.push_back(0);
+      }
       bj.push_back(0);
-      brad2.push_back(0);
+    }
+    if (!coords) {  // the candidates' indices only (the fill pass reads the count pass's bits)
+      for (LocalIndex k = cb; k < ce; ++k) emit(cparts[k], k - cb, bj.data(), nbp, [](auto&&) {});
+      return;
     }
     bool any_whole = false;
     for (int d = 0; d < D; ++d) any_whole = any_whole || whole[d];
@@ -338,7 +346,7 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
       const std::size_t self = self_base + (k - cb);
       Real xi[D];
       for (int d = 0; d < D; ++d) xi[d] = xs[d][k];
-      emit(i, bjp, [&](auto&& take) {
+      emit(i, k - cb, bjp, nbp, [&](auto&& take) {
         for (std::size_t m0 = 0; m0 < nbp; m0 += W) {
           unsigned in = 0, far = 0;
           if (!any_whole) {
@@ -377,13 +385,22 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
   // emit(i, cand, scan) is called once per particle; scan(take) calls take(m, inside, extra) for
   // every candidate m of the buffer, whose particle index is cand[m]; extra: inside G_i but
   // beyond the candidate's own radius (so i belongs to E_cand).
+  // The bits of every block are kept per cell (2 bytes per 8 candidates per particle), so the
+  // fill pass rebuilds only the candidates' indices and does no distance again.
+  std::vector<std::vector<std::uint8_t>> cell_bits(nc);
   parallel_for(ex, "neigh::count", nc, [&](std::size_t c) {
     std::uint64_t ecnt = 0;
-    gather_cell(c, [&](LocalIndex i, const LocalIndex*, auto&& scan) {
+    std::vector<std::uint8_t>& bits = cell_bits[c];
+    gather_cell(c, true, [&](LocalIndex i, std::size_t kl, const LocalIndex*, std::size_t nbp, auto&& scan) {
+      const std::size_t per = 2 * (nbp / W);
+      if (kl == 0) bits.resize(per * (cstart[c + 1] - cstart[c]));
+      std::uint8_t* pb = bits.data() + kl * per;
       LocalIndex cnt = 0, ext = 0;
       scan([&](std::size_t, unsigned in, unsigned extra) {
         cnt += static_cast<LocalIndex>(__builtin_popcount(in));
         ext += static_cast<LocalIndex>(__builtin_popcount(extra));
+        *pb++ = static_cast<std::uint8_t>(in);
+        *pb++ = static_cast<std::uint8_t>(extra);
       });
       counts[i] = cnt;
       ecnt += ext;
@@ -410,7 +427,12 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
   parallel_for(ex, "neigh::fill", nc, [&](std::size_t c) {
     std::uint64_t e = cex[c];
     thread_local std::vector<LocalIndex> row;
-    gather_cell(c, [&](LocalIndex i, const LocalIndex* cand, auto&& scan) {
+    const std::uint8_t* bits = cell_bits[c].data();
+    gather_cell(c, false, [&](LocalIndex i, std::size_t kl, const LocalIndex* cand, std::size_t nbp, auto&&) {
+      const std::uint8_t* pb = bits + kl * 2 * (nbp / W);  // this particle's bits, block by block
+      auto scan = [&](auto&& take) {
+        for (std::size_t m0 = 0; m0 < nbp; m0 += W, pb += 2) take(m0, unsigned(pb[0]), unsigned(pb[1]));
+      };
 #if defined(__AVX2__)
       // branch-free compaction: the block's 8 indices permuted so the selected come first and
       // stored whole into a scratch row (the 8-lane store may run past G_i), then copied
@@ -438,6 +460,7 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
         const LocalIndex i = cparts[k];
         std::sort(idx + go[i], idx + go[i + 1]);
       }
+    std::vector<std::uint8_t>().swap(cell_bits[c]);
   });
 
   // 3. Extras grouped by owner, each group sorted by member ((owner, member) pairs are unique).

@@ -358,7 +358,7 @@ struct HydroForceFunctor {
         if constexpr (X::active) {
           RealV vb[D];
           for (int d = 0; d < D; ++d) vb[d] = load_aligned(buf[sv + d] + k);
-          xt.lanes(k, dxv, rinv, mb, Fa, Fb, vb, cb, rhob);
+          xt.lanes(k, dxv, rinv, mb, Fa, Fb, vb, cb, rhobar_inv);
         }
         if constexpr (diffuse) {
           const RealV grad2 = (Pa - Pb) * (Real(-2) * Fbar * rinv) * mb / rhob;

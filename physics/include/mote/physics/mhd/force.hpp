@@ -350,7 +350,7 @@ struct MhdForceFunctor {
 // The MHD pair terms a SIMD vector of neighbours at a time, riding on the hydro SIMD loop
 // (HydroForceFunctor::simd_pairs calls gather, pad and lanes): the hydro loop supplies the
 // separation, 1/r, m_b (zero outside both supports and in padding), F_a, F_b, v_b in the plane,
-// the fast speed and rho of the neighbours; lanes are summed in a fixed order (the same bits on
+// the fast speed of the neighbours and 1/rhobar; lanes are summed in a fixed order (the same bits on
 // every CPU backend and thread count). div B and curl B are read off the gradient tensor
 // sum_b m_b (B_a - B_b) r_hat F_a (its trace and antisymmetric part).
 template <int D, class K>
@@ -360,7 +360,7 @@ struct MhdPairLanes {
   static constexpr int chunk = 32;  // the hydro loop's chunk
   const F& f;
   alignas(64) Real buf[F::nslots][chunk];
-  Real Ba[3], va[3], B2a, psia, ra, rhoa, cfa, alpha_a;
+  Real Ba[3], va[3], B2a, psia, ra, cfa, alpha_a;
   bool resist;
   RealV fm[3], ind1[3], grad[3][D], gpsi[3], res[3], fdiv, ind2, du_res;
 
@@ -373,7 +373,6 @@ struct MhdPairLanes {
     B2a = Ba[0] * Ba[0] + Ba[1] * Ba[1] + Ba[2] * Ba[2];
     psia = f.ch * r[F::spsi];
     ra = r[F::srf];
-    rhoa = f.rho[a];
     cfa = f.cfast[a];
     alpha_a = r[F::salpha];
     resist = f.p.resistivity != Resistivity::None;
@@ -391,7 +390,7 @@ struct MhdPairLanes {
     for (int j = 0; j < F::nslots; ++j) buf[j][k] = Real(1);
   }
   MOTE_INLINE void lanes(int k, const RealV* dx, const RealV& rinv, const RealV& mb, const RealV& Fa, const RealV& Fb,
-                         const RealV* vbp, const RealV& cfb, const RealV& rhob) {
+                         const RealV* vbp, const RealV& cfb, const RealV& rhobar_inv) {
     RealV rh[D];
     for (int d = 0; d < D; ++d) rh[d] = dx[d] * rinv;
     const RealV mFa = mb * Fa;
@@ -427,9 +426,8 @@ struct MhdPairLanes {
       for (int d = 0; d < D; ++d) gpsi[d] += gp * rh[d];
     }
     if (resist) {
-      const RealV rhobar = Real(0.5) * (rhoa + rhob);
-      const RealV coef = mb * (Real(0.125) * (alpha_a + load_aligned(buf[F::salpha] + k))) * (cfa + cfb) * (Fa + Fb) /
-                         (rhobar * rhobar);
+      const RealV coef = mb * (Real(0.125) * (alpha_a + load_aligned(buf[F::salpha] + k))) * (cfa + cfb) * (Fa + Fb) *
+                         (rhobar_inv * rhobar_inv);
       for (int i = 0; i < 3; ++i) res[i] += coef * dBab[i];
       du_res -= Real(0.5) * coef * (dBab[0] * dBab[0] + dBab[1] * dBab[1] + dBab[2] * dBab[2]);
     }
