@@ -382,30 +382,31 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
   LocalIndex* counts = counts_.data();
   std::vector<std::uint64_t> cell_extra(nc + 1, 0);
   std::uint64_t* cex = cell_extra.data();
-  // emit(i, cand, scan) is called once per particle; scan(take) calls take(m, inside, extra) for
-  // every candidate m of the buffer, whose particle index is cand[m]; extra: inside G_i but
-  // beyond the candidate's own radius (so i belongs to E_cand).
-  // The bits of every block are kept per cell (2 bytes per 8 candidates per particle), so the
-  // fill pass rebuilds only the candidates' indices and does no distance again.
+  // emit(i, k, cand, nbp, scan) is called once per particle (the k-th of its cell); scan(take)
+  // calls take(m0, inside, extra) for every block of the nbp candidates of the buffer, whose
+  // particle indices are cand[m0 ..]; extra: inside G_i but beyond the candidate's own radius (so
+  // i belongs to E_cand).
+  // The bits of every block are kept per cell (a byte per 8 candidates per particle), so the
+  // fill pass rebuilds only the candidates' indices and does no distance again; the (rare)
+  // extras are kept per cell as they are found.
   std::vector<std::vector<std::uint8_t>> cell_bits(nc);
+  std::vector<std::vector<std::pair<LocalIndex, LocalIndex>>> cell_ext(nc);
   parallel_for(ex, "neigh::count", nc, [&](std::size_t c) {
-    std::uint64_t ecnt = 0;
     std::vector<std::uint8_t>& bits = cell_bits[c];
-    gather_cell(c, true, [&](LocalIndex i, std::size_t kl, const LocalIndex*, std::size_t nbp, auto&& scan) {
-      const std::size_t per = 2 * (nbp / W);
+    std::vector<std::pair<LocalIndex, LocalIndex>>& ext = cell_ext[c];
+    gather_cell(c, true, [&](LocalIndex i, std::size_t kl, const LocalIndex* cand, std::size_t nbp, auto&& scan) {
+      const std::size_t per = nbp / W;
       if (kl == 0) bits.resize(per * (cstart[c + 1] - cstart[c]));
       std::uint8_t* pb = bits.data() + kl * per;
-      LocalIndex cnt = 0, ext = 0;
-      scan([&](std::size_t, unsigned in, unsigned extra) {
+      LocalIndex cnt = 0;
+      scan([&](std::size_t m0, unsigned in, unsigned extra) {
         cnt += static_cast<LocalIndex>(__builtin_popcount(in));
-        ext += static_cast<LocalIndex>(__builtin_popcount(extra));
         *pb++ = static_cast<std::uint8_t>(in);
-        *pb++ = static_cast<std::uint8_t>(extra);
+        for (; extra; extra &= extra - 1) ext.push_back({cand[m0 + static_cast<unsigned>(__builtin_ctz(extra))], i});
       });
       counts[i] = cnt;
-      ecnt += ext;
     });
-    cex[c + 1] = ecnt;
+    cex[c + 1] = ext.size();
   });
   std::vector<std::uint64_t> goff(n + 1);
   std::uint64_t* go = goff.data();
@@ -425,34 +426,29 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
   std::vector<std::pair<LocalIndex, LocalIndex>> extras(etotal);
   auto* ep = extras.data();
   parallel_for(ex, "neigh::fill", nc, [&](std::size_t c) {
-    std::uint64_t e = cex[c];
     thread_local std::vector<LocalIndex> row;
+    std::copy(cell_ext[c].begin(), cell_ext[c].end(), ep + cex[c]);
     const std::uint8_t* bits = cell_bits[c].data();
     gather_cell(c, false, [&](LocalIndex i, std::size_t kl, const LocalIndex* cand, std::size_t nbp, auto&&) {
-      const std::uint8_t* pb = bits + kl * 2 * (nbp / W);  // this particle's bits, block by block
-      auto scan = [&](auto&& take) {
-        for (std::size_t m0 = 0; m0 < nbp; m0 += W, pb += 2) take(m0, unsigned(pb[0]), unsigned(pb[1]));
-      };
+      const std::uint8_t* pb = bits + kl * (nbp / W);  // this particle's bits, block by block
 #if defined(__AVX2__)
       // branch-free compaction: the block's 8 indices permuted so the selected come first and
       // stored whole into a scratch row (the 8-lane store may run past G_i), then copied
       const std::size_t cnt = go[i + 1] - go[i];
       if (row.size() < cnt + W) row.resize(cnt + W + 256);
       LocalIndex* t = row.data();
-      scan([&](std::size_t m0, unsigned in, unsigned extra) {
+      for (std::size_t m0 = 0; m0 < nbp; m0 += W, ++pb) {
+        const unsigned in = *pb;
         const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(cand + m0));
         const __m256i perm = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(compress8[in])));
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(t), _mm256_permutevar8x32_epi32(v, perm));
         t += __builtin_popcount(in);
-        for (; extra; extra &= extra - 1) ep[e++] = {cand[m0 + static_cast<unsigned>(__builtin_ctz(extra))], i};
-      });
+      }
       std::copy(row.data(), row.data() + cnt, idx + go[i]);
 #else
       LocalIndex* t = idx + go[i];  // the count pass sized G_i exactly
-      scan([&](std::size_t m0, unsigned in, unsigned extra) {
-        for (; in; in &= in - 1) *t++ = cand[m0 + static_cast<unsigned>(__builtin_ctz(in))];
-        for (; extra; extra &= extra - 1) ep[e++] = {cand[m0 + static_cast<unsigned>(__builtin_ctz(extra))], i};
-      });
+      for (std::size_t m0 = 0; m0 < nbp; m0 += W, ++pb)
+        for (unsigned in = *pb; in; in &= in - 1) *t++ = cand[m0 + static_cast<unsigned>(__builtin_ctz(in))];
 #endif
     });
     if (!contiguous)
@@ -461,6 +457,7 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
         std::sort(idx + go[i], idx + go[i + 1]);
       }
     std::vector<std::uint8_t>().swap(cell_bits[c]);
+    std::vector<std::pair<LocalIndex, LocalIndex>>().swap(cell_ext[c]);
   });
 
   // 3. Extras grouped by owner, each group sorted by member ((owner, member) pairs are unique).
