@@ -307,28 +307,41 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     if (contiguous)
       std::sort(spans.begin(), spans.end(),
                 [&](const Span& a, const Span& b) { return cparts[a.begin] < cparts[b.begin]; });
-    for (int d = 0; d < D; ++d) bx[d].clear();
-    bj.clear();
-    brad2.clear();
-    std::size_t self_base = 0;  // where cell c itself (shift 0, listed once) starts in the buffer
-    for (const Span& sp : spans) {
-      if (sp.begin == cb) self_base = bj.size();
-      for (LocalIndex k = sp.begin; k < sp.end; ++k) {
-        if (coords) {
-          for (int d = 0; d < D; ++d) bx[d].push_back(xs[d][k] + sp.shift[d]);
-          brad2.push_back(rs[k] * rs[k]);
-        }
-        bj.push_back(cparts[k]);
-      }
-    }
-    const std::size_t nb = bj.size();
+    // the buffer, sized once and filled span by span (straight copies the compiler vectorises)
+    std::size_t nb = 0, self_base = 0;  // self_base: where cell c itself (shift 0, listed once) starts
+    for (const Span& sp : spans) nb += sp.end - sp.begin;
     const std::size_t nbp = (nb + W - 1) / W * W;
-    for (std::size_t m = nb; m < nbp; ++m) {  // padding: never inside anyone's radius
-      if (coords) {
-        for (int d = 0; d < D; ++d) bx[d].push_back(std::numeric_limits<Real>::max());
-        brad2.push_back(0);
+    if (bj.size() < nbp) {
+      bj.resize(nbp);
+      for (int d = 0; d < D; ++d) bx[d].resize(nbp);
+      brad2.resize(nbp);
+    }
+    {
+      std::size_t pos = 0;
+      for (const Span& sp : spans) {
+        if (sp.begin == cb) self_base = pos;
+        const std::size_t len = sp.end - sp.begin;
+        std::copy(cparts + sp.begin, cparts + sp.end, bj.data() + pos);
+        if (coords) {
+          for (int d = 0; d < D; ++d) {
+            const Real* src = xs[d].data() + sp.begin;
+            Real* dst = bx[d].data() + pos;
+            const Real sh = sp.shift[d];
+            for (std::size_t m = 0; m < len; ++m) dst[m] = src[m] + sh;
+          }
+          const Real* rsrc = rs.data() + sp.begin;
+          Real* rdst = brad2.data() + pos;
+          for (std::size_t m = 0; m < len; ++m) rdst[m] = rsrc[m] * rsrc[m];
+        }
+        pos += len;
       }
-      bj.push_back(0);
+      for (std::size_t m = nb; m < nbp; ++m) {  // padding: never inside anyone's radius
+        if (coords) {
+          for (int d = 0; d < D; ++d) bx[d][m] = std::numeric_limits<Real>::max();
+          brad2[m] = 0;
+        }
+        bj[m] = 0;
+      }
     }
     if (!coords) {  // the candidates' indices only (the fill pass reads the count pass's bits)
       for (LocalIndex k = cb; k < ce; ++k) emit(cparts[k], k - cb, bj.data(), nbp, [](auto&&) {});
