@@ -34,3 +34,24 @@ if(MOTE_ENABLE_CUDA_CHECK)
     COMMENT "nvcc: compiling the density, hydro force and MHD loop bodies for sm_90 (compile-only check)")
   add_custom_target(mote_cuda_check ALL DEPENDS ${_cu_obj})
 endif()
+
+# The device backend's runtime (memory space, sort, scan, reductions), or a stub that reports
+# "no device" where it is not built. Device code includes only headers of core/ and physics/, so
+# it takes their include paths rather than linking their (host) libraries.
+if(MOTE_ENABLE_CUDA)
+  add_library(mote_device STATIC cuda/runtime.cu cuda/patterns.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops.cu)
+  target_link_libraries(mote_device PUBLIC CUDA::cudart)
+  target_compile_options(mote_device PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-Wall,-Wextra>)
+else()
+  add_library(mote_device STATIC src/device_stub.cpp)
+  target_link_libraries(mote_device PRIVATE $<BUILD_INTERFACE:mote_flags>)
+endif()
+add_library(mote::device ALIAS mote_device)
+target_include_directories(mote_device PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/core/include>
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/physics/include>)
+if(MOTE_USE_FLOAT)
+  target_compile_definitions(mote_device PUBLIC MOTE_USE_FLOAT)
+endif()

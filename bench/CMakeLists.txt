@@ -42,3 +42,10 @@ if(MOTE_BUILD_TESTS)
     set_tests_properties(bench_smoke_json PROPERTIES LABELS "bench" FIXTURES_REQUIRED bench_smoke_json)
   endif()
 endif()
+
+# mote-gpu-bench: the device loops' rates (bench/gpu_check.sh runs it on a GPU machine).
+if(MOTE_ENABLE_CUDA)
+  add_executable(mote-gpu-bench mote_gpu_bench.cpp)
+  target_link_libraries(mote-gpu-bench PRIVATE mote::core mote::device mote_flags)
+  target_include_directories(mote-gpu-bench PRIVATE ${PROJECT_SOURCE_DIR}/physics/include)
+endif()

@@ -16,6 +16,21 @@ else()
   set(_mote_cuda_default OFF)
 endif()
 option(MOTE_ENABLE_CUDA_CHECK "Compile the device loop bodies with nvcc (compile only)" ${_mote_cuda_default})
+# The device backend (memory space, patterns, the loop bodies of physics/cuda/loops.cu) built with
+# nvcc; without a GPU its tests skip. Architectures: CMAKE_CUDA_ARCHITECTURES (default 90, H100).
+option(MOTE_ENABLE_CUDA "Build the CUDA device backend" ${_mote_cuda_default})
+if(MOTE_ENABLE_CUDA)
+  if(NOT CMAKE_CUDA_COMPILER)
+    set(CMAKE_CUDA_COMPILER "${MOTE_CUDA_COMPILER}")
+  endif()
+  if(NOT CMAKE_CUDA_ARCHITECTURES)
+    set(CMAKE_CUDA_ARCHITECTURES 90)
+  endif()
+  enable_language(CUDA)
+  find_package(CUDAToolkit REQUIRED)
+  set(CMAKE_CUDA_STANDARD 17)
+  set(CMAKE_CUDA_STANDARD_REQUIRED ON)
+endif()
 
 # Warning and optimisation flags applied to Mote's own targets.
 add_library(mote_flags INTERFACE)

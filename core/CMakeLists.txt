@@ -12,7 +12,7 @@ target_link_libraries(mote_core PUBLIC Threads::Threads PRIVATE $<BUILD_INTERFAC
 if(MOTE_USE_FLOAT)
   target_compile_definitions(mote_core PUBLIC MOTE_USE_FLOAT)
 endif()
-target_compile_options(mote_core PUBLIC -fno-math-errno)
+target_compile_options(mote_core PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/config/CMakeLists.txt)
   add_subdirectory(config)

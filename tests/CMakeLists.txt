@@ -46,3 +46,12 @@ if(MOTE_BUILD_APPS)
 endif()
 
 include(consumer.cmake)
+
+# The device backend: runs everywhere, each GPU test skipping with the runtime's reason where no
+# device is usable. Label: device (bench/gpu_check.sh runs it on a GPU machine).
+mote_gtest(test_device device test_device.cpp)
+target_link_libraries(test_device PRIVATE mote::core mote::device)
+target_include_directories(test_device PRIVATE ${PROJECT_SOURCE_DIR}/physics/include)
+if(MOTE_ENABLE_CUDA)
+  target_compile_definitions(test_device PRIVATE MOTE_TEST_DEVICE_BUILT)
+endif()

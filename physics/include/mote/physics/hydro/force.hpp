@@ -217,8 +217,13 @@ struct HydroForceFunctor {
       }
       if (divv_out) divv_out[a] = -du_p / (omega[a] * rho[a]);
       vsigmax[a] = vsig_a;
-      return;
+    } else {
+      finish_rest(a, fa, du_p, du_diss, vsig_a, dd, du_dust, pa);
     }
+  }
+
+  MOTE_INLINE void finish_rest(std::size_t a, const Real* fa, Real du_p, Real du_diss, Real vsig_a, Real dd,
+                               Real du_dust, Real pa) const {
     for (int d = 0; d < D; ++d) acc[d][a] = fa[d];
     if (divv_out) divv_out[a] = -du_p / (omega[a] * rho[a]);
     if constexpr (one_fluid) {

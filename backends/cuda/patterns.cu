@@ -1,0 +1,86 @@
+// Device patterns beyond parallel_for (device.hpp): radix sort of (key, value) pairs and the
+// exclusive scan through CUB (hipCUB under HIP), and reductions in a fixed tree of fixed size, so
+// a sum comes out with the same bits on every run and every device.
+#include <stdexcept>
+#include <string>
+
+#include "mote/backends/device.hpp"
+#include "mote/backends/device_launch.cuh"
+
+namespace mote::device {
+
+namespace {
+void check(gpuError_t e, const char* what) {
+  if (e != gpuSuccess) throw std::runtime_error(std::string("device: ") + what + ": " + gpuGetErrorString(e));
+}
+
+__global__ void widen(const std::uint32_t* in, std::uint64_t* out, std::size_t n) {
+  const std::size_t i = blockIdx.x * static_cast<std::size_t>(blockDim.x) + threadIdx.x;
+  if (i < n) out[i] = in[i];
+  if (i == n) out[i] = 0;
+}
+
+// Reduction tree: nblocks x nthreads partial results (each thread a fixed strided subset), then
+// one block over the partials; the shape is fixed, so the order of every addition is.
+constexpr unsigned nblocks = 1024, nthreads = 256;
+template <bool Max>
+__global__ void reduce_stage(const double* v, std::size_t n, double* out) {
+  __shared__ double s[nthreads];
+  double acc = Max ? -1.0 / 0.0 : 0.0;
+  for (std::size_t i = blockIdx.x * static_cast<std::size_t>(nthreads) + threadIdx.x; i < n;
+       i += static_cast<std::size_t>(gridDim.x) * nthreads)
+    acc = Max ? (v[i] > acc ? v[i] : acc) : acc + v[i];
+  s[threadIdx.x] = acc;
+  __syncthreads();
+  for (unsigned w = nthreads / 2; w > 0; w /= 2) {
+    if (threadIdx.x < w) {
+      const double o = s[threadIdx.x + w];
+      s[threadIdx.x] = Max ? (o > s[threadIdx.x] ? o : s[threadIdx.x]) : s[threadIdx.x] + o;
+    }
+    __syncthreads();
+  }
+  if (threadIdx.x == 0) out[blockIdx.x] = s[0];
+}
+template <bool Max>
+double reduce(const double* v, std::size_t n) {
+  Array<double> part(nblocks), total(1);
+  reduce_stage<Max><<<nblocks, nthreads>>>(v, n, part.data());
+  reduce_stage<Max><<<1, nthreads>>>(part.data(), nblocks, total.data());
+  detail::check_launch("reduce");
+  double r = 0;
+  total.download(&r, 1);
+  return r;
+}
+}  // namespace
+
+void sort_pairs(std::uint64_t* keys, std::uint32_t* values, std::size_t n) {
+  if (n < 2) return;
+  Array<std::uint64_t> k2(n);
+  Array<std::uint32_t> v2(n);
+  gpucub::DoubleBuffer<std::uint64_t> kb(keys, k2.data());
+  gpucub::DoubleBuffer<std::uint32_t> vb(values, v2.data());
+  std::size_t tmp = 0;
+  check(gpucub::DeviceRadixSort::SortPairs(nullptr, tmp, kb, vb, static_cast<int>(n)), "sort (size)");
+  Array<unsigned char> scratch(tmp);
+  check(gpucub::DeviceRadixSort::SortPairs(scratch.data(), tmp, kb, vb, static_cast<int>(n)), "sort");
+  if (kb.Current() != keys) {
+    check(gpuMemcpy(keys, kb.Current(), n * sizeof(std::uint64_t), gpuMemcpyDeviceToDevice), "sort (keys back)");
+    check(gpuMemcpy(values, vb.Current(), n * sizeof(std::uint32_t), gpuMemcpyDeviceToDevice), "sort (values back)");
+  }
+  detail::check_launch("sort");
+}
+
+void exclusive_scan(const std::uint32_t* in, std::uint64_t* out, std::size_t n) {
+  Array<std::uint64_t> wide(n + 1);
+  widen<<<static_cast<unsigned>((n + 1 + 255) / 256), 256>>>(in, wide.data(), n);
+  std::size_t tmp = 0;
+  check(gpucub::DeviceScan::ExclusiveSum(nullptr, tmp, wide.data(), out, static_cast<int>(n + 1)), "scan (size)");
+  Array<unsigned char> scratch(tmp);
+  check(gpucub::DeviceScan::ExclusiveSum(scratch.data(), tmp, wide.data(), out, static_cast<int>(n + 1)), "scan");
+  detail::check_launch("scan");
+}
+
+double reduce_sum(const double* v, std::size_t n) { return reduce<false>(v, n); }
+double reduce_max(const double* v, std::size_t n) { return reduce<true>(v, n); }
+
+}  // namespace mote::device

@@ -1,0 +1,72 @@
+// The device (GPU) memory space and patterns of the kernel layer, as seen from host code: plain
+// C++, no CUDA header, so every translation unit can hold device arrays and call the patterns.
+// The patterns are defined in backends/cuda/ (nvcc, or hipcc from the same source through
+// gpu_runtime.hpp) and, for loop bodies, instantiated there per functor type (device_for.hpp).
+// Every call checks the runtime's status and throws std::runtime_error naming the call and the
+// reason; count() is 0, never an error, where no device or driver is present.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mote::device {
+
+// Usable devices (0 without a GPU, a driver, or a device build); why() says which.
+int count();
+std::string why();
+bool built();  // this build has the device backend (MOTE_ENABLE_CUDA)
+
+void* allocate(std::size_t bytes);
+void release(void* p) noexcept;
+void to_device(void* dst, const void* src, std::size_t bytes);
+void to_host(void* dst, const void* src, std::size_t bytes);
+void synchronize();
+
+// A typed array in device memory: owns its allocation (moves, never copies).
+template <class T>
+class Array {
+ public:
+  Array() = default;
+  explicit Array(std::size_t n) : n_(n), p_(n ? static_cast<T*>(allocate(n * sizeof(T))) : nullptr) {}
+  explicit Array(const std::vector<T>& host) : Array(host.size()) { upload(host.data(), host.size()); }
+  Array(const T* host, std::size_t n) : Array(n) { upload(host, n); }
+  ~Array() { release(p_); }
+  Array(Array&& o) noexcept : n_(o.n_), p_(o.p_) { o.n_ = 0, o.p_ = nullptr; }
+  Array& operator=(Array&& o) noexcept {
+    if (this != &o) {
+      release(p_);
+      n_ = o.n_, p_ = o.p_;
+      o.n_ = 0, o.p_ = nullptr;
+    }
+    return *this;
+  }
+  Array(const Array&) = delete;
+  Array& operator=(const Array&) = delete;
+
+  void upload(const T* host, std::size_t n) { to_device(p_, host, n * sizeof(T)); }
+  void download(T* host, std::size_t n) const { to_host(host, p_, n * sizeof(T)); }
+  std::vector<T> host() const {
+    std::vector<T> v(n_);
+    download(v.data(), n_);
+    return v;
+  }
+  T* data() { return p_; }
+  const T* data() const { return p_; }
+  std::size_t size() const { return n_; }
+
+ private:
+  std::size_t n_ = 0;
+  T* p_ = nullptr;
+};
+
+// Patterns on device pointers (defined in backends/cuda/patterns.cu):
+// keys and values sorted together by key (stable radix sort; the Morton ordering of a rebuild)
+void sort_pairs(std::uint64_t* keys, std::uint32_t* values, std::size_t n);
+// out[i] = sum_{k<i} in[k], out[n] = the total (out holds n + 1)
+void exclusive_scan(const std::uint32_t* in, std::uint64_t* out, std::size_t n);
+// sum and max of n values, reduced in a fixed tree (the same bits on every run)
+double reduce_sum(const double* v, std::size_t n);
+double reduce_max(const double* v, std::size_t n);
+
+}  // namespace mote::device

@@ -1,0 +1,28 @@
+// The device API in a build without the device backend (no nvcc, or MOTE_ENABLE_CUDA=OFF): no
+// device is usable, and anything that would touch one says so.
+#include <stdexcept>
+
+#include "mote/backends/device.hpp"
+
+namespace mote::device {
+
+namespace {
+[[noreturn]] void none(const char* what) {
+  throw std::runtime_error(std::string("device: ") + what + ": Mote was built without the device backend (MOTE_ENABLE_CUDA=OFF)");
+}
+}  // namespace
+
+bool built() { return false; }
+int count() { return 0; }
+std::string why() { return "built without the device backend (MOTE_ENABLE_CUDA=OFF)"; }
+void* allocate(std::size_t) { none("allocate"); }
+void release(void*) noexcept {}
+void to_device(void*, const void*, std::size_t) { none("copy to device"); }
+void to_host(void*, const void*, std::size_t) { none("copy to host"); }
+void synchronize() { none("synchronize"); }
+void sort_pairs(std::uint64_t*, std::uint32_t*, std::size_t) { none("sort"); }
+void exclusive_scan(const std::uint32_t*, std::uint64_t*, std::size_t) { none("scan"); }
+double reduce_sum(const double*, std::size_t) { none("reduce"); }
+double reduce_max(const double*, std::size_t) { none("reduce"); }
+
+}  // namespace mote::device

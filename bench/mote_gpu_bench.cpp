@@ -1,0 +1,166 @@
+// mote-gpu-bench: the device loops' rates. A jittered periodic 3D lattice (M4, hfact 1.2,
+// double), its neighbour list built on the host (OpenMP), then the density (h iteration) and hydro
+// force loops run on the device over resident arrays, and their rates reported as particles per
+// second (median of the repeats), with one update = one density pass + one force pass. This is not
+// the full step: the list build, the integrator and the reductions still run on the host (see
+// docs/ARCHITECTURE.md, "Device backend"). Writes JSON.
+//
+//   mote-gpu-bench [--n N[,M...]] [--repeats R] [--json FILE]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mote/backends/device.hpp"
+#include "mote/backends/device_for.hpp"
+#include "mote/core/neighbours.hpp"
+#include "mote/core/parallel.hpp"
+#include "mote/physics/hydro/density.hpp"
+#include "mote/physics/hydro/force.hpp"
+
+using namespace mote;
+
+namespace {
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+struct Result {
+  std::size_t n = 0;
+  double entries_per_particle = 0, list_s = 0, density_s = 0, force_s = 0;
+};
+
+Result run(std::size_t target, int repeats) {
+  const ExecutionSpace host = ExecutionSpace::create(Backend::OpenMP, 0);
+  const int np = std::max(4, static_cast<int>(std::lround(std::cbrt(double(target)))));
+  const std::size_t n = std::size_t(np) * np * np;
+  Box<3> box;
+  for (int d = 0; d < 3; ++d) box.lo[d] = 0, box.hi[d] = 1, box.periodic[d] = true;
+  const Real dx = Real(1) / np;
+  std::vector<Real> x[3], v[3];
+  for (int d = 0; d < 3; ++d) x[d].resize(n), v[d].resize(n);
+  std::vector<Real> m(n, Real(1) / n), h(n, Real(1.2) * dx), u(n, 1), rlist(n, Real(2.2) * Real(1.2) * dx);
+  parallel_for(host, "setup", n, [&](std::size_t i) {
+    std::mt19937_64 rng(i);
+    std::uniform_real_distribution<double> U(-1, 1);
+    const std::size_t c[3] = {i % np, (i / np) % np, i / (std::size_t(np) * np)};
+    for (int d = 0; d < 3; ++d) {
+      Real xi = (Real(c[d]) + Real(0.5) + Real(0.1) * Real(U(rng))) * dx;
+      x[d][i] = xi - std::floor(xi);
+      v[d][i] = Real(0.1) * Real(U(rng));
+    }
+  });
+  Result r;
+  r.n = n;
+  const Real* xp[3] = {x[0].data(), x[1].data(), x[2].data()};
+  NeighbourList<3> list;
+  double t0 = now();
+  list.build(host, xp, rlist.data(), n, box);
+  r.list_s = now() - t0;
+  r.entries_per_particle = double(list.total()) / double(n);
+
+  device::Array<Real> dx_[3] = {device::Array<Real>(x[0]), device::Array<Real>(x[1]), device::Array<Real>(x[2])};
+  device::Array<Real> dv[3] = {device::Array<Real>(v[0]), device::Array<Real>(v[1]), device::Array<Real>(v[2])};
+  device::Array<Real> dm(m), dh(h), drl(rlist), du(u), drho(n), dom(n), dP(n), dcs(n), dvsig(n), ddivv(n), ddu(n);
+  device::Array<Real> da[3] = {device::Array<Real>(n), device::Array<Real>(n), device::Array<Real>(n)};
+  device::Array<std::uint64_t> doff(list.offsets(), n + 1);
+  device::Array<LocalIndex> dnbr(list.indices(), list.total());
+  device::Array<std::uint8_t> dst(n);
+
+  DensityFunctor<3, M4Kernel> fd;
+  for (int d = 0; d < 3; ++d) fd.x[d] = dx_[d].data();
+  fd.m = dm.data(), fd.rlist = drl.data(), fd.off = doff.data(), fd.nbr = dnbr.data(), fd.box = box;
+  fd.hfact = Real(1.2), fd.tol = Real(1e-6), fd.maxit = 50;
+  fd.h = dh.data(), fd.rho = drho.data(), fd.omega = dom.data(), fd.status = dst.data();
+
+  HydroForceFunctor<3, M4Kernel, DustTerms::None> ff;
+  for (int d = 0; d < 3; ++d) ff.x[d] = dx_[d].data(), ff.v[d] = dv[d].data(), ff.acc[d] = da[d].data();
+  ff.m = dm.data(), ff.h = dh.data(), ff.rho = drho.data(), ff.omega = dom.data(), ff.P = dP.data();
+  ff.cs = dcs.data(), ff.u = du.data(), ff.alpha = nullptr, ff.alpha_const = 1, ff.beta = 2, ff.alpha_u = 1;
+  ff.off = doff.data(), ff.nbr = dnbr.data(), ff.box = box;
+  ff.dudt = ddu.data(), ff.vsigmax = dvsig.data(), ff.divv_out = ddivv.data();
+
+  device::parallel_for(n, fd);  // warm-up, and the densities the force needs
+  {
+    std::vector<Real> rho = drho.host(), P(n), cs(n);
+    for (std::size_t i = 0; i < n; ++i) P[i] = Real(2) / 3 * rho[i], cs[i] = std::sqrt(Real(5) / 3 * P[i] / rho[i]);
+    dP.upload(P.data(), n);
+    dcs.upload(cs.data(), n);
+  }
+  device::parallel_for(n, ff);
+  std::vector<double> td, tf;
+  for (int k = 0; k < repeats; ++k) {
+    dh.upload(h.data(), n);  // the same h iteration every repeat
+    t0 = now();
+    device::parallel_for(n, fd);
+    td.push_back(now() - t0);
+    t0 = now();
+    device::parallel_for(n, ff);
+    tf.push_back(now() - t0);
+  }
+  std::sort(td.begin(), td.end());
+  std::sort(tf.begin(), tf.end());
+  r.density_s = td[td.size() / 2];
+  r.force_s = tf[tf.size() / 2];
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::size_t> sizes = {1000000, 16000000};
+  int repeats = 5;
+  std::string json = "gpu_bench.json";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "mote-gpu-bench: " << a << " needs a value\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--n") {
+      sizes.clear();
+      std::stringstream ss(next());
+      for (std::string t; std::getline(ss, t, ',');) sizes.push_back(std::stoull(t));
+    } else if (a == "--repeats") {
+      repeats = std::max(1, std::stoi(next()));
+    } else if (a == "--json") {
+      json = next();
+    } else {
+      std::cerr << "usage: mote-gpu-bench [--n N[,M...]] [--repeats R] [--json FILE]\n";
+      return 2;
+    }
+  }
+  std::cout << "mote-gpu-bench: device backend built " << device::built() << ", devices " << device::count() << " ("
+            << device::why() << ")\n";
+  if (device::count() == 0) {
+    std::cerr << "mote-gpu-bench: no usable GPU (" << device::why() << ")\n";
+    return 3;
+  }
+  std::ofstream out(json);
+  out << "{\"device\": \"" << device::why() << "\", \"precision\": \"" << (sizeof(Real) == 8 ? "double" : "float")
+      << "\", \"kernel\": \"M4\", \"note\": \"density + hydro force on the device, list built on the host; not the full step\", \"results\": [";
+  std::printf("%12s %8s %10s %12s %12s %14s\n", "N", "nbr/p", "list s", "density/s", "force/s", "dens+force/s");
+  bool first = true;
+  for (std::size_t target : sizes) {
+    const Result r = run(target, repeats);
+    const double dps = r.n / r.density_s, fps = r.n / r.force_s, both = r.n / (r.density_s + r.force_s);
+    std::printf("%12zu %8.1f %10.2f %12.3e %12.3e %14.3e\n", r.n, r.entries_per_particle, r.list_s, dps, fps, both);
+    out << (first ? "" : ",") << "\n  {\"n\": " << r.n << ", \"entries_per_particle\": " << r.entries_per_particle
+        << ", \"host_list_build_s\": " << r.list_s << ", \"density_s\": " << r.density_s << ", \"force_s\": " << r.force_s
+        << ", \"density_per_s\": " << dps << ", \"force_per_s\": " << fps << ", \"density_plus_force_per_s\": " << both << "}";
+    first = false;
+  }
+  out << "\n]}\n";
+  std::cout << "wrote " << json << "\n";
+  return 0;
+}

@@ -1,0 +1,280 @@
+// Tests of the device backend (backends/cuda, physics/cuda/loops.cu): the runtime reports why no
+// device is usable (runs everywhere); with a GPU, the patterns (radix sort, scan, reductions)
+// against host references, and one evaluation of the density, hydro force and MHD loops on the
+// device against the same functors on the CPU (serial space), relative 1e-12 in double, on a
+// jittered periodic 3D box. Without a GPU the device tests skip with the runtime's reason.
+// ctest label: device.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "harness.hpp"
+#include "mote/backends/device.hpp"
+#include "mote/backends/device_for.hpp"
+#include "mote/core/neighbours.hpp"
+#include "mote/core/parallel.hpp"
+#include "mote/physics/hydro/density.hpp"
+#include "mote/physics/hydro/force.hpp"
+#include "mote/physics/mhd/force.hpp"
+
+namespace mote {
+namespace {
+
+#define MOTE_REQUIRE_DEVICE()                                                        \
+  do {                                                                               \
+    if (!device::built()) GTEST_SKIP() << device::why();                             \
+    if (device::count() == 0) GTEST_SKIP() << "no usable GPU: " << device::why();    \
+  } while (0)
+
+TEST(DeviceRuntime, SaysWhyNoDeviceIsUsed) {
+  const int n = device::count();
+  EXPECT_GE(n, 0);
+  EXPECT_FALSE(device::why().empty());
+#if !defined(MOTE_TEST_DEVICE_BUILT)
+  EXPECT_FALSE(device::built());
+  EXPECT_THROW(device::allocate(8), std::runtime_error);
+#endif
+  std::cout << "device backend built: " << device::built() << ", devices: " << n << " (" << device::why() << ")\n";
+}
+
+TEST(DevicePatterns, SortScanAndReduceMatchTheHost) {
+  MOTE_REQUIRE_DEVICE();
+  std::mt19937_64 rng(3);
+  const std::size_t n = 100003;
+  std::vector<std::uint64_t> keys(n);
+  std::vector<std::uint32_t> vals(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    keys[i] = rng() % 5000;  // ties: the sort must be stable
+    vals[i] = static_cast<std::uint32_t>(i);
+  }
+  device::Array<std::uint64_t> dk(keys);
+  device::Array<std::uint32_t> dv(vals);
+  device::sort_pairs(dk.data(), dv.data(), n);
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
+  EXPECT_EQ(dv.host(), order);
+
+  std::vector<std::uint32_t> cnt(n);
+  for (auto& c : cnt) c = static_cast<std::uint32_t>(rng() % 100);
+  device::Array<std::uint32_t> dc(cnt);
+  device::Array<std::uint64_t> doff(n + 1);
+  device::exclusive_scan(dc.data(), doff.data(), n);
+  std::vector<std::uint64_t> off(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) off[i + 1] = off[i] + cnt[i];
+  EXPECT_EQ(doff.host(), off);
+
+  std::vector<double> v(n);
+  for (auto& x : v) x = test::uniform(rng, -1, 1);
+  device::Array<double> dd(v);
+  const double s1 = device::reduce_sum(dd.data(), n), s2 = device::reduce_sum(dd.data(), n);
+  EXPECT_EQ(s1, s2);  // a fixed tree: the same bits every time
+  double ref = 0, vmax = v[0];
+  for (double x : v) ref += x, vmax = std::max(vmax, x);
+  EXPECT_NEAR(s1, ref, 1e-12 * n);
+  EXPECT_EQ(device::reduce_max(dd.data(), n), vmax);
+}
+
+// A jittered periodic 12^3 box with varied masses, velocities, energies and a smooth field; the
+// neighbour list and the first density pass on the CPU.
+struct Box3 {
+  static constexpr int D = 3;
+  std::size_t n = 0;
+  Box<3> box;
+  std::vector<Real> x[3], v[3], B[3], m, h, rlist, u, P, cs, rho, omega, psi, alphaB, zero;
+  NeighbourList<3> list;
+  Box3() {
+    for (int d = 0; d < 3; ++d) {
+      box.lo[d] = 0;
+      box.hi[d] = 1;
+      box.periodic[d] = true;
+    }
+    const int np = 12;
+    const auto lat = test::lattice<3>(np, box);
+    n = lat.size();
+    std::mt19937_64 rng(7);
+    for (int d = 0; d < 3; ++d) x[d].resize(n), v[d].resize(n), B[d].resize(n);
+    m.resize(n), h.resize(n), u.resize(n), zero.assign(n, 0), psi.resize(n), alphaB.resize(n);
+    const Real dx = Real(1) / np;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int d = 0; d < 3; ++d) {
+        Real xi = lat.x[d][i] + Real(0.2) * dx * test::uniform(rng, -1, 1);
+        x[d][i] = xi - std::floor(xi);
+        v[d][i] = test::uniform(rng, -0.4, 0.4);
+      }
+      B[0][i] = Real(0.3) * std::sin(2 * M_PI * x[1][i]);
+      B[1][i] = Real(0.3) * std::sin(2 * M_PI * x[2][i]) + Real(0.1);
+      B[2][i] = Real(0.2) * std::cos(2 * M_PI * x[0][i]);
+      m[i] = Real((1 + 0.3 * test::uniform(rng, -1, 1)) / n);
+      h[i] = Real(1.2) * dx * test::uniform(rng, 0.9, 1.1);
+      u[i] = test::uniform(rng, 0.5, 1.5);
+      psi[i] = Real(0.01) * test::uniform(rng, -1, 1);
+      alphaB[i] = test::uniform(rng, 0, 1);
+    }
+    rlist.resize(n);
+    for (std::size_t i = 0; i < n; ++i) rlist[i] = 2 * h[i] * Real(1.5);
+    const Real* xp[3] = {x[0].data(), x[1].data(), x[2].data()};
+    list.build(ExecutionSpace::serial(), xp, rlist.data(), n, box);
+  }
+};
+
+// Device copies of host arrays, kept alive for a test.
+struct Mirror {
+  std::vector<device::Array<Real>> reals;
+  std::vector<device::Array<std::uint8_t>> bytes;
+  device::Array<std::uint64_t> off;
+  device::Array<LocalIndex> nbr;
+  Real* of(const std::vector<Real>& v) { return reals.emplace_back(v).data(); }
+  Real* blank(std::size_t n) { return reals.emplace_back(std::vector<Real>(n, Real(0))).data(); }
+};
+
+void expect_close(const std::vector<Real>& dev, const std::vector<Real>& cpu, double rel, const char* what) {
+  ASSERT_EQ(dev.size(), cpu.size());
+  double scale = 0, worst = 0;
+  for (Real c : cpu) scale = std::max(scale, std::fabs(double(c)));
+  for (std::size_t i = 0; i < cpu.size(); ++i) worst = std::max(worst, std::fabs(double(dev[i]) - double(cpu[i])));
+  EXPECT_LE(worst, rel * scale) << what << ": max |device - cpu| " << worst << " against max |cpu| " << scale;
+  std::cout << what << ": max |device - cpu| / max |cpu| = " << (scale > 0 ? worst / scale : worst) << "\n";
+}
+
+TEST(DeviceLoops, DensityMatchesTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  Box3 s;
+  DensityFunctor<3, M4Kernel> f;
+  for (int d = 0; d < 3; ++d) f.x[d] = s.x[d].data();
+  std::vector<Real> h = s.h, rho(s.n), omega(s.n);
+  std::vector<std::uint8_t> st(s.n);
+  f.m = s.m.data(), f.rlist = s.rlist.data(), f.off = s.list.offsets(), f.nbr = s.list.indices(), f.box = s.box;
+  f.hfact = Real(1.2), f.tol = Real(1e-10), f.maxit = 50;
+  f.h = h.data(), f.rho = rho.data(), f.omega = omega.data(), f.status = st.data();
+  Mirror mr;
+  DensityFunctor<3, M4Kernel> g = f;
+  for (int d = 0; d < 3; ++d) g.x[d] = mr.of(s.x[d]);
+  g.m = mr.of(s.m), g.rlist = mr.of(s.rlist), g.h = mr.of(s.h), g.rho = mr.blank(s.n), g.omega = mr.blank(s.n);
+  mr.off = device::Array<std::uint64_t>(s.list.offsets(), s.n + 1);
+  mr.nbr = device::Array<LocalIndex>(s.list.indices(), s.list.total());
+  g.off = mr.off.data(), g.nbr = mr.nbr.data();
+  device::Array<std::uint8_t> dst(s.n);
+  g.status = dst.data();
+  parallel_for(ExecutionSpace::serial(), "density", s.n, f);
+  device::parallel_for(s.n, g);
+  std::vector<Real> dh(s.n), drho(s.n), dom(s.n);
+  device::to_host(dh.data(), g.h, s.n * sizeof(Real));
+  device::to_host(drho.data(), g.rho, s.n * sizeof(Real));
+  device::to_host(dom.data(), g.omega, s.n * sizeof(Real));
+  EXPECT_EQ(dst.host(), st);
+  expect_close(dh, h, 1e-12, "h");
+  expect_close(drho, rho, 1e-12, "rho");
+  expect_close(dom, omega, 1e-12, "omega");
+}
+
+// The CPU's density, then P and c_s of an ideal gas, shared by the force tests.
+void cpu_density(Box3& s) {
+  DensityFunctor<3, M4Kernel> f;
+  for (int d = 0; d < 3; ++d) f.x[d] = s.x[d].data();
+  s.rho.assign(s.n, 0), s.omega.assign(s.n, 0);
+  std::vector<std::uint8_t> st(s.n);
+  f.m = s.m.data(), f.rlist = s.rlist.data(), f.off = s.list.offsets(), f.nbr = s.list.indices(), f.box = s.box;
+  f.hfact = Real(1.2), f.tol = Real(1e-10), f.maxit = 50;
+  f.h = s.h.data(), f.rho = s.rho.data(), f.omega = s.omega.data(), f.status = st.data();
+  parallel_for(ExecutionSpace::serial(), "density", s.n, f);
+  s.P.resize(s.n), s.cs.resize(s.n);
+  for (std::size_t i = 0; i < s.n; ++i) {
+    s.P[i] = Real(2) / 3 * s.rho[i] * s.u[i];
+    s.cs[i] = std::sqrt(Real(5) / 3 * s.P[i] / s.rho[i]);
+  }
+}
+
+TEST(DeviceLoops, HydroForceMatchesTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  Box3 s;
+  cpu_density(s);
+  using F = HydroForceFunctor<3, M4Kernel, DustTerms::None>;
+  F f;
+  std::vector<Real> a[3], dudt(s.n), vsig(s.n), divv(s.n);
+  for (int d = 0; d < 3; ++d) f.x[d] = s.x[d].data(), f.v[d] = s.v[d].data(), a[d].assign(s.n, 0), f.acc[d] = a[d].data();
+  f.m = s.m.data(), f.h = s.h.data(), f.rho = s.rho.data(), f.omega = s.omega.data(), f.P = s.P.data();
+  f.cs = s.cs.data(), f.u = s.u.data(), f.alpha = nullptr, f.alpha_const = 1, f.beta = 2, f.alpha_u = 1;
+  f.off = s.list.offsets(), f.nbr = s.list.indices(), f.box = s.box;
+  f.dudt = dudt.data(), f.vsigmax = vsig.data(), f.divv_out = divv.data();
+  Mirror mr;
+  F g = f;
+  for (int d = 0; d < 3; ++d) g.x[d] = mr.of(s.x[d]), g.v[d] = mr.of(s.v[d]), g.acc[d] = mr.blank(s.n);
+  g.m = mr.of(s.m), g.h = mr.of(s.h), g.rho = mr.of(s.rho), g.omega = mr.of(s.omega), g.P = mr.of(s.P);
+  g.cs = mr.of(s.cs), g.u = mr.of(s.u), g.dudt = mr.blank(s.n), g.vsigmax = mr.blank(s.n), g.divv_out = mr.blank(s.n);
+  mr.off = device::Array<std::uint64_t>(s.list.offsets(), s.n + 1);
+  mr.nbr = device::Array<LocalIndex>(s.list.indices(), s.list.total());
+  g.off = mr.off.data(), g.nbr = mr.nbr.data();
+  g.rec = nullptr;  // the device reads the arrays
+  parallel_for(ExecutionSpace::serial(), "force", s.n, f);  // rec unset: the scalar loop on the CPU too
+  device::parallel_for(s.n, g);
+  auto back = [&](const Real* p) {
+    std::vector<Real> h(s.n);
+    device::to_host(h.data(), p, s.n * sizeof(Real));
+    return h;
+  };
+  for (int d = 0; d < 3; ++d) expect_close(back(g.acc[d]), a[d], 1e-12, "a");
+  expect_close(back(g.dudt), dudt, 1e-12, "du/dt");
+  expect_close(back(g.vsigmax), vsig, 1e-12, "v_sig");
+  expect_close(back(g.divv_out), divv, 1e-12, "div v");
+}
+
+TEST(DeviceLoops, MhdForceMatchesTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  Box3 s;
+  cpu_density(s);
+  using F = MhdForceFunctor<3, M4Kernel>;
+  std::vector<Real> rfac(s.n), hinv(s.n), cfast(s.n);
+  for (std::size_t i = 0; i < s.n; ++i) {
+    rfac[i] = 1 / (s.omega[i] * s.rho[i] * s.rho[i]);
+    hinv[i] = 1 / s.h[i];
+    const Real B2 = s.B[0][i] * s.B[0][i] + s.B[1][i] * s.B[1][i] + s.B[2][i] * s.B[2][i];
+    cfast[i] = std::sqrt(s.cs[i] * s.cs[i] + B2 / s.rho[i]);
+  }
+  F f;
+  std::vector<Real> a[3], dB[3], curl[3], dpsi(s.n), divB(s.n), alpha_out(s.n), dudt(s.n, 0), divv(s.n, Real(0.1));
+  for (int d = 0; d < 3; ++d) {
+    f.x[d] = s.x[d].data(), f.v[d] = s.v[d].data(), f.B[d] = s.B[d].data();
+    a[d].assign(s.n, 0), dB[d].assign(s.n, 0), curl[d].assign(s.n, 0);
+    f.acc[d] = a[d].data(), f.dB[d] = dB[d].data(), f.curlB[d] = curl[d].data();
+  }
+  f.psi = s.psi.data(), f.m = s.m.data(), f.h = s.h.data(), f.rho = s.rho.data(), f.omega = s.omega.data();
+  f.cfast = cfast.data(), f.divv = divv.data(), f.alpha_in = s.alphaB.data(), f.rfac = rfac.data(), f.hinv = hinv.data();
+  f.off = s.list.offsets(), f.nbr = s.list.indices(), f.box = s.box, f.ch = Real(1.5);
+  f.p.enabled = true;
+  f.dpsi = dpsi.data(), f.divB = divB.data(), f.alpha_out = alpha_out.data(), f.dudt = dudt.data();
+  Mirror mr;
+  F g = f;
+  for (int d = 0; d < 3; ++d) {
+    g.x[d] = mr.of(s.x[d]), g.v[d] = mr.of(s.v[d]), g.B[d] = mr.of(s.B[d]);
+    g.acc[d] = mr.blank(s.n), g.dB[d] = mr.blank(s.n), g.curlB[d] = mr.blank(s.n);
+  }
+  g.psi = mr.of(s.psi), g.m = mr.of(s.m), g.h = mr.of(s.h), g.rho = mr.of(s.rho), g.omega = mr.of(s.omega);
+  g.cfast = mr.of(cfast), g.divv = mr.of(divv), g.alpha_in = mr.of(s.alphaB), g.rfac = mr.of(rfac), g.hinv = mr.of(hinv);
+  g.dpsi = mr.blank(s.n), g.divB = mr.blank(s.n), g.alpha_out = mr.blank(s.n), g.dudt = mr.blank(s.n);
+  mr.off = device::Array<std::uint64_t>(s.list.offsets(), s.n + 1);
+  mr.nbr = device::Array<LocalIndex>(s.list.indices(), s.list.total());
+  g.off = mr.off.data(), g.nbr = mr.nbr.data();
+  parallel_for(ExecutionSpace::serial(), "mhd", s.n, f);  // the scalar pass on the CPU
+  device::parallel_for(s.n, g);
+  auto back = [&](const Real* p) {
+    std::vector<Real> h(s.n);
+    device::to_host(h.data(), p, s.n * sizeof(Real));
+    return h;
+  };
+  for (int d = 0; d < 3; ++d) {
+    expect_close(back(g.acc[d]), a[d], 1e-12, "a_mag");
+    expect_close(back(g.dB[d]), dB[d], 1e-12, "dB/dt");
+    expect_close(back(g.curlB[d]), curl[d], 1e-12, "curl B");
+  }
+  expect_close(back(g.divB), divB, 1e-12, "div B");
+  expect_close(back(g.dpsi), dpsi, 1e-12, "d psi/dt");
+  expect_close(back(g.alpha_out), alpha_out, 1e-12, "alpha_B");
+  expect_close(back(g.dudt), dudt, 1e-12, "resistive heating");
+}
+
+}  // namespace
+}  // namespace mote
