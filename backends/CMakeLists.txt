@@ -39,7 +39,7 @@ endif()
 # "no device" where it is not built. Device code includes only headers of core/ and physics/, so
 # it takes their include paths rather than linking their (host) libraries.
 if(MOTE_ENABLE_CUDA)
-  add_library(mote_device STATIC cuda/runtime.cu cuda/patterns.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops.cu)
+  add_library(mote_device STATIC cuda/runtime.cu cuda/patterns.cu cuda/neighbours.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops.cu)
   target_link_libraries(mote_device PUBLIC CUDA::cudart)
   target_compile_options(mote_device PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-Wall,-Wextra>)
 else()

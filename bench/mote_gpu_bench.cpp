@@ -1,9 +1,9 @@
 // mote-gpu-bench: the device loops' rates. A jittered periodic 3D lattice (M4, hfact 1.2,
-// double), its neighbour list built on the host (OpenMP), then the density (h iteration) and hydro
-// force loops run on the device over resident arrays, and their rates reported as particles per
-// second (median of the repeats), with one update = one density pass + one force pass. This is not
-// the full step: the list build, the integrator and the reductions still run on the host (see
-// docs/ARCHITECTURE.md, "Device backend"). Writes JSON.
+// double); the neighbour list built on the device (and on the host with OpenMP, to check that it
+// is the same list), then the density (h iteration) and hydro force loops on the device over
+// resident arrays; rates as particles per second (median of the repeats), one update = list +
+// density + force. This is not the full step: the integrator, EOS and time-step loops do not run
+// on the device yet (docs/ARCHITECTURE.md, "Device backend"). Writes JSON.
 //
 //   mote-gpu-bench [--n N[,M...]] [--repeats R] [--json FILE]
 #include <algorithm>
@@ -19,6 +19,7 @@
 
 #include "mote/backends/device.hpp"
 #include "mote/backends/device_for.hpp"
+#include "mote/backends/device_neighbours.hpp"
 #include "mote/core/neighbours.hpp"
 #include "mote/core/parallel.hpp"
 #include "mote/physics/hydro/density.hpp"
@@ -34,7 +35,8 @@ double now() {
 
 struct Result {
   std::size_t n = 0;
-  double entries_per_particle = 0, list_s = 0, density_s = 0, force_s = 0;
+  double entries_per_particle = 0, list_s = 0, dlist_s = 0, density_s = 0, force_s = 0;
+  bool same_list = false;
 };
 
 Result run(std::size_t target, int repeats) {
@@ -87,6 +89,27 @@ Result run(std::size_t target, int repeats) {
   ff.off = doff.data(), ff.nbr = dnbr.data(), ff.box = box;
   ff.dudt = ddu.data(), ff.vsigmax = dvsig.data(), ff.divv_out = ddivv.data();
 
+  {  // the list built on the device: its time, and that it is the host's
+    device::NeighbourList<3> dl;
+    const Real* dxp[3] = {dx_[0].data(), dx_[1].data(), dx_[2].data()};
+    dl.build(dxp, drl.data(), n, box);  // warm-up
+    std::vector<double> tl;
+    for (int k = 0; k < std::max(1, repeats / 2); ++k) {
+      t0 = now();
+      dl.build(dxp, drl.data(), n, box);
+      tl.push_back(now() - t0);
+    }
+    std::sort(tl.begin(), tl.end());
+    r.dlist_s = tl[tl.size() / 2];
+    std::vector<std::uint64_t> off(n + 1);
+    device::to_host(off.data(), dl.offsets(), off.size() * sizeof(std::uint64_t));
+    r.same_list = dl.total() == list.total() && std::equal(off.begin(), off.end(), list.offsets());
+    if (r.same_list) {
+      std::vector<LocalIndex> idx(dl.total());
+      device::to_host(idx.data(), dl.indices(), idx.size() * sizeof(LocalIndex));
+      r.same_list = std::equal(idx.begin(), idx.end(), list.indices());
+    }
+  }
   device::parallel_for(n, fd);  // warm-up, and the densities the force needs
   {
     std::vector<Real> rho = drho.host(), P(n), cs(n);
@@ -149,15 +172,19 @@ int main(int argc, char** argv) {
   std::ofstream out(json);
   out << "{\"device\": \"" << device::why() << "\", \"precision\": \"" << (sizeof(Real) == 8 ? "double" : "float")
       << "\", \"kernel\": \"M4\", \"note\": \"density + hydro force on the device, list built on the host; not the full step\", \"results\": [";
-  std::printf("%12s %8s %10s %12s %12s %14s\n", "N", "nbr/p", "list s", "density/s", "force/s", "dens+force/s");
+  std::printf("%12s %8s %10s %12s %12s %12s %14s %18s %5s\n", "N", "nbr/p", "host list s", "dev list/s", "density/s",
+              "force/s", "dens+force/s", "list+dens+force/s", "same");
   bool first = true;
   for (std::size_t target : sizes) {
     const Result r = run(target, repeats);
     const double dps = r.n / r.density_s, fps = r.n / r.force_s, both = r.n / (r.density_s + r.force_s);
-    std::printf("%12zu %8.1f %10.2f %12.3e %12.3e %14.3e\n", r.n, r.entries_per_particle, r.list_s, dps, fps, both);
+    const double lps = r.n / r.dlist_s, all = r.n / (r.dlist_s + r.density_s + r.force_s);
+    std::printf("%12zu %8.1f %10.2f %12.3e %12.3e %12.3e %14.3e %18.3e %5s\n", r.n, r.entries_per_particle, r.list_s, lps,
+                dps, fps, both, all, r.same_list ? "yes" : "NO");
     out << (first ? "" : ",") << "\n  {\"n\": " << r.n << ", \"entries_per_particle\": " << r.entries_per_particle
         << ", \"host_list_build_s\": " << r.list_s << ", \"density_s\": " << r.density_s << ", \"force_s\": " << r.force_s
-        << ", \"density_per_s\": " << dps << ", \"force_per_s\": " << fps << ", \"density_plus_force_per_s\": " << both << "}";
+        << ", \"device_list_s\": " << r.dlist_s << ", \"device_list_same_as_host\": " << (r.same_list ? "true" : "false")
+        << ", \"list_plus_density_plus_force_per_s\": " << all << ", \"density_per_s\": " << dps << ", \"force_per_s\": " << fps << ", \"density_plus_force_per_s\": " << both << "}";
     first = false;
   }
   out << "\n]}\n";

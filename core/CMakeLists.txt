@@ -13,6 +13,9 @@ if(MOTE_USE_FLOAT)
   target_compile_definitions(mote_core PUBLIC MOTE_USE_FLOAT)
 endif()
 target_compile_options(mote_core PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
+# The list's distances with every multiply and add rounded on its own (no FMA contraction), the
+# arithmetic the device build reproduces (backends/cuda/neighbours.cu), so both give the same list.
+set_source_files_properties(src/neighbours.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/config/CMakeLists.txt)
   add_subdirectory(config)

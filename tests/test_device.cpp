@@ -14,6 +14,7 @@
 #include "harness.hpp"
 #include "mote/backends/device.hpp"
 #include "mote/backends/device_for.hpp"
+#include "mote/backends/device_neighbours.hpp"
 #include "mote/core/neighbours.hpp"
 #include "mote/core/parallel.hpp"
 #include "mote/physics/hydro/density.hpp"
@@ -274,6 +275,56 @@ TEST(DeviceLoops, MhdForceMatchesTheCpu) {
   expect_close(back(g.dpsi), dpsi, 1e-12, "d psi/dt");
   expect_close(back(g.alpha_out), alpha_out, 1e-12, "alpha_B");
   expect_close(back(g.dudt), dudt, 1e-12, "resistive heating");
+}
+
+// The device list against the host's, entry for entry: positions and radii of a jittered lattice
+// (radii spread over 0.6-1.8x, so pairs reached only by the larger radius occur and the grid rule
+// takes cells of the smallest radius), periodic and open boxes, 1-3D, and a 1D box so small that
+// the search spans it (minimum image).
+template <int D>
+void same_list(int np, bool periodic, double spread, std::uint64_t seed) {
+  Box<D> box;
+  for (int d = 0; d < D; ++d) box.lo[d] = 0, box.hi[d] = 1, box.periodic[d] = periodic;
+  const auto lat = test::lattice<D>(np, box);
+  const std::size_t n = lat.size();
+  std::mt19937_64 rng(seed);
+  std::vector<Real> x[D], rad(n);
+  for (int d = 0; d < D; ++d) x[d].resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < D; ++d) {
+      Real xi = lat.x[d][i] + Real(0.3) / np * test::uniform(rng, -1, 1);
+      x[d][i] = periodic ? xi - std::floor(xi) : xi;
+    }
+    rad[i] = Real(2.4) / np * test::uniform(rng, 1 - spread, 1 + spread);
+  }
+  const Real* xp[D];
+  for (int d = 0; d < D; ++d) xp[d] = x[d].data();
+  NeighbourList<D> host;
+  host.build(ExecutionSpace::serial(), xp, rad.data(), n, box);
+  std::vector<device::Array<Real>> dx;
+  const Real* dxp[D];
+  for (int d = 0; d < D; ++d) dxp[d] = dx.emplace_back(x[d]).data();
+  device::Array<Real> drad(rad);
+  device::NeighbourList<D> dev;
+  dev.build(dxp, drad.data(), n, box);
+  ASSERT_EQ(dev.total(), host.total()) << D << "D, periodic " << periodic;
+  std::vector<std::uint64_t> off(n + 1);
+  std::vector<LocalIndex> idx(dev.total());
+  device::to_host(off.data(), dev.offsets(), off.size() * sizeof(std::uint64_t));
+  device::to_host(idx.data(), dev.indices(), idx.size() * sizeof(LocalIndex));
+  EXPECT_TRUE(std::equal(off.begin(), off.end(), host.offsets()));
+  EXPECT_TRUE(std::equal(idx.begin(), idx.end(), host.indices()));
+  std::cout << D << "D periodic " << periodic << ": " << n << " particles, " << host.total() << " entries, same list\n";
+}
+
+TEST(DeviceNeighbours, SameListAsTheHost) {
+  MOTE_REQUIRE_DEVICE();
+  same_list<3>(16, true, 0.1, 1);
+  same_list<3>(14, true, 0.6, 2);
+  same_list<3>(12, false, 0.4, 3);
+  same_list<2>(40, true, 0.5, 4);
+  same_list<1>(300, false, 0.5, 5);
+  same_list<1>(8, true, 0.3, 6);  // the search spans the box: minimum image
 }
 
 }  // namespace

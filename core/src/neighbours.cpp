@@ -114,11 +114,28 @@ const Compress8 compress8;
 template <int D>
 CellGrid<D> NeighbourList<D>::make_grid(const ExecutionSpace& ex, const Real* const x[D],
                                         const Real* rad, std::size_t n, const Box<D>& box) {
-  CellGrid<D> g;
   const Real rmax = parallel_reduce<Max<Real>>(
       ex, "neigh::rmax", n, [&](std::size_t i, Real& m) { m = rad[i] > m ? rad[i] : m; });
   const Real rmin = parallel_reduce<Min<Real>>(
       ex, "neigh::rmax", n, [&](std::size_t i, Real& m) { m = rad[i] < m ? rad[i] : m; });
+  Real lo[D], hi[D];
+  for (int d = 0; d < D; ++d) {
+    lo[d] = box.lo[d];
+    hi[d] = box.hi[d];
+    if (box.periodic[d]) continue;
+    const Real* xd = x[d];
+    lo[d] = parallel_reduce<Min<Real>>(ex, "neigh::bounds", n,
+                                       [&](std::size_t i, Real& m) { m = xd[i] < m ? xd[i] : m; });
+    hi[d] = parallel_reduce<Max<Real>>(ex, "neigh::bounds", n,
+                                       [&](std::size_t i, Real& m) { m = xd[i] > m ? xd[i] : m; });
+  }
+  return grid_for(rmax, rmin, lo, hi, n, box);
+}
+
+template <int D>
+CellGrid<D> NeighbourList<D>::grid_for(Real rmax, Real rmin, const Real* xlo, const Real* xhi, std::size_t n,
+                                       const Box<D>& box) {
+  CellGrid<D> g;
   // Where the radii differ by less than a factor of 2 (a box after the first steps, the MHD
   // slab), cells of the largest radius: every particle searches one cell each way (27 in 3D);
   // cells of the smallest radius made it search two each way (125 cells of nearly the same size),
@@ -129,23 +146,13 @@ CellGrid<D> NeighbourList<D>::make_grid(const ExecutionSpace& ex, const Real* co
   const Real target = rmin >= Real(0.5) * rmax ? rmax : std::max(rmin, Real(0.125) * rmax);
   for (int d = 0; d < D; ++d) {
     g.periodic[d] = box.periodic[d];
-    Real lo, hi;
-    if (box.periodic[d]) {
-      lo = box.lo[d];
-      hi = box.hi[d];
-      if (!(rmax < Real(0.5) * (hi - lo))) {
-        std::ostringstream os;
-        os << "neighbour search: search radius " << rmax << " reaches half the periodic box length "
-           << (hi - lo) << " in dimension " << d
-           << " (smoothing lengths too large for the box: use more particles or a larger box)";
-        throw std::runtime_error(os.str());
-      }
-    } else {
-      const Real* xd = x[d];
-      lo = parallel_reduce<Min<Real>>(ex, "neigh::bounds", n,
-                                      [&](std::size_t i, Real& m) { m = xd[i] < m ? xd[i] : m; });
-      hi = parallel_reduce<Max<Real>>(ex, "neigh::bounds", n,
-                                      [&](std::size_t i, Real& m) { m = xd[i] > m ? xd[i] : m; });
+    const Real lo = xlo[d], hi = xhi[d];
+    if (box.periodic[d] && !(rmax < Real(0.5) * (hi - lo))) {
+      std::ostringstream os;
+      os << "neighbour search: search radius " << rmax << " reaches half the periodic box length "
+         << (hi - lo) << " in dimension " << d
+         << " (smoothing lengths too large for the box: use more particles or a larger box)";
+      throw std::runtime_error(os.str());
     }
     const Real len = std::max(hi - lo, Real(1e-30));
     int nc = target > 0 ? static_cast<int>(std::floor(len / target)) : 1;

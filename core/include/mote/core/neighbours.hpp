@@ -59,6 +59,11 @@ class NeighbourList {
   // std::runtime_error when a radius reaches half a periodic box length.
   static CellGrid<D> make_grid(const ExecutionSpace& ex, const Real* const x[D], const Real* rad,
                                std::size_t n, const Box<D>& box);
+  // The same from the reductions make_grid does: the largest and smallest radius and, per
+  // dimension, the box edges (periodic) or the particles' extent (open). The device list
+  // (device_neighbours.hpp) reduces on the device and shares this rule.
+  static CellGrid<D> grid_for(Real rmax, Real rmin, const Real* lo, const Real* hi, std::size_t n,
+                              const Box<D>& box);
   // Order of particles along a Morton (Z-order) curve through the cells: new index k holds old
   // index order[k]. Ties keep their current order.
   // With group (may be null), particles are ordered by group first, then along the curve: the

@@ -1,0 +1,42 @@
+// The neighbour list built on the device: the same list as mote::NeighbourList<D>::build, entry
+// for entry (every j != i with r_ij < max(rad_i, rad_j), each list sorted by index), from
+// positions and radii in device memory. Steps: the cell grid from device reductions and the
+// host's rule (NeighbourList::grid_for); particles binned by a stable radix sort of their cell
+// index; the largest radius of each cell; a count pass, an exclusive scan and a fill pass, one
+// thread per particle over the cells within the largest radius; a segmented sort of each list.
+// Each pair is tested exactly as the host build tests it — from i's side against rad_i with the
+// periodic shift (or minimum image) i's cell would use, and from j's side against rad_j — so the
+// rounding, and therefore the list, is the same.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+
+#include "mote/backends/device.hpp"
+#include "mote/core/box.hpp"
+#include "mote/core/neighbours.hpp"
+
+namespace mote::device {
+
+template <int D>
+class NeighbourList {
+ public:
+  // x[d], rad: device pointers to n values.
+  void build(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box);
+  std::size_t size() const { return n_; }
+  std::size_t total() const { return total_; }
+  const std::uint64_t* offsets() const { return off_.data(); }  // device, n + 1
+  const LocalIndex* indices() const { return idx_.data(); }     // device, total()
+  const CellGrid<D>& grid() const { return grid_; }
+
+ private:
+  CellGrid<D> grid_;
+  std::size_t n_ = 0, total_ = 0;
+  Array<std::uint64_t> off_;
+  Array<LocalIndex> idx_;
+};
+
+extern template class NeighbourList<1>;
+extern template class NeighbourList<2>;
+extern template class NeighbourList<3>;
+
+}  // namespace mote::device
