@@ -3,6 +3,7 @@
 set(MOTE_HAVE_OPENMP ${MOTE_ENABLE_OPENMP})
 set(MOTE_HAVE_THREADS ${MOTE_ENABLE_THREADS})
 set(MOTE_HAVE_SIMD ${MOTE_ENABLE_SIMD})
+set(MOTE_HAVE_DEVICE ${MOTE_ENABLE_CUDA})
 configure_file(include/mote/backends/build_config.hpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/include/mote/backends/build_config.hpp)
 target_include_directories(mote_core PUBLIC
@@ -39,7 +40,7 @@ endif()
 # "no device" where it is not built. Device code includes only headers of core/ and physics/, so
 # it takes their include paths rather than linking their (host) libraries.
 if(MOTE_ENABLE_CUDA)
-  add_library(mote_device STATIC cuda/runtime.cu cuda/patterns.cu cuda/neighbours.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops.cu)
+  add_library(mote_device STATIC cuda/runtime.cu cuda/patterns.cu cuda/neighbours.cu cuda/fields.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops.cu)
   target_link_libraries(mote_device PUBLIC CUDA::cudart)
   target_compile_options(mote_device PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-Wall,-Wextra>)
 else()

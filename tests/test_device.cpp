@@ -13,6 +13,7 @@
 
 #include "harness.hpp"
 #include "mote/backends/device.hpp"
+#include "mote/backends/device_fields.hpp"
 #include "mote/backends/device_for.hpp"
 #include "mote/backends/device_neighbours.hpp"
 #include "mote/core/neighbours.hpp"
@@ -325,6 +326,45 @@ TEST(DeviceNeighbours, SameListAsTheHost) {
   same_list<2>(40, true, 0.5, 4);
   same_list<1>(300, false, 0.5, 5);
   same_list<1>(8, true, 0.3, 6);  // the search spans the box: minimum image
+}
+
+// Fields resident on the device: upload, the Morton reordering (gas before dust) and the
+// permutation on the device, download; against the host's morton_order and ParticleSet::permute.
+TEST(DeviceFields, MortonReorderingMatchesTheHost) {
+  MOTE_REQUIRE_DEVICE();
+  Box<3> box;
+  for (int d = 0; d < 3; ++d) box.lo[d] = 0, box.hi[d] = 1, box.periodic[d] = true;
+  const std::size_t n = 5000;
+  std::mt19937_64 rng(11);
+  ParticleSet ps;
+  const FieldRef fx = ps.add_field({"xyz", 3}), fh = ps.add_field({"h", 1}), fu = ps.add_field({"u", 1});
+  ps.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < 3; ++d) ps.data(fx, d)[i] = test::uniform(rng, 0, 1);
+    ps.data(fh)[i] = Real(0.05) * test::uniform(rng, 0.8, 1.2);
+    ps.data(fu)[i] = test::uniform(rng, 0, 2);
+    ps.itype[i] = (rng() % 3 == 0) ? 7 : 1;
+    ps.id[i] = static_cast<std::int64_t>(i);
+  }
+  const Real* x[3] = {ps.data(fx, 0), ps.data(fx, 1), ps.data(fx, 2)};
+  std::vector<Real> rad(n);
+  for (std::size_t i = 0; i < n; ++i) rad[i] = 2 * ps.data(fh)[i];
+  const CellGrid<3> grid = NeighbourList<3>::make_grid(ExecutionSpace::serial(), x, rad.data(), n, box);
+  device::ParticleFields dev;
+  dev.upload(ps);
+  const std::vector<LocalIndex> order = NeighbourList<3>::morton_order(ExecutionSpace::serial(), x, n, grid, ps.itype.data());
+  const Real* dx[3] = {dev.data(fx, 0), dev.data(fx, 1), dev.data(fx, 2)};
+  const device::Array<LocalIndex> dorder = device::morton_order<3>(dx, n, grid, dev.itype());
+  EXPECT_EQ(dorder.host(), order);
+  dev.permute(dorder.data());
+  ps.permute(order);
+  ParticleSet back = ps;
+  dev.download(back);
+  for (int d = 0; d < 3; ++d) EXPECT_TRUE(std::equal(ps.data(fx, d), ps.data(fx, d) + n, back.data(fx, d)));
+  EXPECT_TRUE(std::equal(ps.data(fh), ps.data(fh) + n, back.data(fh)));
+  EXPECT_TRUE(std::equal(ps.data(fu), ps.data(fu) + n, back.data(fu)));
+  EXPECT_EQ(back.itype, ps.itype);
+  EXPECT_EQ(back.id, ps.id);
 }
 
 }  // namespace

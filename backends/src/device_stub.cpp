@@ -3,6 +3,8 @@
 #include <stdexcept>
 
 #include "mote/backends/device.hpp"
+#include "mote/backends/device_fields.hpp"
+#include "mote/backends/device_neighbours.hpp"
 
 namespace mote::device {
 
@@ -24,5 +26,24 @@ void sort_pairs(std::uint64_t*, std::uint32_t*, std::size_t) { none("sort"); }
 void exclusive_scan(const std::uint32_t*, std::uint64_t*, std::size_t) { none("scan"); }
 double reduce_sum(const double*, std::size_t) { none("reduce"); }
 double reduce_max(const double*, std::size_t) { none("reduce"); }
+
+template <int D>
+void NeighbourList<D>::build(const Real* const*, const Real*, std::size_t, const Box<D>&) {
+  none("neighbour list");
+}
+template class NeighbourList<1>;
+template class NeighbourList<2>;
+template class NeighbourList<3>;
+
+void ParticleFields::upload(const ParticleSet&) { none("upload fields"); }
+void ParticleFields::download(ParticleSet&) const { none("download fields"); }
+void ParticleFields::permute(const LocalIndex*) { none("permute fields"); }
+template <int D>
+Array<LocalIndex> morton_order(const Real* const*, std::size_t, const CellGrid<D>&, const std::int8_t*) {
+  none("morton order");
+}
+template Array<LocalIndex> morton_order<1>(const Real* const*, std::size_t, const CellGrid<1>&, const std::int8_t*);
+template Array<LocalIndex> morton_order<2>(const Real* const*, std::size_t, const CellGrid<2>&, const std::int8_t*);
+template Array<LocalIndex> morton_order<3>(const Real* const*, std::size_t, const CellGrid<3>&, const std::int8_t*);
 
 }  // namespace mote::device

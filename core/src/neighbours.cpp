@@ -16,33 +16,6 @@ namespace mote {
 
 namespace {
 
-// Spreads the low 21 bits of v so that two zero bits separate each (3D Morton interleave).
-std::uint64_t spread3(std::uint64_t v) {
-  v &= 0x1fffff;
-  v = (v | v << 32) & 0x1f00000000ffffULL;
-  v = (v | v << 16) & 0x1f0000ff0000ffULL;
-  v = (v | v << 8) & 0x100f00f00f00f00fULL;
-  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-  v = (v | v << 2) & 0x1249249249249249ULL;
-  return v;
-}
-std::uint64_t spread2(std::uint64_t v) {
-  v &= 0xffffffffULL;
-  v = (v | v << 16) & 0x0000ffff0000ffffULL;
-  v = (v | v << 8) & 0x00ff00ff00ff00ffULL;
-  v = (v | v << 4) & 0x0f0f0f0f0f0f0f0fULL;
-  v = (v | v << 2) & 0x3333333333333333ULL;
-  v = (v | v << 1) & 0x5555555555555555ULL;
-  return v;
-}
-
-template <int D>
-std::uint64_t morton_key(const int* c) {
-  if constexpr (D == 1) return static_cast<std::uint64_t>(c[0]);
-  else if constexpr (D == 2) return spread2(c[0]) | (spread2(c[1]) << 1);
-  else return spread3(c[0]) | (spread3(c[1]) << 1) | (spread3(c[2]) << 2);
-}
-
 // Bits l of `in` and `far` for the W candidates m0 + l of a gather buffer: r^2 < r2max, and
 // r^2 >= the candidate's own squared radius. AVX compares where the build has them (4 doubles
 // or 8 floats per instruction), a plain loop otherwise; both give the same bits.

@@ -4,10 +4,21 @@
 // does not know fails at link time rather than at run time. Returns after the loop has run.
 #pragma once
 #include <cstddef>
+#include <stdexcept>
+
+#include "mote/backends/build_config.hpp"
 
 namespace mote::device {
 
+#if MOTE_HAVE_DEVICE
 template <class F>
 void parallel_for(std::size_t n, const F& f);
+#else
+// A build without the device backend: the call says so (device::count() is 0 there).
+template <class F>
+void parallel_for(std::size_t, const F&) {
+  throw std::runtime_error("device: parallel_for: Mote was built without the device backend (MOTE_ENABLE_CUDA=OFF)");
+}
+#endif
 
 }  // namespace mote::device

@@ -34,6 +34,33 @@ struct CellGrid {
   }
 };
 
+// Morton (Z-order) key of a cell's integer coordinates (at most 21 bits each in 3D, 32 in 2D):
+// the low bits of each coordinate interleaved. Host and device (the device reordering uses it).
+MOTE_INLINE std::uint64_t morton_spread3(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+MOTE_INLINE std::uint64_t morton_spread2(std::uint64_t v) {
+  v &= 0xffffffffULL;
+  v = (v | v << 16) & 0x0000ffff0000ffffULL;
+  v = (v | v << 8) & 0x00ff00ff00ff00ffULL;
+  v = (v | v << 4) & 0x0f0f0f0f0f0f0f0fULL;
+  v = (v | v << 2) & 0x3333333333333333ULL;
+  v = (v | v << 1) & 0x5555555555555555ULL;
+  return v;
+}
+template <int D>
+MOTE_INLINE std::uint64_t morton_key(const int* c) {
+  if constexpr (D == 1) return static_cast<std::uint64_t>(c[0]);
+  else if constexpr (D == 2) return morton_spread2(c[0]) | (morton_spread2(c[1]) << 1);
+  else return morton_spread3(c[0]) | (morton_spread3(c[1]) << 1) | (morton_spread3(c[2]) << 2);
+}
+
 // Lists sorted by index over particles ordered gas first (indices < ngas): the entries of a's list
 // [off[a], off[a + 1]) that are gas ([kb, split)) or dust ([split, ke)). ngas == 0: no such
 // ordering, the whole list either way.

@@ -1,0 +1,45 @@
+// Particle fields resident on the device: a mirror of a ParticleSet (every component of every
+// registered field, the particle types and ids) in device arrays, uploaded once and downloaded
+// only when the host needs them (snapshots, logs); and the Morton reordering of a rebuild done on
+// the device: keys from the cell grid (and the particle group, e.g. gas before dust), a stable
+// radix sort, and every array gathered through the permutation — the host's
+// NeighbourList::morton_order and ParticleSet::permute, with the same result.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "mote/backends/device.hpp"
+#include "mote/core/fields.hpp"
+#include "mote/core/neighbours.hpp"
+
+namespace mote::device {
+
+class ParticleFields {
+ public:
+  // Allocates and copies every field of ps (its layout: field ids and components).
+  void upload(const ParticleSet& ps);
+  // Copies every field back into ps (same layout and size as uploaded).
+  void download(ParticleSet& ps) const;
+  std::size_t size() const { return n_; }
+  Real* data(FieldRef f, int comp = 0) { return comps_.at(f.id).at(comp).data(); }
+  const Real* data(FieldRef f, int comp = 0) const { return comps_.at(f.id).at(comp).data(); }
+  std::int8_t* itype() { return itype_.data(); }
+  std::int64_t* id() { return id_.data(); }
+  // New index k holds old index order[k] (order: a device array of size()).
+  void permute(const LocalIndex* order);
+
+ private:
+  std::size_t n_ = 0;
+  std::vector<std::vector<Array<Real>>> comps_;
+  Array<std::int8_t> itype_;
+  Array<std::int64_t> id_;
+};
+
+// The host's morton_order on the device: x[d] device positions, group (device, may be null) with
+// values in [0, 15]. Returns the order in a device array.
+template <int D>
+Array<LocalIndex> morton_order(const Real* const x[D], std::size_t n, const CellGrid<D>& grid,
+                               const std::int8_t* group = nullptr);
+
+}  // namespace mote::device
