@@ -1,6 +1,10 @@
 // Particle field registry and reordering (see fields.hpp).
 #include "mote/core/fields.hpp"
 
+#include <algorithm>
+
+#include "mote/core/parallel.hpp"
+
 namespace mote {
 
 FieldRef ParticleSet::add_field(const FieldInfo& info) {
@@ -35,14 +39,26 @@ void ParticleSet::resize(std::size_t n) {
     for (auto& c : f) c.resize(n, Real(0));
 }
 
-void ParticleSet::permute(const std::vector<LocalIndex>& order) {
+void ParticleSet::permute(const std::vector<LocalIndex>& order) { permute(ExecutionSpace::serial(), order); }
+
+void ParticleSet::permute(const ExecutionSpace& ex, const std::vector<LocalIndex>& order) {
   if (order.size() != n_) throw std::logic_error("ParticleSet::permute: wrong permutation size");
-  scratch_.resize(n_);
+  std::vector<aligned_vector<Real>*> arrays;
   for (auto& f : comps_)
-    for (auto& c : f) {
-      for (std::size_t k = 0; k < n_; ++k) scratch_[k] = c[order[k]];
-      c.swap(scratch_);
+    for (auto& c : f) arrays.push_back(&c);
+  // a slice of the arrays per thread, each gathered through that thread's scratch array, which
+  // then holds the old one's storage for the next: no allocation after the first reordering
+  const std::size_t ns = static_cast<std::size_t>(std::max(1, ex.concurrency()));
+  if (scratch_.size() < ns) scratch_.resize(ns);
+  detail::run_chunks(ex, ns, [&](std::size_t t) {
+    aligned_vector<Real>& tmp = scratch_[t];
+    tmp.resize(n_);
+    for (std::size_t a = t; a < arrays.size(); a += ns) {
+      aligned_vector<Real>& c = *arrays[a];
+      for (std::size_t k = 0; k < n_; ++k) tmp[k] = c[order[k]];
+      c.swap(tmp);
     }
+  });
   std::vector<std::int8_t> t(n_);
   std::vector<std::int64_t> ids(n_);
   for (std::size_t k = 0; k < n_; ++k) {

@@ -2,6 +2,7 @@
 #include "mote/core/neighbours.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #if defined(__AVX__)
@@ -150,18 +151,44 @@ template <int D>
 std::vector<LocalIndex> NeighbourList<D>::morton_order(const ExecutionSpace& ex,
                                                        const Real* const x[D], std::size_t n,
                                                        const CellGrid<D>& grid, const std::int8_t* group) {
-  std::vector<std::tuple<std::int8_t, std::uint64_t, LocalIndex>> keys(n);
+  // (group, key, index) packed into (group << 60 | key, index): the grid has at most 2^20 cells a
+  // side, so a key takes at most 60 bits, and groups in [0, 15] (gas 1, dust 7) fit above it.
+  bool packable = true;
+  if (group)
+    for (std::size_t i = 0; i < n && packable; ++i) packable = group[i] >= 0 && group[i] <= 15;
+  std::vector<LocalIndex> order(n);
+  if (!packable) {
+    std::vector<std::tuple<std::int8_t, std::uint64_t, LocalIndex>> keys(n);
+    parallel_for(ex, "neigh::morton_keys", n, [&](std::size_t i) {
+      int c[D];
+      for (int d = 0; d < D; ++d) c[d] = grid.coord(d, x[d][i]);
+      keys[i] = {group ? group[i] : std::int8_t(0), morton_key<D>(c), static_cast<LocalIndex>(i)};
+    });
+    ScopedTimer t(ex.profiler(), "neigh::sort");
+    std::sort(keys.begin(), keys.end());  // (group, key, index) are unique: deterministic
+    for (std::size_t k = 0; k < n; ++k) order[k] = std::get<2>(keys[k]);
+    return order;
+  }
+  using Key = std::pair<std::uint64_t, LocalIndex>;
+  std::vector<Key> keys(n);
   parallel_for(ex, "neigh::morton_keys", n, [&](std::size_t i) {
     int c[D];
     for (int d = 0; d < D; ++d) c[d] = grid.coord(d, x[d][i]);
-    keys[i] = {group ? group[i] : std::int8_t(0), morton_key<D>(c), static_cast<LocalIndex>(i)};
+    const std::uint64_t gr = group ? static_cast<std::uint64_t>(group[i]) : 0;
+    keys[i] = {gr << 60 | morton_key<D>(c), static_cast<LocalIndex>(i)};
   });
   {
+    // one slice per thread sorted in parallel, then merged: the keys are unique, so the result is
+    // the one sorted order whatever the number of slices
     ScopedTimer t(ex.profiler(), "neigh::sort");
-    std::sort(keys.begin(), keys.end());  // (group, key, index) are unique: deterministic
+    const std::size_t ns = static_cast<std::size_t>(std::max(1, std::min(ex.concurrency(), 64)));
+    auto edge = [&](std::size_t s) { return keys.begin() + static_cast<std::ptrdiff_t>(n * s / ns); };
+    detail::run_chunks(ex, ns, [&](std::size_t s) { std::sort(edge(s), edge(s + 1)); });
+    for (std::size_t w = 1; w < ns; w *= 2)
+      for (std::size_t s = 0; s + w < ns; s += 2 * w)
+        std::inplace_merge(edge(s), edge(s + w), edge(std::min(s + 2 * w, ns)));
   }
-  std::vector<LocalIndex> order(n);
-  for (std::size_t k = 0; k < n; ++k) order[k] = std::get<2>(keys[k]);
+  for (std::size_t k = 0; k < n; ++k) order[k] = keys[k].second;
   return order;
 }
 
@@ -412,24 +439,44 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
   for (std::size_t c = 0; c < nc; ++c) cex[c + 1] += cex[c];
   const std::uint64_t etotal = cex[nc];
 
-  // 2. Fill: G_i at go[i] of the final array (room for the extras at its end), and the extras
-  // as (owner, member) pairs in cell order.
+  // 2. The extras as (owner, member) pairs, grouped by owner and each group sorted by member
+  // ((owner, member) pairs are unique), so every list's final place is known before the fill:
+  // L_i = G_i merged with E_i at [go[i] + eoff[i], go[i + 1] + eoff[i + 1]).
   index_.resize(gtotal + etotal);
   LocalIndex* idx = index_.data();
   std::vector<std::pair<LocalIndex, LocalIndex>> extras(etotal);
   auto* ep = extras.data();
+  std::vector<std::uint64_t> eoff(n + 1, 0);
+  {
+    ScopedTimer t(ex.profiler(), "neigh::extras");
+    for (std::size_t c = 0; c < nc; ++c) {
+      std::copy(cell_ext[c].begin(), cell_ext[c].end(), ep + cex[c]);
+      std::vector<std::pair<LocalIndex, LocalIndex>>().swap(cell_ext[c]);
+    }
+    std::sort(extras.begin(), extras.end());
+    for (const auto& pr : extras) ++eoff[pr.first + 1];
+    for (std::size_t i = 0; i < n; ++i) eoff[i + 1] += eoff[i];
+  }
+  offset_.resize(n + 1);
+  std::uint64_t* off = offset_.data();
+  for (std::size_t i = 0; i <= n; ++i) off[i] = go[i] + eoff[i];
+
+  // 3. Fill: G_i compacted from the count pass's bits into a scratch row, sorted if the cells are
+  // not contiguous index ranges, and merged with E_i into its place. A pair seen from both sides
+  // through different rounding of r_ij is kept once; the slots so freed are closed up by a
+  // forward pass afterwards (rare).
+  std::atomic<bool> holes{false};
   parallel_for(ex, "neigh::fill", nc, [&](std::size_t c) {
     thread_local std::vector<LocalIndex> row;
-    std::copy(cell_ext[c].begin(), cell_ext[c].end(), ep + cex[c]);
     const std::uint8_t* bits = cell_bits[c].data();
     gather_cell(c, false, [&](LocalIndex i, std::size_t kl, const LocalIndex* cand, std::size_t nbp, auto&&) {
       const std::uint8_t* pb = bits + kl * (nbp / W);  // this particle's bits, block by block
-#if defined(__AVX2__)
-      // branch-free compaction: the block's 8 indices permuted so the selected come first and
-      // stored whole into a scratch row (the 8-lane store may run past G_i), then copied
       const std::size_t cnt = go[i + 1] - go[i];
       if (row.size() < cnt + W) row.resize(cnt + W + 256);
       LocalIndex* t = row.data();
+#if defined(__AVX2__)
+      // branch-free compaction: the block's 8 indices permuted so the selected come first and
+      // stored whole (the 8-lane store may run past G_i: the row has room)
       for (std::size_t m0 = 0; m0 < nbp; m0 += W, ++pb) {
         const unsigned in = *pb;
         const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(cand + m0));
@@ -437,80 +484,46 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(t), _mm256_permutevar8x32_epi32(v, perm));
         t += __builtin_popcount(in);
       }
-      std::copy(row.data(), row.data() + cnt, idx + go[i]);
 #else
-      LocalIndex* t = idx + go[i];  // the count pass sized G_i exactly
       for (std::size_t m0 = 0; m0 < nbp; m0 += W, ++pb)
         for (unsigned in = *pb; in; in &= in - 1) *t++ = cand[m0 + static_cast<unsigned>(__builtin_ctz(in))];
 #endif
+      const LocalIndex* g = row.data();
+      if (!contiguous) std::sort(row.data(), row.data() + cnt);
+      const auto* e = extras.data() + eoff[i];
+      const auto* ee = extras.data() + eoff[i + 1];
+      LocalIndex* w = idx + off[i];
+      if (e == ee) {
+        std::copy(g, g + cnt, w);
+        counts[i] = static_cast<LocalIndex>(cnt);
+        return;
+      }
+      const LocalIndex* ge = g + cnt;
+      LocalIndex* w0 = w;
+      while (g < ge || e < ee) {
+        if (e == ee || (g < ge && *g < e->second)) *w++ = *g++;
+        else if (g == ge || e->second < *g) *w++ = (e++)->second;
+        else {  // in both
+          *w++ = *g++;
+          ++e;
+        }
+      }
+      counts[i] = static_cast<LocalIndex>(w - w0);
+      if (w - w0 != static_cast<std::ptrdiff_t>(off[i + 1] - off[i])) holes.store(true, std::memory_order_relaxed);
     });
-    if (!contiguous)
-      for (LocalIndex k = cstart[c]; k < cstart[c + 1]; ++k) {
-        const LocalIndex i = cparts[k];
-        std::sort(idx + go[i], idx + go[i + 1]);
-      }
     std::vector<std::uint8_t>().swap(cell_bits[c]);
-    std::vector<std::pair<LocalIndex, LocalIndex>>().swap(cell_ext[c]);
   });
-
-  // 3. Extras grouped by owner, each group sorted by member ((owner, member) pairs are unique).
-  std::vector<std::uint64_t> eoff(n + 1, 0);
-  {
-    ScopedTimer t(ex.profiler(), "neigh::extras");
-    std::sort(extras.begin(), extras.end());
-    for (const auto& pr : extras) ++eoff[pr.first + 1];
-    for (std::size_t i = 0; i < n; ++i) eoff[i + 1] += eoff[i];
-  }
-
-  // 4. Merge E_i into G_i in place, from the last particle backwards: L_i goes to
-  // [go[i] + eoff[i], go[i + 1] + eoff[i + 1]), never below where G_i sits, so nothing unread is
-  // overwritten. A pair seen from both sides through different rounding of r_ij is kept once;
-  // the slots so freed are closed up by a forward pass (rare).
-  offset_.resize(n + 1);
-  std::uint64_t* off = offset_.data();
-  {
+  if (holes.load()) {
     ScopedTimer t(ex.profiler(), "neigh::merge");
-    bool holes = false;
-    for (std::size_t i = 0; i <= n; ++i) off[i] = go[i] + eoff[i];
-    if (etotal > 0) {
-      for (std::size_t ii = n; ii-- > 0;) {
-        std::uint64_t ga = go[ii], gb = go[ii + 1], ea = eoff[ii], eb = eoff[ii + 1];
-        if (ea == eb) {  // no extras: G_i moves up as a block
-          if (off[ii] != ga) std::copy_backward(idx + ga, idx + gb, idx + off[ii + 1]);
-          counts[ii] = static_cast<LocalIndex>(gb - ga);
-          continue;
-        }
-        std::uint64_t w = off[ii + 1];
-        while (ga < gb || ea < eb) {
-          LocalIndex v;
-          if (ea == eb || (ga < gb && idx[gb - 1] > extras[eb - 1].second)) v = idx[--gb];
-          else if (ga == gb || extras[eb - 1].second > idx[gb - 1]) v = extras[--eb].second;
-          else {
-            v = idx[--gb];
-            --eb;
-          }
-          idx[--w] = v;
-        }
-        if (w != off[ii]) {
-          holes = true;
-          // L_i now starts at w > off[ii]: record its true start for the closing pass
-          counts[ii] = static_cast<LocalIndex>(off[ii + 1] - w);
-        } else {
-          counts[ii] = static_cast<LocalIndex>(off[ii + 1] - off[ii]);
-        }
-      }
+    std::uint64_t p = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint64_t begin = off[i], len = counts[i];
+      std::copy(idx + begin, idx + begin + len, idx + p);  // p <= begin: forward copy is safe
+      off[i] = p;
+      p += len;
     }
-    if (holes) {
-      std::uint64_t p = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        const std::uint64_t end = off[i + 1], len = counts[i];
-        std::copy(idx + end - len, idx + end, idx + p);
-        off[i] = p;
-        p += len;
-      }
-      off[n] = p;
-      index_.resize(p);
-    }
+    off[n] = p;
+    index_.resize(p);
   }
 }
 

@@ -603,7 +603,7 @@ class HydroSolver final : public Solver {
     const std::vector<LocalIndex> order = NeighbourList<D>::morton_order(ex_, x, n, grid, types());
     {
       ScopedTimer t(ex_.profiler(), "neigh::reorder");
-      ps_.permute(order);
+      ps_.permute(ex_, order);
     }
     ngas_ = 0;
     if (types()) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mote/core/aligned.hpp"
+#include "mote/core/execution_space.hpp"
 #include "mote/core/types.hpp"
 
 namespace mote {
@@ -49,6 +50,8 @@ class ParticleSet {
   void resize(std::size_t n);
   // Reorders every field so that new index k holds old index order[k].
   void permute(const std::vector<LocalIndex>& order);
+  // The same with the arrays gathered in parallel on ex.
+  void permute(const ExecutionSpace& ex, const std::vector<LocalIndex>& order);
   // Bytes held by particle fields (for the benchmark's memory report).
   std::size_t bytes() const;
 
@@ -56,7 +59,7 @@ class ParticleSet {
   std::size_t n_ = 0;
   std::vector<FieldInfo> infos_;
   std::vector<std::vector<aligned_vector<Real>>> comps_;
-  aligned_vector<Real> scratch_;
+  std::vector<aligned_vector<Real>> scratch_;  // one per thread of the last permute
 };
 
 }  // namespace mote
