@@ -131,7 +131,20 @@ struct Mirror {
   device::Array<LocalIndex> nbr;
   Real* of(const std::vector<Real>& v) { return reals.emplace_back(v).data(); }
   Real* blank(std::size_t n) { return reals.emplace_back(std::vector<Real>(n, Real(0))).data(); }
+  // the list on the device, pointed to by f.off and f.nbr
+  template <class F>
+  void list(const NeighbourList<3>& l, F& f) {
+    off = device::Array<std::uint64_t>(l.offsets(), l.size() + 1);
+    nbr = device::Array<LocalIndex>(l.indices(), l.total());
+    f.off = off.data(), f.nbr = nbr.data();
+  }
 };
+
+std::vector<Real> host_copy(const Real* dev, std::size_t n) {
+  std::vector<Real> h(n);
+  device::to_host(h.data(), dev, n * sizeof(Real));
+  return h;
+}
 
 void expect_close(const std::vector<Real>& dev, const std::vector<Real>& cpu, double rel, const char* what) {
   ASSERT_EQ(dev.size(), cpu.size());
@@ -142,47 +155,43 @@ void expect_close(const std::vector<Real>& dev, const std::vector<Real>& cpu, do
   std::cout << what << ": max |device - cpu| / max |cpu| = " << (scale > 0 ? worst / scale : worst) << "\n";
 }
 
+// The density loop over the box's host arrays, writing h, rho, Omega and the status given.
+DensityFunctor<3, M4Kernel> density_functor(Box3& s, Real* h, Real* rho, Real* omega, std::uint8_t* st) {
+  DensityFunctor<3, M4Kernel> f;
+  for (int d = 0; d < 3; ++d) f.x[d] = s.x[d].data();
+  f.m = s.m.data(), f.rlist = s.rlist.data(), f.off = s.list.offsets(), f.nbr = s.list.indices(), f.box = s.box;
+  f.hfact = Real(1.2), f.tol = Real(1e-10), f.maxit = 50;
+  f.h = h, f.rho = rho, f.omega = omega, f.status = st;
+  return f;
+}
+
 TEST(DeviceLoops, DensityMatchesTheCpu) {
   MOTE_REQUIRE_DEVICE();
   Box3 s;
-  DensityFunctor<3, M4Kernel> f;
-  for (int d = 0; d < 3; ++d) f.x[d] = s.x[d].data();
   std::vector<Real> h = s.h, rho(s.n), omega(s.n);
   std::vector<std::uint8_t> st(s.n);
-  f.m = s.m.data(), f.rlist = s.rlist.data(), f.off = s.list.offsets(), f.nbr = s.list.indices(), f.box = s.box;
-  f.hfact = Real(1.2), f.tol = Real(1e-10), f.maxit = 50;
-  f.h = h.data(), f.rho = rho.data(), f.omega = omega.data(), f.status = st.data();
+  const DensityFunctor<3, M4Kernel> f = density_functor(s, h.data(), rho.data(), omega.data(), st.data());
   Mirror mr;
   DensityFunctor<3, M4Kernel> g = f;
   for (int d = 0; d < 3; ++d) g.x[d] = mr.of(s.x[d]);
   g.m = mr.of(s.m), g.rlist = mr.of(s.rlist), g.h = mr.of(s.h), g.rho = mr.blank(s.n), g.omega = mr.blank(s.n);
-  mr.off = device::Array<std::uint64_t>(s.list.offsets(), s.n + 1);
-  mr.nbr = device::Array<LocalIndex>(s.list.indices(), s.list.total());
-  g.off = mr.off.data(), g.nbr = mr.nbr.data();
+  mr.list(s.list, g);
   device::Array<std::uint8_t> dst(s.n);
   g.status = dst.data();
   parallel_for(ExecutionSpace::serial(), "density", s.n, f);
   device::parallel_for(s.n, g);
-  std::vector<Real> dh(s.n), drho(s.n), dom(s.n);
-  device::to_host(dh.data(), g.h, s.n * sizeof(Real));
-  device::to_host(drho.data(), g.rho, s.n * sizeof(Real));
-  device::to_host(dom.data(), g.omega, s.n * sizeof(Real));
   EXPECT_EQ(dst.host(), st);
-  expect_close(dh, h, 1e-12, "h");
-  expect_close(drho, rho, 1e-12, "rho");
-  expect_close(dom, omega, 1e-12, "omega");
+  expect_close(host_copy(g.h, s.n), h, 1e-12, "h");
+  expect_close(host_copy(g.rho, s.n), rho, 1e-12, "rho");
+  expect_close(host_copy(g.omega, s.n), omega, 1e-12, "omega");
 }
 
 // The CPU's density, then P and c_s of an ideal gas, shared by the force tests.
 void cpu_density(Box3& s) {
-  DensityFunctor<3, M4Kernel> f;
-  for (int d = 0; d < 3; ++d) f.x[d] = s.x[d].data();
   s.rho.assign(s.n, 0), s.omega.assign(s.n, 0);
   std::vector<std::uint8_t> st(s.n);
-  f.m = s.m.data(), f.rlist = s.rlist.data(), f.off = s.list.offsets(), f.nbr = s.list.indices(), f.box = s.box;
-  f.hfact = Real(1.2), f.tol = Real(1e-10), f.maxit = 50;
-  f.h = s.h.data(), f.rho = s.rho.data(), f.omega = s.omega.data(), f.status = st.data();
-  parallel_for(ExecutionSpace::serial(), "density", s.n, f);
+  parallel_for(ExecutionSpace::serial(), "density", s.n,
+               density_functor(s, s.h.data(), s.rho.data(), s.omega.data(), st.data()));
   s.P.resize(s.n), s.cs.resize(s.n);
   for (std::size_t i = 0; i < s.n; ++i) {
     s.P[i] = Real(2) / 3 * s.rho[i] * s.u[i];
@@ -207,17 +216,11 @@ TEST(DeviceLoops, HydroForceMatchesTheCpu) {
   for (int d = 0; d < 3; ++d) g.x[d] = mr.of(s.x[d]), g.v[d] = mr.of(s.v[d]), g.acc[d] = mr.blank(s.n);
   g.m = mr.of(s.m), g.h = mr.of(s.h), g.rho = mr.of(s.rho), g.omega = mr.of(s.omega), g.P = mr.of(s.P);
   g.cs = mr.of(s.cs), g.u = mr.of(s.u), g.dudt = mr.blank(s.n), g.vsigmax = mr.blank(s.n), g.divv_out = mr.blank(s.n);
-  mr.off = device::Array<std::uint64_t>(s.list.offsets(), s.n + 1);
-  mr.nbr = device::Array<LocalIndex>(s.list.indices(), s.list.total());
-  g.off = mr.off.data(), g.nbr = mr.nbr.data();
+  mr.list(s.list, g);
   g.rec = nullptr;  // the device reads the arrays
   parallel_for(ExecutionSpace::serial(), "force", s.n, f);  // rec unset: the scalar loop on the CPU too
   device::parallel_for(s.n, g);
-  auto back = [&](const Real* p) {
-    std::vector<Real> h(s.n);
-    device::to_host(h.data(), p, s.n * sizeof(Real));
-    return h;
-  };
+  auto back = [&](const Real* p) { return host_copy(p, s.n); };
   for (int d = 0; d < 3; ++d) expect_close(back(g.acc[d]), a[d], 1e-12, "a");
   expect_close(back(g.dudt), dudt, 1e-12, "du/dt");
   expect_close(back(g.vsigmax), vsig, 1e-12, "v_sig");
@@ -257,16 +260,10 @@ TEST(DeviceLoops, MhdForceMatchesTheCpu) {
   g.psi = mr.of(s.psi), g.m = mr.of(s.m), g.h = mr.of(s.h), g.rho = mr.of(s.rho), g.omega = mr.of(s.omega);
   g.cfast = mr.of(cfast), g.divv = mr.of(divv), g.alpha_in = mr.of(s.alphaB), g.rfac = mr.of(rfac), g.hinv = mr.of(hinv);
   g.dpsi = mr.blank(s.n), g.divB = mr.blank(s.n), g.alpha_out = mr.blank(s.n), g.dudt = mr.blank(s.n);
-  mr.off = device::Array<std::uint64_t>(s.list.offsets(), s.n + 1);
-  mr.nbr = device::Array<LocalIndex>(s.list.indices(), s.list.total());
-  g.off = mr.off.data(), g.nbr = mr.nbr.data();
+  mr.list(s.list, g);
   parallel_for(ExecutionSpace::serial(), "mhd", s.n, f);  // the scalar pass on the CPU
   device::parallel_for(s.n, g);
-  auto back = [&](const Real* p) {
-    std::vector<Real> h(s.n);
-    device::to_host(h.data(), p, s.n * sizeof(Real));
-    return h;
-  };
+  auto back = [&](const Real* p) { return host_copy(p, s.n); };
   for (int d = 0; d < 3; ++d) {
     expect_close(back(g.acc[d]), a[d], 1e-12, "a_mag");
     expect_close(back(g.dB[d]), dB[d], 1e-12, "dB/dt");

@@ -823,7 +823,6 @@ class HydroSolver final : public Solver {
           parallel_for(ex_, "mhd::pack", n, [mf, mout](std::size_t a) { mf.pack(a, mout); });
           both.mhd.rec = mout;
           parallel_for(ex_, "hydro+mhd::force", n, both);
-          mhd_fused_ = true;
           return;
         }
       }
@@ -890,7 +889,6 @@ class HydroSolver final : public Solver {
 
   void force() {
     const std::size_t n = ps_.size();
-    mhd_fused_ = false;
     if (mhd_.enabled) mhd_factors();
     switch (dust_.method) {
       case DustMethod::None: force_loop<DustTerms::None>(); break;
@@ -1007,11 +1005,15 @@ class HydroSolver final : public Solver {
     return fn;
   }
 
-  // The MHD terms: alone and scalar unless they rode on the hydro SIMD loop (mhd_fused_), then
-  // the switch, and the non-ideal terms.
+  // Whether the MHD pair terms ride on the hydro SIMD loop (force_loop): with SIMD, for every dust
+  // form but the full one fluid, whose hydro loop is scalar.
+  bool mhd_rides_on_hydro() const { return MOTE_HAVE_SIMD && !dust_.full_one_fluid(); }
+
+  // The MHD terms: alone and scalar unless they rode on the hydro SIMD loop, then the switch,
+  // and the non-ideal terms.
   void mhd_loop() {
     const std::size_t n = ps_.size();
-    if (!mhd_fused_)
+    if (!mhd_rides_on_hydro())
       visit_kernel(p_.kernel, [&](auto kern) { parallel_for(ex_, "mhd::force", n, mhd_functor(kern)); });
     // the switch of the next evaluation (read by every pair of this one, so written after it)
     std::copy(alpha_new_.begin(), alpha_new_.end(), ps_.data(f_.alphaB));
@@ -1273,9 +1275,8 @@ class HydroSolver final : public Solver {
   aligned_vector<Real> divv_new_;
   aligned_vector<Real> pack_;  // packed neighbour records of the SIMD force loop
   aligned_vector<Real> mhd_pack_;  // and of the MHD terms riding on it
-  bool mhd_fused_ = false;
   Real skin_ = Real(0.1);          // the skin of the next list build (adapt_skin)
-  long long steps_on_list_ = 0;    // validity checks passed on the current list         // this evaluation's MHD terms rode on the hydro loop
+  long long steps_on_list_ = 0;    // validity checks passed on the current list
   LocalIndex ngas_ = 0;        // two-fluid: particles [0, ngas_) are gas after each rebuild (0: no phases)
   bool rebuild_next_ = true;
 };

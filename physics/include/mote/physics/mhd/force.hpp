@@ -334,7 +334,7 @@ struct MhdForceFunctor {
   // (which holds x, v in the plane, m, 1/h, the fast speed and rho): 8 doubles per particle.
   enum Slot : int { sB = 0, spsi = 3, srf, salpha, svout, nslots = 8 };
   static constexpr int stride = nslots;
-  Real* rec = nullptr;
+  const Real* rec = nullptr;
 
   MOTE_INLINE void pack(std::size_t a, Real* out) const {
     Real* r = out + a * stride;
