@@ -184,10 +184,8 @@ __global__ void negate(const Real* v, Real* out, std::size_t n) {
 }  // namespace
 
 template <int D>
-void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box) {
-  static_assert(sizeof(Real) == sizeof(double), "the device list is written for double precision");
-  n_ = n;
-  // 1. the grid: reductions here, the rule shared with the host build
+CellGrid<D> NeighbourList<D>::make_grid(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box) {
+  // the reductions here, the rule shared with the host build
   Array<Real> tmp(n);
   const Real rmax = reduce_max(rad, n);
   negate<<<blocks(n), block>>>(rad, tmp.data(), n);
@@ -201,7 +199,16 @@ void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_
     negate<<<blocks(n), block>>>(x[d], tmp.data(), n);
     lo[d] = -reduce_max(tmp.data(), n);
   }
-  grid_ = mote::NeighbourList<D>::grid_for(rmax, rmin, lo, hi, n, box);
+  return mote::NeighbourList<D>::grid_for(rmax, rmin, lo, hi, n, box);
+}
+
+template <int D>
+void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box) {
+  static_assert(sizeof(Real) == sizeof(double), "the device list is written for double precision");
+  n_ = n;
+  // 1. the grid (make_grid)
+  grid_ = make_grid(x, rad, n, box);
+  const Real rmax = reduce_max(rad, n);
   Geo<D> geo;
   geo.g = grid_;
   geo.box = box;

@@ -23,29 +23,33 @@ __global__ void widen(const std::uint32_t* in, std::uint64_t* out, std::size_t n
 // Reduction tree: nblocks x nthreads partial results (each thread a fixed strided subset), then
 // one block over the partials; the shape is fixed, so the order of every addition is.
 constexpr unsigned nblocks = 1024, nthreads = 256;
-template <bool Max>
+enum class Op { Sum, Max, Min };
+template <Op op>
+__device__ double join(double a, double b) {
+  if (op == Op::Max) return b > a ? b : a;
+  if (op == Op::Min) return b < a ? b : a;
+  return a + b;
+}
+template <Op op>
 __global__ void reduce_stage(const double* v, std::size_t n, double* out) {
   __shared__ double s[nthreads];
-  double acc = Max ? -1.0 / 0.0 : 0.0;
+  double acc = op == Op::Max ? -1.0 / 0.0 : (op == Op::Min ? 1.0 / 0.0 : 0.0);
   for (std::size_t i = blockIdx.x * static_cast<std::size_t>(nthreads) + threadIdx.x; i < n;
        i += static_cast<std::size_t>(gridDim.x) * nthreads)
-    acc = Max ? (v[i] > acc ? v[i] : acc) : acc + v[i];
+    acc = join<op>(acc, v[i]);
   s[threadIdx.x] = acc;
   __syncthreads();
   for (unsigned w = nthreads / 2; w > 0; w /= 2) {
-    if (threadIdx.x < w) {
-      const double o = s[threadIdx.x + w];
-      s[threadIdx.x] = Max ? (o > s[threadIdx.x] ? o : s[threadIdx.x]) : s[threadIdx.x] + o;
-    }
+    if (threadIdx.x < w) s[threadIdx.x] = join<op>(s[threadIdx.x], s[threadIdx.x + w]);
     __syncthreads();
   }
   if (threadIdx.x == 0) out[blockIdx.x] = s[0];
 }
-template <bool Max>
+template <Op op>
 double reduce(const double* v, std::size_t n) {
   Array<double> part(nblocks), total(1);
-  reduce_stage<Max><<<nblocks, nthreads>>>(v, n, part.data());
-  reduce_stage<Max><<<1, nthreads>>>(part.data(), nblocks, total.data());
+  reduce_stage<op><<<nblocks, nthreads>>>(v, n, part.data());
+  reduce_stage<op><<<1, nthreads>>>(part.data(), nblocks, total.data());
   detail::check_launch("reduce");
   double r = 0;
   total.download(&r, 1);
@@ -80,7 +84,8 @@ void exclusive_scan(const std::uint32_t* in, std::uint64_t* out, std::size_t n) 
   detail::check_launch("scan");
 }
 
-double reduce_sum(const double* v, std::size_t n) { return reduce<false>(v, n); }
-double reduce_max(const double* v, std::size_t n) { return reduce<true>(v, n); }
+double reduce_sum(const double* v, std::size_t n) { return reduce<Op::Sum>(v, n); }
+double reduce_max(const double* v, std::size_t n) { return reduce<Op::Max>(v, n); }
+double reduce_min(const double* v, std::size_t n) { return reduce<Op::Min>(v, n); }
 
 }  // namespace mote::device

@@ -26,7 +26,12 @@ void sort_pairs(std::uint64_t*, std::uint32_t*, std::size_t) { none("sort"); }
 void exclusive_scan(const std::uint32_t*, std::uint64_t*, std::size_t) { none("scan"); }
 double reduce_sum(const double*, std::size_t) { none("reduce"); }
 double reduce_max(const double*, std::size_t) { none("reduce"); }
+double reduce_min(const double*, std::size_t) { none("reduce"); }
 
+template <int D>
+CellGrid<D> NeighbourList<D>::make_grid(const Real* const*, const Real*, std::size_t, const Box<D>&) {
+  none("neighbour grid");
+}
 template <int D>
 void NeighbourList<D>::build(const Real* const*, const Real*, std::size_t, const Box<D>&) {
   none("neighbour list");

@@ -20,6 +20,9 @@ namespace mote::device {
 template <int D>
 class NeighbourList {
  public:
+  // The cell grid the build uses (the host's rule, NeighbourList::grid_for, on device
+  // reductions); also the grid of the Morton ordering of a rebuild (device_fields.hpp).
+  static CellGrid<D> make_grid(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box);
   // x[d], rad: device pointers to n values.
   void build(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box);
   std::size_t size() const { return n_; }
