@@ -3,7 +3,10 @@
 set(MOTE_HAVE_OPENMP ${MOTE_ENABLE_OPENMP})
 set(MOTE_HAVE_THREADS ${MOTE_ENABLE_THREADS})
 set(MOTE_HAVE_SIMD ${MOTE_ENABLE_SIMD})
-set(MOTE_HAVE_DEVICE ${MOTE_ENABLE_CUDA})
+set(MOTE_HAVE_DEVICE OFF)
+if(MOTE_ENABLE_CUDA OR MOTE_DEVICE_EMULATION)
+  set(MOTE_HAVE_DEVICE ON)
+endif()
 configure_file(include/mote/backends/build_config.hpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/include/mote/backends/build_config.hpp)
 target_include_directories(mote_core PUBLIC
@@ -40,9 +43,14 @@ endif()
 # "no device" where it is not built. Device code includes only headers of core/ and physics/, so
 # it takes their include paths rather than linking their (host) libraries.
 if(MOTE_ENABLE_CUDA)
-  add_library(mote_device STATIC cuda/runtime.cu cuda/patterns.cu cuda/neighbours.cu cuda/fields.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops.cu)
+  add_library(mote_device STATIC cuda/runtime.cu cuda/patterns.cu cuda/neighbours.cu cuda/fields.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops.cu
+              ${CMAKE_SOURCE_DIR}/physics/cuda/loops_1d.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops_2d.cu
+              ${CMAKE_SOURCE_DIR}/physics/cuda/loops_3d.cu)
   target_link_libraries(mote_device PUBLIC CUDA::cudart)
   target_compile_options(mote_device PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-Wall,-Wextra>)
+elseif(MOTE_DEVICE_EMULATION)
+  add_library(mote_device STATIC src/device_host.cpp)
+  target_link_libraries(mote_device PUBLIC mote_core PRIVATE $<BUILD_INTERFACE:mote_flags>)
 else()
   add_library(mote_device STATIC src/device_stub.cpp)
   target_link_libraries(mote_device PRIVATE $<BUILD_INTERFACE:mote_flags>)

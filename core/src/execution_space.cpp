@@ -36,7 +36,7 @@ bool backend_enabled(Backend b) {
     case Backend::Serial: return true;
     case Backend::Threads: return MOTE_HAVE_THREADS;
     case Backend::OpenMP: return MOTE_HAVE_OPENMP;
-    case Backend::Cuda: return false;  // the device backend is not part of this build yet
+    case Backend::Cuda: return MOTE_HAVE_DEVICE;  // the step on the device (physics/src/device_solver.cpp)
   }
   return false;
 }

@@ -12,6 +12,7 @@
 #include "mote/physics/hydro/force.hpp"
 #include "mote/physics/mhd/force.hpp"
 #include "mote/physics/solver.hpp"
+#include "device_solver.hpp"
 
 namespace mote {
 
@@ -530,7 +531,6 @@ class HydroSolver final : public Solver {
         decay_deltav(ps_.data(f_.deltavpred, d), ps_.data(f_.deltav, d), ps_.data(f_.ddeltav, d), hdt);
   }
 
-  // The cached list stays complete while every particle satisfies
   // The cached list stays complete while every particle satisfies
   // R h_a + |dx_a| + max_b |dx_b| <= rlist_a (dx: displacement since the build): a pair within
   // R max(h_a, h_b) now was then within rlist of the particle with the larger h.
@@ -1288,6 +1288,7 @@ std::unique_ptr<Solver> make_solver(const SolverConfig& config, const ExecutionS
   if (static_cast<int>(config.box_lo.size()) < d || static_cast<int>(config.box_hi.size()) < d ||
       static_cast<int>(config.periodic.size()) < d)
     throw std::invalid_argument("make_solver: box needs one entry per dimension");
+  if (ex.backend() == Backend::Cuda) return make_device_solver(config, ex);
   switch (d) {
     case 1: return std::make_unique<HydroSolver<1>>(config, ex);
     case 2: return std::make_unique<HydroSolver<2>>(config, ex);

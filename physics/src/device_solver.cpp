@@ -1,0 +1,542 @@
+// DeviceSolver<D>: the kick-drift-kick step of HydroSolver run on the device (backend cuda), with
+// every particle field resident in device memory between steps (device::ParticleFields).
+//
+// A host solver of the same configuration (make_solver on a CPU space) holds the set-up: its
+// particle set is what callers fill and read, and initialise() runs there (one evaluation, the
+// first time step, the refusals of the dust methods); the fields are then uploaded, and every
+// step runs on the device — list check and rebuild (Morton reordering, list build), density and
+// h, EOS, switches, the hydro, one-fluid dust and MHD force loops, kicks, drift, the time step —
+// through the same loop bodies as the CPU (hydro/density.hpp, hydro/force.hpp, mhd/force.hpp,
+// step_loops.hpp). The fields come back to the host particle set only when the host reads them:
+// particles(), diagnostics(), check_finite() (snapshots and logs).
+//
+// What the device step covers: kernel M4; dust none, one_fluid (full) and heavy; ideal MHD with
+// cleaning and resistivity; external forces. Other scenes are refused at construction with the
+// reason (two-fluid and terminal-velocity dust, non-ideal MHD, accretion).
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "device_solver.hpp"
+#include "mote/backends/device.hpp"
+#include "mote/backends/device_fields.hpp"
+#include "mote/backends/device_for.hpp"
+#include "mote/backends/device_neighbours.hpp"
+#include "mote/physics/hydro/density.hpp"
+#include "mote/physics/hydro/eos.hpp"
+#include "mote/physics/hydro/force.hpp"
+#include "mote/physics/kernels.hpp"
+#include "mote/physics/mhd/force.hpp"
+#include "mote/physics/step_loops.hpp"
+
+namespace mote {
+
+namespace {
+
+using Kern = M4Kernel;  // the kernel of the device loops (physics/cuda/loops.cu)
+
+// What the device step does not cover yet, or "" when it covers the scene.
+std::string device_refusal(const SolverConfig& c) {
+  if (c.hydro.kernel != KernelType::M4) return "kernel = " + std::string(kernel_name(c.hydro.kernel)) + " (the device runs M4)";
+  switch (c.dust.method) {
+    case DustMethod::None:
+    case DustMethod::OneFluid:
+    case DustMethod::HeavyFluid: break;
+    default: return std::string("dust.method = ") + dust_method_name(c.dust.method) + " (the device runs none, one_fluid and heavy)";
+  }
+  if (c.mhd.enabled && c.mhd.nonideal()) return "non-ideal MHD (the device runs ideal MHD)";
+  if (c.external.point_mass && c.external.accretion_radius > 0) return "external.accretion_radius > 0";
+  return "";
+}
+
+template <int D>
+class DeviceSolver final : public Solver {
+ public:
+  DeviceSolver(const SolverConfig& cfg, const ExecutionSpace& ex) : ex_(ex), cfg_(cfg) {
+    const std::string why = device_refusal(cfg);
+    if (!why.empty())
+      throw std::invalid_argument("backend cuda: the device step does not cover " + why + "; use backend openmp");
+    if (device::count() == 0) throw std::runtime_error("backend cuda: no usable device (" + device::why() + ")");
+    const Backend hb = backend_enabled(Backend::OpenMP) ? Backend::OpenMP : Backend::Serial;
+    host_ = make_solver(cfg, ExecutionSpace::create(hb, 0));
+    for (int d = 0; d < D; ++d) {
+      box_.lo[d] = static_cast<Real>(cfg.box_lo.at(d));
+      box_.hi[d] = static_cast<Real>(cfg.box_hi.at(d));
+      box_.periodic[d] = cfg.periodic.at(d);
+    }
+  }
+
+  int dim() const override { return D; }
+  ParticleSet& particles() override {
+    to_host();
+    return host_->particles();
+  }
+  const HydroFields& fields() const override { return host_->fields(); }
+  const HydroParams& params() const override { return host_->params(); }
+  const DustParams& dust() const override { return host_->dust(); }
+  const ExternalForces& external() const override { return host_->external(); }
+  const MhdParams& mhd() const override { return host_->mhd(); }
+  const ExecutionSpace& exec() const override { return ex_; }
+  std::vector<double> box_lo() const override { return host_->box_lo(); }
+  std::vector<double> box_hi() const override { return host_->box_hi(); }
+  std::vector<bool> box_periodic() const override { return host_->box_periodic(); }
+
+  // On the host (the set-up's first evaluation and time step), then every field to the device.
+  void initialise() override {
+    host_->set_time(time_);
+    host_->set_nsteps(nsteps_);
+    host_->initialise();
+    dt_next_ = host_->dt();
+    nderivs_ = host_->nderivs();
+    const ParticleSet& ps = host_->particles();
+    dev_.upload(ps);
+    const std::size_t n = ps.size();
+    scratch_ = device::Array<double>(n);
+    status_ = device::Array<std::uint8_t>(n);
+    divv_new_ = device::Array<Real>(n);
+    if (cfg_.mhd.enabled) {
+      alpha_new_ = device::Array<Real>(n);
+      rfac_ = device::Array<Real>(n);
+      hinv_ = device::Array<Real>(n);
+    }
+    skin_ = cfg_.hydro.skin;
+    rebuild_next_ = true;
+    on_device_ = true;
+    host_current_ = true;
+  }
+
+  void step(double dt_max) override {
+    require_initialised("step");
+    double dt = dt_next_;
+    if (dt_max > 0 && dt > dt_max) dt = dt_max;
+    const Real hdt = Real(0.5 * dt);
+    kick(hdt);
+    if (!cfg_.fixed_particles) {
+      loops::Drift<D> dr;
+      for (int d = 0; d < D; ++d) {
+        dr.x[d] = dp(F().x, d);
+        dr.v[d] = dp(F().v, d);
+      }
+      dr.h = dp(F().h);
+      dr.divv = dp(F().divv);
+      dr.box = box_;
+      dr.dt = Real(dt);
+      launch("step::drift", dr);
+    }
+    copy_predictor(hdt);
+    derivs(dt);
+    kick(hdt);
+    time_ += dt;
+    ++nsteps_;
+    dt_next_ = timestep();
+    host_current_ = false;
+  }
+
+  void force_rebuild() override {
+    rebuild_next_ = true;
+    skin_ = cfg_.hydro.skin;
+  }
+
+  Diagnostics diagnostics() const override {
+    to_host();
+    return host_->diagnostics();
+  }
+  // On the device, field by field; only a non-finite value brings the fields back, for the
+  // host's message (particle, field, time).
+  void check_finite() const override {
+    if (!on_device_ || host_current_) return host_->check_finite();
+    const ParticleSet& ps = host_->particles();
+    for (std::size_t k = 0; k < ps.nfields(); ++k) {
+      const FieldRef f = ps.handle(static_cast<int>(k));
+      const FieldInfo& info = ps.info(f);
+      if (!info.output && !info.restart) continue;
+      for (int c = 0; c < f.ncomp; ++c)
+        if (reduce("step::check_finite", loops::NonFinite{dp(f, c), scratch_.data()}, true) > 0) {
+          to_host();
+          host_->check_finite();  // throws NonFiniteError naming the first one
+        }
+    }
+  }
+  StreamCrossing stream_crossing(double t_run) override {
+    // the host's list is the one of its own evaluation: rebuilt there from the current state
+    to_host();
+    host_->force_rebuild();
+    return host_->stream_crossing(t_run);
+  }
+
+ private:
+  const HydroFields& F() const { return host_->fields(); }
+  std::size_t n() const { return dev_.size(); }
+  Real* dp(FieldRef f, int c = 0) const { return dev_.data(f, c); }
+  Real* dp_or_null(FieldRef f, int c = 0) const { return f.valid() ? dev_.data(f, c) : nullptr; }
+
+  void require_initialised(const char* what) const {
+    if (!on_device_) throw std::logic_error(std::string("DeviceSolver::") + what + " before initialise()");
+  }
+
+  template <class Fn>
+  void launch(const char* label, const Fn& fn) const {
+    ScopedTimer t(ex_.profiler(), label);
+    device::parallel_for(n(), fn);
+  }
+  template <class Fn>
+  double reduce(const char* label, const Fn& fn, bool max) const {
+    ScopedTimer t(ex_.profiler(), label);
+    device::parallel_for(n(), fn);
+    return max ? device::reduce_max(scratch_.data(), n()) : device::reduce_min(scratch_.data(), n());
+  }
+
+  // The device fields back into the host particle set (and the host solver's clock), when stale.
+  void to_host() const {
+    if (!on_device_ || host_current_) return;
+    dev_.download(host_->particles());
+    host_->set_time(time_);
+    host_->set_dt(dt_next_);
+    host_->set_nsteps(nsteps_);
+    host_current_ = true;
+  }
+
+  void axpy(const char* label, FieldRef y, FieldRef dy, int c, Real k) { launch(label, loops::Axpy{dp(y, c), dp(dy, c), k}); }
+
+  void kick(Real hdt) {
+    const bool fixed = cfg_.fixed_particles;
+    if (!fixed)
+      for (int d = 0; d < D; ++d) axpy("step::kick", F().v, F().a, d, hdt);
+    if (F().u.valid()) axpy("step::kick", F().u, F().dudt, 0, hdt);
+    if (cfg_.mhd.enabled) {
+      for (int c = 0; c < 3; ++c) axpy("mhd::kick", F().B, F().dB, c, hdt);
+      axpy("mhd::kick", F().psi, F().dpsi, 0, hdt);
+      if (!fixed)
+        for (int c = 0; c < 3 - D; ++c) axpy("mhd::kick", F().vout, F().aout, c, hdt);
+    }
+    if (F().ddustevol.valid()) axpy("dust::kick", F().dustevol, F().ddustevol, 0, hdt);
+    if (F().deltav.valid())
+      for (int d = 0; d < D; ++d)
+        launch("dust::deltav", loops::DecayDeltav{dp(F().deltav, d), dp(F().deltav, d), dp(F().ddeltav, d), dp(F().tstop), hdt});
+  }
+
+  void predict(const char* label, FieldRef out, FieldRef y, FieldRef dy, int c, bool move, Real hdt) {
+    launch(label, loops::Predict{dp(out, c), dp(y, c), move && dy.valid() ? dp(dy, c) : nullptr, hdt});
+  }
+
+  void copy_predictor(Real hdt) {
+    const bool fixed = cfg_.fixed_particles;
+    for (int d = 0; d < D; ++d) predict("step::predict", F().vpred, F().v, F().a, d, !fixed, hdt);
+    if (F().u.valid()) predict("step::predict", F().upred, F().u, F().dudt, 0, true, hdt);
+    if (cfg_.mhd.enabled) {
+      for (int c = 0; c < 3; ++c) predict("mhd::predict", F().Bpred, F().B, F().dB, c, true, hdt);
+      predict("mhd::predict", F().psipred, F().psi, F().dpsi, 0, true, hdt);
+      for (int c = 0; c < 3 - D; ++c) predict("mhd::predict", F().voutpred, F().vout, F().aout, c, !fixed, hdt);
+    }
+    if (F().dustpred.valid()) predict("dust::predict", F().dustpred, F().dustevol, F().ddustevol, 0, true, hdt);
+    if (F().deltav.valid())
+      for (int d = 0; d < D; ++d)
+        launch("dust::deltav",
+               loops::DecayDeltav{dp(F().deltavpred, d), dp(F().deltav, d), dp(F().ddeltav, d), dp(F().tstop), hdt});
+  }
+
+  // The host's rule (hydro_solver.cpp, list_valid): the list stays complete while
+  // R h_a + |dx_a| + max_b |dx_b| <= rlist_a.
+  bool list_valid() {
+    if (rebuild_next_ || !cfg_.hydro.cache_neighbours) return false;
+    loops::Displacement<D> disp;
+    for (int d = 0; d < D; ++d) {
+      disp.x[d] = dp(F().x, d);
+      disp.xb[d] = dp(F().xbuild, d);
+    }
+    disp.box = box_;
+    disp.out = scratch_.data();
+    const Real maxdisp = Real(reduce("neigh::check", disp, true));
+    loops::ListSlack<D> sl{disp, dp(F().h), dp(F().rlist), kernel_radius(cfg_.hydro.kernel), maxdisp, false, scratch_.data()};
+    const double worst = reduce("neigh::check", sl, true);
+    ++steps_on_list_;
+    if (worst > 0) {
+      sl.approach = true;
+      const double q = reduce("neigh::check", sl, true);
+      skin_ = 2 * Real(q / double(steps_on_list_)) > cfg_.hydro.skin ? std::min(cfg_.hydro.skin, Real(0.03)) : cfg_.hydro.skin;
+    }
+    return worst <= 0;
+  }
+
+  void rebuild() {
+    const Real R = kernel_radius(cfg_.hydro.kernel);
+    const Real fac = R * (1 + (cfg_.hydro.cache_neighbours ? skin_ : Real(0)));
+    steps_on_list_ = 0;
+    launch("neigh::radius", loops::ListRadius{dp(F().h), dp(F().rlist), fac});
+    const Real* x[D];
+    for (int d = 0; d < D; ++d) x[d] = dp(F().x, d);
+    {
+      ScopedTimer t(ex_.profiler(), "neigh::reorder");
+      const CellGrid<D> grid = device::NeighbourList<D>::make_grid(x, dp(F().rlist), n(), box_);
+      const device::Array<LocalIndex> order = device::morton_order<D>(x, n(), grid, nullptr);
+      dev_.permute(order.data());
+    }
+    for (int d = 0; d < D; ++d) x[d] = dp(F().x, d);
+    {
+      ScopedTimer t(ex_.profiler(), "neigh::build");
+      list_.build(x, dp(F().rlist), n(), box_);
+    }
+    for (int d = 0; d < D; ++d) launch("neigh::radius", loops::Copy{dp(F().xbuild, d), dp(F().x, d)});
+    npairs_ = list_.total();
+    ++nrebuilds_;
+    rebuild_next_ = false;
+  }
+
+  template <class Fn>
+  void pair_inputs(Fn& fn) {
+    fn.m = dp(F().m);
+    fn.h = dp(F().h);
+    fn.rho = dp(F().rho);
+    fn.omega = dp(F().omega);
+    fn.off = list_.offsets();
+    fn.nbr = list_.indices();
+    fn.box = box_;
+    fn.type = nullptr;
+    fn.ngas = 0;
+  }
+
+  void density() {
+    for (int attempt = 0;; ++attempt) {
+      DensityFunctor<D, Kern> fn;
+      for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
+      fn.m = dp(F().m);
+      fn.rlist = dp(F().rlist);
+      fn.off = list_.offsets();
+      fn.nbr = list_.indices();
+      fn.box = box_;
+      fn.hfact = cfg_.hydro.hfact;
+      fn.tol = cfg_.hydro.tol_h;
+      fn.maxit = cfg_.hydro.max_h_iterations;
+      fn.h = dp(F().h);
+      fn.rho = dp(F().rho);
+      fn.omega = dp(F().omega);
+      fn.status = status_.data();
+      launch("hydro::density", fn);
+      const double worst = reduce("hydro::density", loops::StatusValue{status_.data(), scratch_.data()}, true);
+      if (worst == 0) return;
+      if (worst == 2 || attempt > 20) {
+        to_host_fields();
+        const std::vector<std::uint8_t> st = status_.host();
+        std::size_t i = 0;
+        while (i < st.size() && st[i] != (worst == 2 ? 2 : 1)) ++i;
+        const ParticleSet& ps = host_->particles();
+        std::ostringstream os;
+        if (worst == 2)
+          os << "smoothing length of particle " << ps.id[i] << " did not converge in " << cfg_.hydro.max_h_iterations
+             << " iterations at t = " << time_ << " (h = " << ps.data(F().h)[i] << ")";
+        else
+          os << "neighbour list rebuilt 20 times within one density pass at t = " << time_ << ": smoothing length of particle "
+             << ps.id[i] << " keeps growing (h = " << ps.data(F().h)[i] << ")";
+        throw NonFiniteError(os.str());
+      }
+      rebuild();  // some h outgrew the cached list
+    }
+  }
+  void to_host_fields() {
+    host_current_ = false;
+    to_host();
+  }
+
+  void derivs(double dt) {
+    ++nderivs_;
+    if (!list_valid()) rebuild();
+    density();
+    const bool sw = F().alpha.valid();
+    if (sw) {
+      VelocityDerivsFunctor<D, Kern> fn;
+      for (int d = 0; d < D; ++d) {
+        fn.x[d] = dp(F().x, d);
+        fn.v[d] = dp(F().vpred, d);
+      }
+      pair_inputs(fn);
+      fn.divv = divv_new_.data();
+      fn.curlv = dp_or_null(F().curlv);
+      launch("hydro::divv", fn);
+    }
+    if (cfg_.dust.one_fluid()) {
+      const bool sq = cfg_.dust.diffuses() && cfg_.dust.sqrt_rho_eps;
+      launch("dust::state", loops::DustFraction{dp(F().dustpred), dp(F().rho), dp(F().eps), sq});
+    }
+    {
+      const HydroParams& p = cfg_.hydro;
+      EosFunctor fn{p.eos, p.gamma, p.cs0, p.q_cs, p.r0, D,
+                    dp(F().rho), dp_or_null(F().upred), dp(F().x, 0), D > 1 ? dp(F().x, 1) : nullptr,
+                    dp(F().P), dp(F().cs)};
+      fn.eps = dp_or_null(F().eps);
+      launch("hydro::eos", fn);
+    }
+    if (cfg_.mhd.enabled) {
+      loops::FastSpeed fs{dp(F().cs), dp(F().rho), {dp(F().Bpred, 0), dp(F().Bpred, 1), dp(F().Bpred, 2)}, dp(F().cfast)};
+      launch("mhd::fast", fs);
+      ScopedTimer t(ex_.profiler(), "mhd::fast");
+      ch_ = Real(cfg_.mhd.overclean * device::reduce_max(dp(F().cfast), n()));
+    }
+    if (cfg_.dust.one_fluid()) {
+      loops::StoppingTime<D> st;
+      st.dust = cfg_.dust;
+      st.eps = dp(F().eps);
+      st.rho = dp(F().rho);
+      st.cs = dp(F().cs);
+      for (int d = 0; d < D; ++d) st.dv[d] = F().deltavpred.valid() ? dp(F().deltavpred, d) : nullptr;
+      st.ts = dp(F().tstop);
+      launch("dust::tstop", st);
+    }
+    if (sw) {
+      const HydroParams& p = cfg_.hydro;
+      loops::ViscositySwitchUpdate up{p.visc_switch, p.sigma_decay, p.alpha_min, p.alpha_max, dp(F().alpha), dp(F().h),
+                                      dp(F().cs), dp(F().divv), divv_new_.data(), dp_or_null(F().curlv), Real(dt)};
+      launch("hydro::switch", up);
+      launch("hydro::divv", loops::Copy{dp(F().divv), divv_new_.data()});
+    }
+    force();
+  }
+
+  template <DustTerms Dust>
+  void force_loop() {
+    HydroForceFunctor<D, Kern, Dust> fn;
+    const HydroParams& p = cfg_.hydro;
+    for (int d = 0; d < D; ++d) {
+      fn.x[d] = dp(F().x, d);
+      fn.v[d] = dp(F().vpred, d);
+      fn.acc[d] = dp(F().a, d);
+    }
+    fn.m = dp(F().m);
+    fn.h = dp(F().h);
+    fn.rho = dp(F().rho);
+    fn.omega = dp(F().omega);
+    fn.P = dp(F().P);
+    fn.cs = cfg_.mhd.enabled ? dp(F().cfast) : dp(F().cs);
+    fn.u = dp_or_null(F().upred);
+    fn.alpha = dp_or_null(F().alpha);
+    fn.alpha_const = p.alpha;
+    fn.beta = p.beta;
+    fn.alpha_u = F().u.valid() ? p.alpha_u : Real(0);
+    fn.off = list_.offsets();
+    fn.nbr = list_.indices();
+    fn.box = box_;
+    fn.dudt = dp_or_null(F().dudt);
+    fn.vsigmax = dp(F().vsig);
+    fn.divv_out = F().alpha.valid() ? nullptr : dp(F().divv);
+    fn.type = nullptr;
+    fn.ngas = 0;
+    if constexpr (Dust != DustTerms::None) {
+      fn.eps = dp(F().eps);
+      fn.tstop = dp(F().tstop);
+      fn.sdust = dp(F().dustpred);
+      fn.divv = dp(F().divv);
+      fn.ddust = dp_or_null(F().ddustevol);
+      if (F().deltav.valid())
+        for (int d = 0; d < D; ++d) {
+          fn.dv[d] = dp(F().deltavpred, d);
+          fn.ddv[d] = dp(F().ddeltav, d);
+        }
+    }
+    launch(Dust == DustTerms::None ? "hydro::force" : "hydro+dust::force", fn);
+  }
+
+  void mhd_loop() {
+    MhdForceFunctor<D, Kern> fn;
+    for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
+    for (int i = 0; i < 3; ++i) {
+      fn.v[i] = i < D ? dp(F().vpred, i) : dp(F().voutpred, i - D);
+      fn.acc[i] = i < D ? dp(F().a, i) : dp(F().aout, i - D);
+      fn.B[i] = dp(F().Bpred, i);
+      fn.dB[i] = dp(F().dB, i);
+      fn.curlB[i] = dp(F().curlB, i);
+    }
+    fn.psi = dp(F().psipred);
+    pair_inputs(fn);
+    fn.cfast = dp(F().cfast);
+    fn.divv = dp(F().divv);
+    fn.alpha_in = cfg_.mhd.resistivity == Resistivity::Switch ? dp(F().alphaB) : nullptr;
+    fn.rfac = rfac_.data();
+    fn.hinv = hinv_.data();
+    fn.ch = ch_;
+    fn.p = cfg_.mhd;
+    fn.dpsi = dp(F().dpsi);
+    fn.divB = dp(F().divB);
+    fn.alpha_out = alpha_new_.data();
+    fn.dudt = dp_or_null(F().dudt);
+    if (cfg_.dust.full_one_fluid()) {
+      fn.eps = dp(F().eps);
+      for (int d = 0; d < D; ++d) {
+        fn.deltav[d] = dp(F().deltavpred, d);
+        fn.ddeltav[d] = dp(F().ddeltav, d);
+      }
+    }
+    launch("mhd::force", fn);
+    // the switch of the next evaluation (read by every pair of this one, so written after it)
+    launch("mhd::force", loops::Copy{dp(F().alphaB), alpha_new_.data()});
+  }
+
+  void force() {
+    if (cfg_.mhd.enabled) launch("mhd::factors", loops::MhdFactors{dp(F().h), dp(F().rho), dp(F().omega), rfac_.data(), hinv_.data()});
+    switch (cfg_.dust.method) {
+      case DustMethod::OneFluid: force_loop<DustTerms::Full>(); break;
+      case DustMethod::HeavyFluid: force_loop<DustTerms::HeavyFluid>(); break;
+      default: force_loop<DustTerms::None>(); break;
+    }
+    if (cfg_.mhd.enabled) mhd_loop();
+    if (cfg_.external.any()) {
+      loops::ExternalForce<D> ef;
+      ef.ext = cfg_.external;
+      for (int d = 0; d < D; ++d) {
+        ef.x[d] = dp(F().x, d);
+        ef.a[d] = dp(F().a, d);
+      }
+      launch("external::force", ef);
+    }
+  }
+
+  double timestep() {
+    loops::StepLimit<D> sl;
+    sl.h = dp(F().h);
+    sl.vsig = dp(F().vsig);
+    for (int d = 0; d < D; ++d) sl.a[d] = dp(F().a, d);
+    sl.c_cour = cfg_.hydro.c_cour;
+    sl.c_force = cfg_.hydro.c_force;
+    sl.ch = cfg_.mhd.enabled && cfg_.mhd.cleaning ? double(ch_) : 0.0;
+    sl.fixed = cfg_.fixed_particles;
+    sl.out = scratch_.data();
+    const double dt = reduce("step::timestep", sl, false);
+    if (!(dt > 0) || !std::isfinite(dt)) {
+      std::ostringstream os;
+      os << "time step collapsed to " << dt << " at t = " << time_ << " (step " << nsteps_ << ", device)";
+      throw NonFiniteError(os.str());
+    }
+    return dt;
+  }
+
+  ExecutionSpace ex_;
+  SolverConfig cfg_;
+  std::unique_ptr<Solver> host_;
+  Box<D> box_;
+  mutable device::ParticleFields dev_;
+  device::NeighbourList<D> list_;
+  mutable device::Array<double> scratch_;  // per-particle values to reduce
+  device::Array<std::uint8_t> status_;
+  device::Array<Real> divv_new_, alpha_new_, rfac_, hinv_;
+  Real ch_ = 0;
+  Real skin_ = Real(0.1);
+  long long steps_on_list_ = 0;
+  bool rebuild_next_ = true;
+  bool on_device_ = false;            // initialise() has uploaded the fields
+  mutable bool host_current_ = true;  // the host particle set holds the device state
+};
+
+}  // namespace
+
+std::unique_ptr<Solver> make_device_solver(const SolverConfig& config, const ExecutionSpace& ex) {
+  switch (config.hydro.dim) {
+    case 1: return std::make_unique<DeviceSolver<1>>(config, ex);
+    case 2: return std::make_unique<DeviceSolver<2>>(config, ex);
+    case 3: return std::make_unique<DeviceSolver<3>>(config, ex);
+  }
+  throw std::invalid_argument("dimension must be 1, 2 or 3");
+}
+
+}  // namespace mote
