@@ -19,6 +19,12 @@ option(MOTE_ENABLE_CUDA_CHECK "Compile the device loop bodies with nvcc (compile
 # The device backend (memory space, patterns, the loop bodies of physics/cuda/loops.cu) built with
 # nvcc; without a GPU its tests skip. Architectures: CMAKE_CUDA_ARCHITECTURES (default 90, H100).
 option(MOTE_ENABLE_CUDA "Build the CUDA device backend" ${_mote_cuda_default})
+# The device API emulated on the host (backends/src/device_host.cpp): runs the device step and the
+# device tests without a GPU, to check their logic (serial, measures nothing). Needs CUDA off.
+option(MOTE_DEVICE_EMULATION "Emulate the device backend on the host (tests without a GPU)" OFF)
+if(MOTE_DEVICE_EMULATION AND MOTE_ENABLE_CUDA)
+  message(FATAL_ERROR "MOTE_DEVICE_EMULATION needs MOTE_ENABLE_CUDA=OFF (the emulation replaces the CUDA backend)")
+endif()
 if(MOTE_ENABLE_CUDA)
   if(NOT CMAKE_CUDA_COMPILER)
     set(CMAKE_CUDA_COMPILER "${MOTE_CUDA_COMPILER}")

@@ -10,7 +10,13 @@
 
 namespace mote::device {
 
-#if MOTE_HAVE_DEVICE
+#if MOTE_DEVICE_EMULATION
+// The host emulation (backends/src/device_host.cpp): a serial loop.
+template <class F>
+void parallel_for(std::size_t n, const F& f) {
+  for (std::size_t i = 0; i < n; ++i) f(i);
+}
+#elif MOTE_HAVE_DEVICE
 template <class F>
 void parallel_for(std::size_t n, const F& f);
 #else

@@ -1,0 +1,134 @@
+// The device API emulated on the host (CMake option MOTE_DEVICE_EMULATION, with the CUDA backend
+// off): "device" memory is host memory, device::parallel_for a serial loop (device_for.hpp), and
+// the patterns, the neighbour list and the Morton reordering the host's own (the CUDA versions
+// are tested against those on a GPU, tests/test_device.cpp). What it checks where no GPU is: the
+// device step's logic (physics/src/device_solver.cpp) — which loop runs on which arrays, in which
+// order, and when the fields travel — with the same tests a GPU runs. It measures nothing.
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <numeric>
+#include <stdexcept>
+
+#include "mote/backends/device.hpp"
+#include "mote/backends/device_fields.hpp"
+#include "mote/backends/device_neighbours.hpp"
+#include "mote/core/execution_space.hpp"
+
+namespace mote::device {
+
+bool built() { return true; }
+int count() { return 1; }
+std::string why() { return "host emulation of the device backend (MOTE_DEVICE_EMULATION): device arrays in host memory, serial loops"; }
+
+void* allocate(std::size_t bytes) {
+  void* p = std::aligned_alloc(64, (bytes + 63) / 64 * 64);
+  if (!p) throw std::runtime_error("device (emulated): allocate: out of memory");
+  return p;
+}
+void release(void* p) noexcept { std::free(p); }
+void to_device(void* dst, const void* src, std::size_t bytes) {
+  if (bytes) std::memcpy(dst, src, bytes);
+}
+void to_host(void* dst, const void* src, std::size_t bytes) {
+  if (bytes) std::memcpy(dst, src, bytes);
+}
+void synchronize() {}
+
+void sort_pairs(std::uint64_t* keys, std::uint32_t* values, std::size_t n) {
+  std::vector<std::size_t> idx(n);
+  std::iota(idx.begin(), idx.end(), std::size_t(0));
+  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
+  std::vector<std::uint64_t> k(n);
+  std::vector<std::uint32_t> v(n);
+  for (std::size_t i = 0; i < n; ++i) k[i] = keys[idx[i]], v[i] = values[idx[i]];
+  std::copy(k.begin(), k.end(), keys);
+  std::copy(v.begin(), v.end(), values);
+}
+void exclusive_scan(const std::uint32_t* in, std::uint64_t* out, std::size_t n) {
+  std::uint64_t s = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i] = s;
+    s += in[i];
+  }
+  out[n] = s;
+}
+double reduce_sum(const double* v, std::size_t n) {
+  double s = 0;
+  for (std::size_t i = 0; i < n; ++i) s += v[i];
+  return s;
+}
+double reduce_max(const double* v, std::size_t n) {
+  double s = -1.0 / 0.0;
+  for (std::size_t i = 0; i < n; ++i) s = v[i] > s ? v[i] : s;
+  return s;
+}
+double reduce_min(const double* v, std::size_t n) {
+  double s = 1.0 / 0.0;
+  for (std::size_t i = 0; i < n; ++i) s = v[i] < s ? v[i] : s;
+  return s;
+}
+
+template <int D>
+CellGrid<D> NeighbourList<D>::make_grid(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box) {
+  return mote::NeighbourList<D>::make_grid(ExecutionSpace::serial(), x, rad, n, box);
+}
+template <int D>
+void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box) {
+  mote::NeighbourList<D> host;
+  host.build(ExecutionSpace::serial(), x, rad, n, box);
+  n_ = n;
+  total_ = host.total();
+  grid_ = host.grid();
+  off_ = Array<std::uint64_t>(host.offsets(), n + 1);
+  idx_ = Array<LocalIndex>(host.indices(), total_);
+}
+template class NeighbourList<1>;
+template class NeighbourList<2>;
+template class NeighbourList<3>;
+
+void ParticleFields::upload(const ParticleSet& ps) {
+  n_ = ps.size();
+  comps_.clear();
+  comps_.resize(ps.nfields());
+  for (std::size_t f = 0; f < ps.nfields(); ++f) {
+    const FieldRef h = ps.handle(static_cast<int>(f));
+    for (int c = 0; c < h.ncomp; ++c) comps_[f].emplace_back(ps.data(h, c), n_);
+  }
+  itype_ = Array<std::int8_t>(ps.itype);
+  id_ = Array<std::int64_t>(ps.id);
+}
+void ParticleFields::download(ParticleSet& ps) const {
+  if (ps.size() != n_ || ps.nfields() != comps_.size())
+    throw std::runtime_error("device (emulated): download: the particle set's layout is not the uploaded one");
+  for (std::size_t f = 0; f < comps_.size(); ++f)
+    for (std::size_t c = 0; c < comps_[f].size(); ++c)
+      comps_[f][c].download(ps.data(ps.handle(static_cast<int>(f)), static_cast<int>(c)), n_);
+  itype_.download(ps.itype.data(), n_);
+  id_.download(ps.id.data(), n_);
+}
+namespace {
+template <class T>
+void permute_array(Array<T>& a, const LocalIndex* order, std::size_t n) {
+  Array<T> out(n);
+  for (std::size_t i = 0; i < n; ++i) out.data()[i] = a.data()[order[i]];
+  a = std::move(out);
+}
+}  // namespace
+void ParticleFields::permute(const LocalIndex* order) {
+  for (auto& f : comps_)
+    for (auto& c : f) permute_array(c, order, n_);
+  permute_array(itype_, order, n_);
+  permute_array(id_, order, n_);
+}
+
+template <int D>
+Array<LocalIndex> morton_order(const Real* const x[D], std::size_t n, const CellGrid<D>& grid, const std::int8_t* group) {
+  const std::vector<LocalIndex> o = mote::NeighbourList<D>::morton_order(ExecutionSpace::serial(), x, n, grid, group);
+  return Array<LocalIndex>(o);
+}
+template Array<LocalIndex> morton_order<1>(const Real* const[1], std::size_t, const CellGrid<1>&, const std::int8_t*);
+template Array<LocalIndex> morton_order<2>(const Real* const[2], std::size_t, const CellGrid<2>&, const std::int8_t*);
+template Array<LocalIndex> morton_order<3>(const Real* const[3], std::size_t, const CellGrid<3>&, const std::int8_t*);
+
+}  // namespace mote::device
