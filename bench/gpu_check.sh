@@ -2,11 +2,16 @@
 # The device check, for a machine with a GPU (an H100: sm_90), in a few minutes from a fresh
 # checkout whose dependencies scripts/setup.sh has installed:
 #   1. configures a Release build with the CUDA backend for CMAKE_CUDA_ARCHITECTURES (default 90)
-#      and builds only what the check needs (test_device, mote-gpu-bench);
-#   2. runs the device tests (ctest label "device": patterns, and the density, hydro force and
-#      MHD loops on the device against the CPU to 1e-12);
-#   3. runs mote-gpu-bench at 1e6 and 1.6e7 particles (density + hydro force on the device);
-# and writes the results under OUT (default: gpu_check/): ctest.log, gpu_bench.json, nvidia-smi.txt.
+#      and builds only what the check needs (test_device, test_device_step, mote-bench,
+#      mote-gpu-bench);
+#   2. runs the device tests (label "device": patterns, list, reordering, the density, hydro force
+#      and MHD loops against the CPU to 1e-12; one step of Sod, the one-fluid dusty wave and
+#      Orszag-Tang on the device against the CPU to 1e-12);
+#   3. runs mote-bench --backend cuda (the whole step on the device, 3D hydro box, M4, double) at
+#      1e6 and 1.6e7 particles, and the one-fluid dusty box at 1e6; then mote-gpu-bench (the list,
+#      density and force loops alone, and the device list checked against the host's);
+# and writes the results under OUT (default: gpu_check/): device_tests.log, bench.json,
+# bench_dust.json, gpu_bench.json, nvidia-smi.txt.
 #
 #   bash bench/gpu_check.sh [OUT]      env: MOTE_CUDA_ARCH (90), MOTE_GPU_SIZES (1000000,16000000)
 set -uo pipefail
@@ -21,15 +26,23 @@ JOBS="$(nproc 2>/dev/null || echo 4)"
 
 echo "== configure ($BUILD, sm_$ARCH)"
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DMOTE_ENABLE_CUDA=ON \
-      -DCMAKE_CUDA_ARCHITECTURES="$ARCH" -DMOTE_BUILD_APPS=OFF > "$OUT/configure.log" 2>&1 \
+      -DCMAKE_CUDA_ARCHITECTURES="$ARCH" > "$OUT/configure.log" 2>&1 \
   || { tail -30 "$OUT/configure.log"; exit 1; }
 echo "== build"
-cmake --build "$BUILD" -j"$JOBS" --target test_device mote-gpu-bench > "$OUT/build.log" 2>&1 \
+cmake --build "$BUILD" -j"$JOBS" --target test_device test_device_step mote-bench mote-gpu-bench > "$OUT/build.log" 2>&1 \
   || { tail -30 "$OUT/build.log"; exit 1; }
 echo "== device tests"
 rc=0
-"$BUILD/tests/test_device" 2>&1 | tee "$OUT/ctest.log" || rc=$?
-echo "== mote-gpu-bench --n $SIZES"
+"$BUILD/tests/test_device" 2>&1 | tee "$OUT/device_tests.log" || rc=$?
+"$BUILD/tests/test_device_step" 2>&1 | tee -a "$OUT/device_tests.log" || rc=$?
+echo "== mote-bench --backend cuda --n $SIZES (whole step)"
+"$BUILD/bench/mote-bench" --backend cuda --n "$SIZES" --steps 5 --repeats 3 --no-stream \
+  --json "$OUT/bench.json" 2>&1 | tee "$OUT/bench.txt" || rc=$?
+echo "== mote-bench --backend cuda, one-fluid dust (whole step)"
+MOTE_PROFILE=1 "$BUILD/bench/mote-bench" --backend cuda --n 1000000 --steps 5 --repeats 3 --no-stream \
+  --set dust.method=one_fluid --set setup.dust_to_gas=0.01 \
+  --json "$OUT/bench_dust.json" 2>&1 | tee "$OUT/bench_dust.txt" || rc=$?
+echo "== mote-gpu-bench --n $SIZES (loops alone)"
 "$BUILD/bench/mote-gpu-bench" --n "$SIZES" --json "$OUT/gpu_bench.json" 2>&1 | tee "$OUT/gpu_bench.txt" || rc=$?
 echo "== results in $OUT (status $rc)"
 exit "$rc"
