@@ -8,7 +8,8 @@
 // h, EOS, switches, the hydro, one-fluid dust and MHD force loops, kicks, drift, the time step —
 // through the same loop bodies as the CPU (hydro/density.hpp, hydro/force.hpp, mhd/force.hpp,
 // step_loops.hpp). The fields come back to the host particle set only when the host reads them:
-// particles(), diagnostics(), check_finite() (snapshots and logs).
+// particles(), diagnostics(), check_finite() (snapshots and logs). Until the upload (initialise(),
+// or the first step after a restart) the host particle set is the state; after it, the device's.
 //
 // What the device step covers: kernel M4; dust none, one_fluid (full) and heavy; ideal MHD with
 // cleaning and resistivity; external forces. Other scenes are refused at construction with the
@@ -92,25 +93,14 @@ class DeviceSolver final : public Solver {
     host_->initialise();
     dt_next_ = host_->dt();
     nderivs_ = host_->nderivs();
-    const ParticleSet& ps = host_->particles();
-    dev_.upload(ps);
-    const std::size_t n = ps.size();
-    scratch_ = device::Array<double>(n);
-    status_ = device::Array<std::uint8_t>(n);
-    divv_new_ = device::Array<Real>(n);
-    if (cfg_.mhd.enabled) {
-      alpha_new_ = device::Array<Real>(n);
-      rfac_ = device::Array<Real>(n);
-      hinv_ = device::Array<Real>(n);
-    }
-    skin_ = cfg_.hydro.skin;
-    rebuild_next_ = true;
-    on_device_ = true;
-    host_current_ = true;
+    nrebuilds_ = host_->nrebuilds();
+    upload();
   }
 
+  // The first step uploads the host state when initialise() did not (a restart restores a
+  // snapshot into particles() and sets the clock, without an evaluation: as on the host).
   void step(double dt_max) override {
-    require_initialised("step");
+    if (!on_device_) upload();
     double dt = dt_next_;
     if (dt_max > 0 && dt > dt_max) dt = dt_max;
     const Real hdt = Real(0.5 * dt);
@@ -174,8 +164,25 @@ class DeviceSolver final : public Solver {
   Real* dp(FieldRef f, int c = 0) const { return dev_.data(f, c); }
   Real* dp_or_null(FieldRef f, int c = 0) const { return f.valid() ? dev_.data(f, c) : nullptr; }
 
-  void require_initialised(const char* what) const {
-    if (!on_device_) throw std::logic_error(std::string("DeviceSolver::") + what + " before initialise()");
+  // Every field of the host particle set to the device, with the device's scratch arrays; the
+  // first evaluation there rebuilds the list.
+  void upload() {
+    const ParticleSet& ps = host_->particles();
+    if (ps.size() == 0) throw std::runtime_error("solver has no particles");
+    dev_.upload(ps);
+    const std::size_t n = ps.size();
+    scratch_ = device::Array<double>(n);
+    status_ = device::Array<std::uint8_t>(n);
+    divv_new_ = device::Array<Real>(n);
+    if (cfg_.mhd.enabled) {
+      alpha_new_ = device::Array<Real>(n);
+      rfac_ = device::Array<Real>(n);
+      hinv_ = device::Array<Real>(n);
+    }
+    skin_ = cfg_.hydro.skin;
+    rebuild_next_ = true;
+    on_device_ = true;
+    host_current_ = true;
   }
 
   template <class Fn>
