@@ -43,13 +43,13 @@ endif()
 # "no device" where it is not built. Device code includes only headers of core/ and physics/, so
 # it takes their include paths rather than linking their (host) libraries.
 if(MOTE_ENABLE_CUDA)
-  add_library(mote_device STATIC cuda/runtime.cu cuda/patterns.cu cuda/neighbours.cu cuda/fields.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops.cu
+  add_library(mote_device STATIC cuda/runtime.cu cuda/patterns.cu cuda/neighbours.cu cuda/fields.cu src/device_fields.cpp ${CMAKE_SOURCE_DIR}/physics/cuda/loops.cu
               ${CMAKE_SOURCE_DIR}/physics/cuda/loops_1d.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops_2d.cu
               ${CMAKE_SOURCE_DIR}/physics/cuda/loops_3d.cu)
   target_link_libraries(mote_device PUBLIC CUDA::cudart)
   target_compile_options(mote_device PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-Wall,-Wextra>)
 elseif(MOTE_DEVICE_EMULATION)
-  add_library(mote_device STATIC src/device_host.cpp)
+  add_library(mote_device STATIC src/device_host.cpp src/device_fields.cpp)
   target_link_libraries(mote_device PUBLIC mote_core PRIVATE $<BUILD_INTERFACE:mote_flags>)
 else()
   add_library(mote_device STATIC src/device_stub.cpp)

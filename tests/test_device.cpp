@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "device_harness.hpp"
 #include "harness.hpp"
 #include "mote/backends/device.hpp"
 #include "mote/backends/device_fields.hpp"
@@ -24,12 +25,6 @@
 
 namespace mote {
 namespace {
-
-#define MOTE_REQUIRE_DEVICE()                                                        \
-  do {                                                                               \
-    if (!device::built()) GTEST_SKIP() << device::why();                             \
-    if (device::count() == 0) GTEST_SKIP() << "no usable GPU: " << device::why();    \
-  } while (0)
 
 TEST(DeviceRuntime, SaysWhyNoDeviceIsUsed) {
   const int n = device::count();

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "device_harness.hpp"
 #include "harness.hpp"
 #include "mote/app/app.hpp"
 #include "mote/backends/device.hpp"
@@ -16,12 +17,6 @@
 
 namespace mote {
 namespace {
-
-#define MOTE_REQUIRE_DEVICE()                                                        \
-  do {                                                                               \
-    if (!device::built()) GTEST_SKIP() << device::why();                             \
-    if (device::count() == 0) GTEST_SKIP() << "no usable GPU: " << device::why();    \
-  } while (0)
 
 // Largest relative difference over the restart and output fields (each component scaled by its
 // largest magnitude on the CPU), with the positions of both runs matched by particle id.

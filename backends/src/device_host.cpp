@@ -87,26 +87,6 @@ template class NeighbourList<1>;
 template class NeighbourList<2>;
 template class NeighbourList<3>;
 
-void ParticleFields::upload(const ParticleSet& ps) {
-  n_ = ps.size();
-  comps_.clear();
-  comps_.resize(ps.nfields());
-  for (std::size_t f = 0; f < ps.nfields(); ++f) {
-    const FieldRef h = ps.handle(static_cast<int>(f));
-    for (int c = 0; c < h.ncomp; ++c) comps_[f].emplace_back(ps.data(h, c), n_);
-  }
-  itype_ = Array<std::int8_t>(ps.itype);
-  id_ = Array<std::int64_t>(ps.id);
-}
-void ParticleFields::download(ParticleSet& ps) const {
-  if (ps.size() != n_ || ps.nfields() != comps_.size())
-    throw std::runtime_error("device (emulated): download: the particle set's layout is not the uploaded one");
-  for (std::size_t f = 0; f < comps_.size(); ++f)
-    for (std::size_t c = 0; c < comps_[f].size(); ++c)
-      comps_[f][c].download(ps.data(ps.handle(static_cast<int>(f)), static_cast<int>(c)), n_);
-  itype_.download(ps.itype.data(), n_);
-  id_.download(ps.id.data(), n_);
-}
 namespace {
 template <class T>
 void permute_array(Array<T>& a, const LocalIndex* order, std::size_t n) {

@@ -12,6 +12,7 @@
 #include "mote/physics/hydro/force.hpp"
 #include "mote/physics/mhd/force.hpp"
 #include "mote/physics/solver.hpp"
+#include "mote/physics/step_loops.hpp"
 #include "device_solver.hpp"
 
 namespace mote {
@@ -265,22 +266,16 @@ class HydroSolver final : public Solver {
     kick(hdt);
     if (!fixed_) {
       // drift, with the smoothing length predicted from dh/dt = h div v / d
-      Real* x[D];
-      const Real* v[D];
+      loops::Drift<D> dr;
       for (int d = 0; d < D; ++d) {
-        x[d] = ps_.data(f_.x, d);
-        v[d] = ps_.data(f_.v, d);
+        dr.x[d] = ps_.data(f_.x, d);
+        dr.v[d] = ps_.data(f_.v, d);
       }
-      Real* h = ps_.data(f_.h);
-      const Real* divv = ps_.data(f_.divv);
-      const Box<D> box = box_;
-      const Real rdt = Real(dt);
-      parallel_for(ex_, "step::drift", n, [=](std::size_t i) {
-        for (int d = 0; d < D; ++d) x[d][i] = box.wrap_x(d, x[d][i] + rdt * v[d][i]);
-        Real fac = 1 + rdt * divv[i] / D;
-        fac = std::clamp(fac, Real(0.8), Real(1.25));
-        h[i] *= fac;
-      });
+      dr.h = ps_.data(f_.h);
+      dr.divv = ps_.data(f_.divv);
+      dr.box = box_;
+      dr.dt = Real(dt);
+      parallel_for(ex_, "step::drift", n, dr);
     }
     copy_predictor(hdt);
     derivs(dt);
@@ -478,14 +473,7 @@ class HydroSolver final : public Solver {
   // Dv(tau) = Dv e^{-tau/t_s} + F t_s (1 - e^{-tau/t_s}), so dt is not bound by t_s and the
   // terminal velocity F t_s is reached when t_s << dt (Laibe & Price 2014a; PHYSICS.md section 3).
   void decay_deltav(Real* out, const Real* in, const Real* F, Real tau) {
-    const Real* ts = ps_.data(f_.tstop);
-    parallel_for(ex_, "dust::deltav", ps_.size(), [=](std::size_t i) {
-      // Dv e^{-x} + F tau phi(x), phi = (1 - e^{-x})/x, x = tau/t_s: finite for t_s -> infinity (K = 0)
-      const Real x = tau / ts[i];
-      const Real e = std::exp(-x);
-      const Real phi = x < Real(1e-5) ? 1 - Real(0.5) * x : (1 - e) / x;
-      out[i] = in[i] * e + F[i] * tau * phi;
-    });
+    parallel_for(ex_, "dust::deltav", ps_.size(), loops::DecayDeltav{out, in, F, ps_.data(f_.tstop), tau});
   }
 
   // Predicted velocity and energy at the end of the step, used in velocity-dependent terms.
@@ -699,27 +687,9 @@ class HydroSolver final : public Solver {
       const Real* h = ps_.data(f_.h);
       const Real* cs = ps_.data(f_.cs);
       const Real* curl = f_.curlv.valid() ? ps_.data(f_.curlv) : nullptr;
-      const HydroParams p = p_;
-      const Real rdt = Real(dt);
-      parallel_for(ex_, "hydro::switch", n, [=](std::size_t i) {
-        const Real tau = h[i] / (p.sigma_decay * cs[i]);
-        if (p.visc_switch == ViscositySwitch::MorrisMonaghan) {
-          const Real S = std::max(-dnew[i], Real(0));
-          Real a = (al[i] + rdt * (p.alpha_min / tau + S * p.alpha_max)) / (1 + rdt * (1 / tau + S));
-          al[i] = std::clamp(a, p.alpha_min, p.alpha_max);
-        } else {
-          const Real ddivdt = rdt > 0 ? (dnew[i] - divv[i]) / rdt : Real(0);
-          Real xi = 1;
-          if (curl) {
-            const Real d2 = dnew[i] * dnew[i], c2 = curl[i] * curl[i];
-            xi = d2 + c2 > 0 ? d2 / (d2 + c2) : Real(1);
-          }
-          const Real A = xi * std::max(-ddivdt, Real(0));
-          Real aloc = std::min(10 * h[i] * h[i] * A / (cs[i] * cs[i]), p.alpha_max);
-          aloc = std::max(aloc, p.alpha_min);
-          al[i] = aloc > al[i] ? aloc : aloc + (al[i] - aloc) * std::exp(-rdt / tau);
-        }
-      });
+      parallel_for(ex_, "hydro::switch", n,
+                   loops::ViscositySwitchUpdate{p_.visc_switch, p_.sigma_decay, p_.alpha_min, p_.alpha_max, al, h, cs,
+                                                divv, dnew, curl, Real(dt)});
     }
     parallel_for(ex_, "hydro::divv", n, [=](std::size_t i) { divv[i] = dnew[i]; });
   }
@@ -741,8 +711,7 @@ class HydroSolver final : public Solver {
     const Real* rho = ps_.data(f_.rho);
     Real* eps = ps_.data(f_.eps);
     const bool sq = dust_.diffuses() && dust_.sqrt_rho_eps;
-    parallel_for(ex_, "dust::state", ps_.size(),
-                 [=](std::size_t i) { eps[i] = sq ? ev[i] * ev[i] / rho[i] : ev[i]; });
+    parallel_for(ex_, "dust::state", ps_.size(), loops::DustFraction{ev, rho, eps, sq});
   }
   // Stopping time from the drag law (needs the gas sound speed).
   void dust_stopping_time() {
@@ -751,19 +720,16 @@ class HydroSolver final : public Solver {
     const Real* rho = ps_.data(f_.rho);
     const Real* cs = ps_.data(f_.cs);
     Real* ts = ps_.data(f_.tstop);
-    const DustParams dp = dust_;
     // velocity-dependent laws use |Delta v| of the full one fluid (the terminal-velocity and
     // heavy-fluid methods take the linear limit)
-    const Real* dv[D] = {};
-    const bool full = f_.deltavpred.valid();
-    if (full)
-      for (int d = 0; d < D; ++d) dv[d] = ps_.data(f_.deltavpred, d);
-    parallel_for(ex_, "dust::tstop", ps_.size(), [=](std::size_t i) {
-      Real dv2 = 0;
-      if (full)
-        for (int d = 0; d < D; ++d) dv2 += dv[d][i] * dv[d][i];
-      ts[i] = dust::stopping_time(dp, rho[i], eps[i], cs[i], std::sqrt(dv2));
-    });
+    loops::StoppingTime<D> st;
+    st.dust = dust_;
+    st.eps = eps;
+    st.rho = rho;
+    st.cs = cs;
+    for (int d = 0; d < D; ++d) st.dv[d] = f_.deltavpred.valid() ? ps_.data(f_.deltavpred, d) : nullptr;
+    st.ts = ts;
+    parallel_for(ex_, "dust::tstop", ps_.size(), st);
   }
 
   template <DustTerms Dust>
@@ -905,22 +871,13 @@ class HydroSolver final : public Solver {
     }
     if (mhd_.enabled) mhd_loop();
     if (ext_.any()) {
-      Real* a[D];
-      const Real* x[D];
+      loops::ExternalForce<D> ef;
+      ef.ext = ext_;
       for (int d = 0; d < D; ++d) {
-        a[d] = ps_.data(f_.a, d);
-        x[d] = ps_.data(f_.x, d);
+        ef.x[d] = ps_.data(f_.x, d);
+        ef.a[d] = ps_.data(f_.a, d);
       }
-      const ExternalForces ext = ext_;
-      parallel_for(ex_, "external::force", n, [=](std::size_t i) {
-        Real xi[D], ai[D];
-        for (int d = 0; d < D; ++d) {
-          xi[d] = x[d][i];
-          ai[d] = a[d][i];
-        }
-        external_accel<D>(ext, xi, ai);
-        for (int d = 0; d < D; ++d) a[d][i] = ai[d];
-      });
+      parallel_for(ex_, "external::force", n, ef);
     }
   }
 
@@ -946,10 +903,7 @@ class HydroSolver final : public Solver {
     const Real* rho = ps_.data(f_.rho);
     const Real* B[3] = {ps_.data(f_.Bpred, 0), ps_.data(f_.Bpred, 1), ps_.data(f_.Bpred, 2)};
     Real* cf = ps_.data(f_.cfast);
-    parallel_for(ex_, "mhd::fast", n, [=](std::size_t i) {
-      const Real B2 = B[0][i] * B[0][i] + B[1][i] * B[1][i] + B[2][i] * B[2][i];
-      cf[i] = std::sqrt(cs[i] * cs[i] + B2 / rho[i]);
-    });
+    parallel_for(ex_, "mhd::fast", n, loops::FastSpeed{cs, rho, {B[0], B[1], B[2]}, cf});
     const double cmax = parallel_reduce<Max<double>>(ex_, "mhd::fast", n, [=](std::size_t i, double& s) { s = std::max(s, double(cf[i])); });
     ch_ = Real(mhd_.overclean * cmax);
   }
@@ -963,12 +917,7 @@ class HydroSolver final : public Solver {
     const Real* h = ps_.data(f_.h);
     const Real* rho = ps_.data(f_.rho);
     const Real* om = ps_.data(f_.omega);
-    Real* rf = rfac_.data();
-    Real* hi = hinv_.data();
-    parallel_for(ex_, "mhd::factors", n, [=](std::size_t i) {
-      rf[i] = 1 / (om[i] * rho[i] * rho[i]);
-      hi[i] = 1 / h[i];
-    });
+    parallel_for(ex_, "mhd::factors", n, loops::MhdFactors{h, rho, om, rfac_.data(), hinv_.data()});
   }
 
   template <class K>
@@ -1189,22 +1138,17 @@ class HydroSolver final : public Solver {
   double timestep_raw() {
     const std::size_t n = ps_.size();
     const Real* h = ps_.data(f_.h);
-    const Real* vs = ps_.data(f_.vsig);
-    const Real* a[D];
-    for (int d = 0; d < D; ++d) a[d] = ps_.data(f_.a, d);
-    const Real cc = p_.c_cour, cf = p_.c_force;
-    const bool fixed = fixed_;
-    // the cleaning waves travel at c_h everywhere
-    const double ch = mhd_.enabled && mhd_.cleaning ? double(ch_) : 0.0;
-    double dt = parallel_reduce<Min<double>>(ex_, "step::timestep", n, [=](std::size_t i, double& s) {
-      double dti = fixed ? std::numeric_limits<double>::max() : cc * h[i] / std::max(double(vs[i]), ch);
-      if (!fixed) {
-        double a2 = 0;
-        for (int d = 0; d < D; ++d) a2 += double(a[d][i]) * a[d][i];
-        if (a2 > 0) dti = std::min(dti, cf * std::sqrt(h[i] / std::sqrt(a2)));
-      }
-      s = std::min(s, dti);
-    });
+    loops::StepLimit<D> sl;
+    sl.h = h;
+    sl.vsig = ps_.data(f_.vsig);
+    for (int d = 0; d < D; ++d) sl.a[d] = ps_.data(f_.a, d);
+    sl.c_cour = p_.c_cour;
+    sl.c_force = p_.c_force;
+    sl.ch = mhd_.enabled && mhd_.cleaning ? double(ch_) : 0.0;  // the cleaning waves travel at c_h everywhere
+    sl.fixed = fixed_;
+    sl.out = nullptr;  // reduced here
+    double dt = parallel_reduce<Min<double>>(ex_, "step::timestep", n,
+                                             [=](std::size_t i, double& s) { s = std::min(s, sl.value(i)); });
     if (dust_.two_fluid() && !dust_.implicit_drag) {
       const Real* ts = ps_.data(f_.tstop);
       const double tsmin = parallel_reduce<Min<double>>(ex_, "dust::timestep", n,

@@ -1,0 +1,33 @@
+// device::ParticleFields upload and download (device_fields.hpp): host code over device::Array,
+// shared by the CUDA backend (backends/cuda/fields.cu holds the permutation and the Morton keys)
+// and the host emulation (backends/src/device_host.cpp).
+#include <stdexcept>
+
+#include "mote/backends/device_fields.hpp"
+
+namespace mote::device {
+
+void ParticleFields::upload(const ParticleSet& ps) {
+  n_ = ps.size();
+  comps_.clear();
+  comps_.resize(ps.nfields());
+  for (std::size_t f = 0; f < ps.nfields(); ++f) {
+    const FieldRef h = ps.handle(static_cast<int>(f));
+    for (int c = 0; c < h.ncomp; ++c) comps_[f].emplace_back(ps.data(h, c), n_);
+  }
+  itype_ = Array<std::int8_t>(ps.itype);
+  id_ = Array<std::int64_t>(ps.id);
+}
+
+void ParticleFields::download(ParticleSet& ps) const {
+  if (ps.size() != n_ || ps.nfields() != comps_.size())
+    throw std::runtime_error("device fields: download into a particle set of another size or layout");
+  for (std::size_t f = 0; f < comps_.size(); ++f) {
+    const FieldRef h = ps.handle(static_cast<int>(f));
+    for (int c = 0; c < h.ncomp; ++c) comps_[f][c].download(ps.data(h, c), n_);
+  }
+  itype_.download(ps.itype.data(), n_);
+  id_.download(ps.id.data(), n_);
+}
+
+}  // namespace mote::device
