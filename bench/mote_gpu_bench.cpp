@@ -2,8 +2,8 @@
 // double); the neighbour list built on the device (and on the host with OpenMP, to check that it
 // is the same list), then the density (h iteration) and hydro force loops on the device over
 // resident arrays; rates as particles per second (median of the repeats), one update = list +
-// density + force. This is not the full step: the integrator, EOS and time-step loops do not run
-// on the device yet (docs/ARCHITECTURE.md, "Device backend"). Writes JSON.
+// density + force. These are the loops alone; the whole step on the device is `mote-bench --backend cuda`
+// (docs/ARCHITECTURE.md, "Device backend"). Writes JSON.
 //
 //   mote-gpu-bench [--n N[,M...]] [--repeats R] [--json FILE]
 #include <algorithm>

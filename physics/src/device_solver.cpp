@@ -264,7 +264,7 @@ class DeviceSolver final : public Solver {
     if (worst > 0) {
       sl.approach = true;
       const double q = reduce("neigh::check", sl, true);
-      skin_ = 2 * Real(q / double(steps_on_list_)) > cfg_.hydro.skin ? std::min(cfg_.hydro.skin, Real(0.03)) : cfg_.hydro.skin;
+      skin_ = next_skin(Real(q / double(steps_on_list_)), cfg_.hydro.skin);
     }
     return worst <= 0;
   }

@@ -567,8 +567,7 @@ class HydroSolver final : public Solver {
   // iteration. Decided from positions only, so every backend and thread count (and a restart,
   // which starts again from the configured skin, as the run it continues does after writing
   // the snapshot) builds the same lists.
-  static constexpr Real skin_fast = Real(0.03);
-  void adapt_skin(Real per_step) { skin_ = 2 * per_step > p_.skin ? std::min(p_.skin, skin_fast) : p_.skin; }
+  void adapt_skin(Real per_step) { skin_ = next_skin(per_step, p_.skin); }
 
   void rebuild() {
     check_finite();  // a NaN position or h would otherwise surface as a neighbour-search error
