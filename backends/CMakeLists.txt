@@ -4,7 +4,7 @@ set(MOTE_HAVE_OPENMP ${MOTE_ENABLE_OPENMP})
 set(MOTE_HAVE_THREADS ${MOTE_ENABLE_THREADS})
 set(MOTE_HAVE_SIMD ${MOTE_ENABLE_SIMD})
 set(MOTE_HAVE_DEVICE OFF)
-if(MOTE_ENABLE_CUDA OR MOTE_DEVICE_EMULATION)
+if(MOTE_ENABLE_CUDA OR MOTE_ENABLE_HIP OR MOTE_DEVICE_EMULATION)
   set(MOTE_HAVE_DEVICE ON)
 endif()
 configure_file(include/mote/backends/build_config.hpp.in
@@ -42,12 +42,50 @@ endif()
 # The device backend's runtime (memory space, sort, scan, reductions), or a stub that reports
 # "no device" where it is not built. Device code includes only headers of core/ and physics/, so
 # it takes their include paths rather than linking their (host) libraries.
+set(_mote_device_sources cuda/runtime.cu cuda/patterns.cu cuda/neighbours.cu cuda/fields.cu
+    ${CMAKE_SOURCE_DIR}/physics/cuda/loops.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops_1d.cu
+    ${CMAKE_SOURCE_DIR}/physics/cuda/loops_2d.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops_3d.cu)
 if(MOTE_ENABLE_CUDA)
-  add_library(mote_device STATIC cuda/runtime.cu cuda/patterns.cu cuda/neighbours.cu cuda/fields.cu src/device_fields.cpp ${CMAKE_SOURCE_DIR}/physics/cuda/loops.cu
-              ${CMAKE_SOURCE_DIR}/physics/cuda/loops_1d.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops_2d.cu
-              ${CMAKE_SOURCE_DIR}/physics/cuda/loops_3d.cu)
+  add_library(mote_device STATIC ${_mote_device_sources} src/device_fields.cpp)
   target_link_libraries(mote_device PUBLIC CUDA::cudart)
   target_compile_options(mote_device PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-Wall,-Wextra>)
+elseif(MOTE_ENABLE_HIP)
+  # The same sources through hipcc, one object each (custom commands: CMake's HIP language wants a
+  # ROCm installation layout that Debian's packages do not have), linked with the host code by
+  # the usual C++ linker against the HIP runtime. The device code is all in these objects (no
+  # relocatable device code), so no device link step is needed.
+  find_library(MOTE_HIP_RUNTIME amdhip64 REQUIRED)
+  set(_hip_objs)
+  set(_hip_arch_flags)
+  foreach(_a IN LISTS MOTE_HIP_ARCH)
+    list(APPEND _hip_arch_flags --offload-arch=${_a})
+  endforeach()
+  file(GLOB _hip_deps CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/include/mote/backends/*.hpp ${CMAKE_CURRENT_SOURCE_DIR}/include/mote/backends/*.cuh
+       ${CMAKE_SOURCE_DIR}/core/include/mote/core/*.hpp ${CMAKE_SOURCE_DIR}/physics/cuda/*.cuh
+       ${CMAKE_SOURCE_DIR}/physics/include/mote/physics/*.hpp ${CMAKE_SOURCE_DIR}/physics/include/mote/physics/*/*.hpp)
+  foreach(_src IN LISTS _mote_device_sources)
+    get_filename_component(_abs ${_src} ABSOLUTE)
+    get_filename_component(_name ${_src} NAME_WE)
+    get_filename_component(_dir ${_abs} DIRECTORY)
+    get_filename_component(_dir ${_dir} DIRECTORY)
+    get_filename_component(_dir ${_dir} NAME)
+    set(_obj ${CMAKE_CURRENT_BINARY_DIR}/hip/${_dir}_${_name}.o)
+    add_custom_command(
+      OUTPUT ${_obj}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/hip
+      COMMAND ${MOTE_HIP_COMPILER} -x hip -std=c++17 -O3 -fPIC -Wall -Wextra ${_hip_arch_flags}
+              -I${CMAKE_SOURCE_DIR}/core/include -I${CMAKE_SOURCE_DIR}/physics/include
+              -I${CMAKE_CURRENT_SOURCE_DIR}/include -I${CMAKE_CURRENT_BINARY_DIR}/include
+              $<$<BOOL:${MOTE_USE_FLOAT}>:-DMOTE_USE_FLOAT> -c ${_abs} -o ${_obj}
+      DEPENDS ${_abs} ${_hip_deps}
+      COMMENT "hipcc: ${_src} for ${MOTE_HIP_ARCH}"
+      VERBATIM)
+    list(APPEND _hip_objs ${_obj})
+  endforeach()
+  set_source_files_properties(${_hip_objs} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
+  add_library(mote_device STATIC ${_hip_objs} src/device_fields.cpp)
+  target_link_libraries(mote_device PUBLIC ${MOTE_HIP_RUNTIME} PRIVATE $<BUILD_INTERFACE:mote_flags>)
 elseif(MOTE_DEVICE_EMULATION)
   add_library(mote_device STATIC src/device_host.cpp src/device_fields.cpp)
   target_link_libraries(mote_device PUBLIC mote_core PRIVATE $<BUILD_INTERFACE:mote_flags>)

@@ -44,7 +44,7 @@ if(MOTE_BUILD_TESTS)
 endif()
 
 # mote-gpu-bench: the device loops' rates (bench/gpu_check.sh runs it on a GPU machine).
-if(MOTE_ENABLE_CUDA)
+if(MOTE_ENABLE_CUDA OR MOTE_ENABLE_HIP)
   add_executable(mote-gpu-bench mote_gpu_bench.cpp)
   target_link_libraries(mote-gpu-bench PRIVATE mote::core mote::device mote_flags)
   target_include_directories(mote-gpu-bench PRIVATE ${PROJECT_SOURCE_DIR}/physics/include)

@@ -25,6 +25,18 @@ option(MOTE_DEVICE_EMULATION "Emulate the device backend on the host (tests with
 if(MOTE_DEVICE_EMULATION AND MOTE_ENABLE_CUDA)
   message(FATAL_ERROR "MOTE_DEVICE_EMULATION needs MOTE_ENABLE_CUDA=OFF (the emulation replaces the CUDA backend)")
 endif()
+# HIP: the same device sources (backends/cuda/*.cu, physics/cuda/*.cu) compiled by hipcc for AMD
+# GPUs (Debian: hipcc, libamdhip64-dev, librocprim-dev); one device backend per build, so it needs
+# CUDA and the emulation off. At run time it is the same backend, --backend cuda.
+option(MOTE_ENABLE_HIP "Build the device backend with hipcc (AMD GPUs) from the CUDA sources" OFF)
+set(MOTE_HIP_COMPILER "/usr/bin/hipcc" CACHE FILEPATH "hipcc used for the HIP device backend")
+set(MOTE_HIP_ARCH "gfx90a" CACHE STRING "AMD GPU architectures of the HIP build (--offload-arch, ;-separated)")
+if(MOTE_ENABLE_HIP AND (MOTE_ENABLE_CUDA OR MOTE_DEVICE_EMULATION))
+  message(FATAL_ERROR "MOTE_ENABLE_HIP needs MOTE_ENABLE_CUDA=OFF and MOTE_DEVICE_EMULATION=OFF (one device backend per build)")
+endif()
+if(MOTE_ENABLE_HIP AND NOT EXISTS "${MOTE_HIP_COMPILER}")
+  message(FATAL_ERROR "MOTE_ENABLE_HIP: MOTE_HIP_COMPILER '${MOTE_HIP_COMPILER}' does not exist (apt-get install hipcc libamdhip64-dev librocprim-dev)")
+endif()
 if(MOTE_ENABLE_CUDA)
   if(NOT CMAKE_CUDA_COMPILER)
     set(CMAKE_CUDA_COMPILER "${MOTE_CUDA_COMPILER}")

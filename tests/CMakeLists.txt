@@ -52,7 +52,7 @@ include(consumer.cmake)
 mote_gtest(test_device device test_device.cpp)
 target_link_libraries(test_device PRIVATE mote::core mote::device)
 target_include_directories(test_device PRIVATE ${PROJECT_SOURCE_DIR}/physics/include)
-if(MOTE_ENABLE_CUDA OR MOTE_DEVICE_EMULATION)
+if(MOTE_ENABLE_CUDA OR MOTE_ENABLE_HIP OR MOTE_DEVICE_EMULATION)
   target_compile_definitions(test_device PRIVATE MOTE_TEST_DEVICE_BUILT)
 endif()
 # The whole step on the device against the CPU, from the test problems' scenes.

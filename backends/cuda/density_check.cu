@@ -1,7 +1,8 @@
 // Compile-only proof that Mote's loop bodies are device-clean: the density functor (Newton-Raphson
 // h iteration over a CSR neighbour list, every kernel) and the hydro force functor are compiled for
-// the GPU by nvcc, and so are the MHD loops (ideal SPMHD, the current pass, the non-ideal terms).
-// Nothing here runs; the device backend proper is a later piece of work.
+// the GPU by nvcc, and so are the MHD loops (ideal SPMHD, the current pass, the non-ideal terms;
+// the device step runs the first only). Nothing here runs. It compiles under hipcc too.
+#include "mote/backends/gpu_runtime.hpp"
 #include "mote/physics/hydro/density.hpp"
 #include "mote/physics/hydro/force.hpp"
 #include "mote/physics/mhd/force.hpp"

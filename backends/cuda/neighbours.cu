@@ -6,10 +6,6 @@
 #include "mote/backends/device_launch.cuh"
 #include "mote/backends/device_neighbours.hpp"
 
-#if !defined(__HIPCC__)
-#include <cub/device/device_segmented_radix_sort.cuh>
-#endif
-
 namespace mote::device {
 
 namespace {
@@ -256,13 +252,12 @@ void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_
   idx_ = Array<LocalIndex>(total_);
   if (total_ > 0) {
     std::size_t bytes = 0;
-    check(gpucub::DeviceSegmentedRadixSort::SortKeys(nullptr, bytes, raw.data(), idx_.data(), static_cast<int>(total_),
-                                                     static_cast<int>(n), off_.data(), off_.data() + 1),
+    check(gpulib::segmented_sort_keys(nullptr, bytes, raw.data(), idx_.data(), static_cast<int>(total_), static_cast<int>(n),
+                                      off_.data(), off_.data() + 1),
           "segmented sort (size)");
     Array<unsigned char> scratch(bytes);
-    check(gpucub::DeviceSegmentedRadixSort::SortKeys(scratch.data(), bytes, raw.data(), idx_.data(),
-                                                     static_cast<int>(total_), static_cast<int>(n), off_.data(),
-                                                     off_.data() + 1),
+    check(gpulib::segmented_sort_keys(scratch.data(), bytes, raw.data(), idx_.data(), static_cast<int>(total_),
+                                      static_cast<int>(n), off_.data(), off_.data() + 1),
           "segmented sort");
     detail::check_launch("segmented sort");
   }

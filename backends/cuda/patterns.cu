@@ -1,6 +1,6 @@
 // Device patterns beyond parallel_for (device.hpp): radix sort of (key, value) pairs and the
-// exclusive scan through CUB (hipCUB under HIP), and reductions in a fixed tree of fixed size, so
-// a sum comes out with the same bits on every run and every device.
+// exclusive scan through CUB (rocPRIM under HIP; gpu_runtime.hpp), and reductions in a fixed tree
+// of fixed size, so a sum comes out with the same bits on every run and every device.
 #include <stdexcept>
 #include <string>
 
@@ -61,15 +61,17 @@ void sort_pairs(std::uint64_t* keys, std::uint32_t* values, std::size_t n) {
   if (n < 2) return;
   Array<std::uint64_t> k2(n);
   Array<std::uint32_t> v2(n);
-  gpucub::DoubleBuffer<std::uint64_t> kb(keys, k2.data());
-  gpucub::DoubleBuffer<std::uint32_t> vb(values, v2.data());
+  std::uint64_t* kcur = keys;
+  std::uint32_t* vcur = values;
   std::size_t tmp = 0;
-  check(gpucub::DeviceRadixSort::SortPairs(nullptr, tmp, kb, vb, static_cast<int>(n)), "sort (size)");
+  check(gpulib::sort_pairs(nullptr, tmp, kcur, k2.data(), vcur, v2.data(), static_cast<int>(n)), "sort (size)");
   Array<unsigned char> scratch(tmp);
-  check(gpucub::DeviceRadixSort::SortPairs(scratch.data(), tmp, kb, vb, static_cast<int>(n)), "sort");
-  if (kb.Current() != keys) {
-    check(gpuMemcpy(keys, kb.Current(), n * sizeof(std::uint64_t), gpuMemcpyDeviceToDevice), "sort (keys back)");
-    check(gpuMemcpy(values, vb.Current(), n * sizeof(std::uint32_t), gpuMemcpyDeviceToDevice), "sort (values back)");
+  kcur = keys;
+  vcur = values;
+  check(gpulib::sort_pairs(scratch.data(), tmp, kcur, k2.data(), vcur, v2.data(), static_cast<int>(n)), "sort");
+  if (kcur != keys) {
+    check(gpuMemcpy(keys, kcur, n * sizeof(std::uint64_t), gpuMemcpyDeviceToDevice), "sort (keys back)");
+    check(gpuMemcpy(values, vcur, n * sizeof(std::uint32_t), gpuMemcpyDeviceToDevice), "sort (values back)");
   }
   detail::check_launch("sort");
 }
@@ -78,9 +80,9 @@ void exclusive_scan(const std::uint32_t* in, std::uint64_t* out, std::size_t n) 
   Array<std::uint64_t> wide(n + 1);
   widen<<<static_cast<unsigned>((n + 1 + 255) / 256), 256>>>(in, wide.data(), n);
   std::size_t tmp = 0;
-  check(gpucub::DeviceScan::ExclusiveSum(nullptr, tmp, wide.data(), out, static_cast<int>(n + 1)), "scan (size)");
+  check(gpulib::exclusive_sum(nullptr, tmp, wide.data(), out, static_cast<int>(n + 1)), "scan (size)");
   Array<unsigned char> scratch(tmp);
-  check(gpucub::DeviceScan::ExclusiveSum(scratch.data(), tmp, wide.data(), out, static_cast<int>(n + 1)), "scan");
+  check(gpulib::exclusive_sum(scratch.data(), tmp, wide.data(), out, static_cast<int>(n + 1)), "scan");
   detail::check_launch("scan");
 }
 

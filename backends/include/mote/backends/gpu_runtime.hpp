@@ -1,11 +1,17 @@
 // The thin mapping between the CUDA and HIP runtimes: Mote's device code calls gpu* names, which
 // are the cuda* functions under nvcc and the hip* ones under hipcc, so one source serves both.
+// The three library primitives the device code needs (radix sort of key/value pairs, segmented
+// radix sort of keys, exclusive sum) are wrapped below with one signature: CUB from the CUDA
+// toolkit's CCCL under nvcc, rocPRIM under hipcc (Debian packages librocprim-dev; hipCUB, CUB's
+// HIP twin, is not packaged). Each follows the two-call protocol of both libraries: with tmp null
+// it only sets bytes, the scratch size.
 // Only device translation units (.cu) include this header.
 #pragma once
+#include <cstddef>
+#include <cstdint>
 #if defined(__HIPCC__)
 #include <hip/hip_runtime.h>
-#include <hipcub/hipcub.hpp>
-namespace gpucub = hipcub;
+#include <rocprim/rocprim.hpp>
 using gpuError_t = hipError_t;
 using gpuStream_t = hipStream_t;
 #define gpuSuccess hipSuccess
@@ -26,7 +32,7 @@ using gpuDeviceProp = hipDeviceProp_t;
 #include <cuda_runtime.h>
 #include <cub/device/device_radix_sort.cuh>
 #include <cub/device/device_scan.cuh>
-namespace gpucub = cub;
+#include <cub/device/device_segmented_radix_sort.cuh>
 using gpuError_t = cudaError_t;
 using gpuStream_t = cudaStream_t;
 #define gpuSuccess cudaSuccess
@@ -44,3 +50,49 @@ using gpuDeviceProp = cudaDeviceProp;
 #define gpuMemset cudaMemset
 #define gpuDeviceSynchronize cudaDeviceSynchronize
 #endif
+
+namespace mote::device::gpulib {
+
+// Sorts n (key, value) pairs by key, ping-ponging between (keys, vals) and the alternates; on
+// return keys and vals point at whichever pair of buffers holds the sorted result.
+template <class K, class V>
+inline gpuError_t sort_pairs(void* tmp, std::size_t& bytes, K*& keys, K* keys_alt, V*& vals, V* vals_alt, int n) {
+#if defined(__HIPCC__)
+  rocprim::double_buffer<K> kb(keys, keys_alt);
+  rocprim::double_buffer<V> vb(vals, vals_alt);
+  const gpuError_t e = rocprim::radix_sort_pairs(tmp, bytes, kb, vb, static_cast<unsigned>(n));
+  keys = kb.current();
+  vals = vb.current();
+#else
+  cub::DoubleBuffer<K> kb(keys, keys_alt);
+  cub::DoubleBuffer<V> vb(vals, vals_alt);
+  const gpuError_t e = cub::DeviceRadixSort::SortPairs(tmp, bytes, kb, vb, n);
+  keys = kb.Current();
+  vals = vb.Current();
+#endif
+  return e;
+}
+
+// out[i] = in[0] + ... + in[i-1], out[0] = 0.
+template <class T>
+inline gpuError_t exclusive_sum(void* tmp, std::size_t& bytes, const T* in, T* out, int n) {
+#if defined(__HIPCC__)
+  return rocprim::exclusive_scan(tmp, bytes, in, out, T(0), static_cast<std::size_t>(n), rocprim::plus<T>());
+#else
+  return cub::DeviceScan::ExclusiveSum(tmp, bytes, in, out, n);
+#endif
+}
+
+// Sorts the keys of each segment s, [begin[s], end[s]), from in to out.
+template <class K, class Off>
+inline gpuError_t segmented_sort_keys(void* tmp, std::size_t& bytes, const K* in, K* out, int nitems, int nseg,
+                                      const Off* begin, const Off* end) {
+#if defined(__HIPCC__)
+  return rocprim::segmented_radix_sort_keys(tmp, bytes, in, out, static_cast<unsigned>(nitems),
+                                            static_cast<unsigned>(nseg), begin, end);
+#else
+  return cub::DeviceSegmentedRadixSort::SortKeys(tmp, bytes, in, out, nitems, nseg, begin, end);
+#endif
+}
+
+}  // namespace mote::device::gpulib
