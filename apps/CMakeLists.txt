@@ -9,6 +9,10 @@ add_library(mote_problems STATIC problems/src/sod.cpp problems/src/soundwave.cpp
 target_include_directories(mote_problems PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/problems/include>)
 target_link_libraries(mote_problems PUBLIC mote_app mote_exact PRIVATE $<BUILD_INTERFACE:mote_flags>)
 
+# The binaries (MOTE_BUILD_APPS); the libraries above are built for the benchmark too.
+if(NOT MOTE_BUILD_APPS)
+  return()
+endif()
 foreach(app sod soundwave sedov box dustywave dustydiffuse dustybox dustyshock dustysettle dustydisc alfvenwave orszagtang divblob briowu mhdwave rotor)
   add_executable(mote-${app} ${app}/main.cpp)
   target_link_libraries(mote-${app} PRIVATE mote_problems mote_flags)
