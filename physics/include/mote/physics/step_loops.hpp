@@ -52,13 +52,6 @@ struct Copy {
   MOTE_INLINE void operator()(std::size_t i) const { out[i] = in[i]; }
 };
 
-// out = v, for one value.
-struct Fill {
-  Real* out;
-  Real v;
-  MOTE_INLINE void operator()(std::size_t i) const { out[i] = v; }
-};
-
 // Drift x += dt v (wrapped into a periodic box), with h predicted from dh/dt = h div v / D as
 // h *= 1 + dt div v / D, the factor held within [0.8, 1.25].
 template <int D>
