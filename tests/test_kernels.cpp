@@ -216,5 +216,29 @@ TEST(KernelChoice, NamesParseAndVisit) {
   EXPECT_THROW(parse_kernel("gaussian"), std::invalid_argument);
 }
 
+
+#if defined(MOTE_HAVE_TRANSPOSE8)
+// The record transpose of the AVX-512 pair loops against slot-by-slot copies: every slot count
+// 1..8, records at unaligned addresses, rows of a padded buffer; exact (pure data movement).
+TEST(Transpose8, MatchesSlotBySlotCopy) {
+  std::vector<Real> pool(8 * 13 + 5);
+  for (std::size_t i = 0; i < pool.size(); ++i) pool[i] = Real(0.5) + Real(i) * Real(1.25);
+  const int order[8] = {3, 0, 7, 1, 6, 2, 5, 4};  // records out of order, 13 doubles apart, offset 1
+  const Real* rec[8];
+  for (int l = 0; l < 8; ++l) rec[l] = pool.data() + 1 + 13 * order[l];
+  for (int nrows = 1; nrows <= 8; ++nrows) {
+    constexpr std::size_t ld = 24;
+    alignas(64) Real out[8 * ld];
+    for (Real& o : out) o = Real(-1);
+    transpose8_rows(rec, nrows, out, ld);
+    for (int j = 0; j < 8; ++j)
+      for (int l = 0; l < 8; ++l) {
+        const Real want = j < nrows ? rec[l][j] : Real(-1);  // rows past nrows untouched
+        EXPECT_EQ(out[j * ld + l], want) << "nrows " << nrows << " slot " << j << " record " << l;
+      }
+  }
+}
+#endif
+
 }  // namespace
 }  // namespace mote

@@ -18,11 +18,24 @@ namespace mote {
 namespace {
 
 // Bits l of `in` and `far` for the W candidates m0 + l of a gather buffer: r^2 < r2max, and
-// r^2 >= the candidate's own squared radius. AVX compares where the build has them (4 doubles
-// or 8 floats per instruction), a plain loop otherwise; both give the same bits.
+// r^2 >= the candidate's own squared radius. AVX-512 or AVX compares where the build has them
+// (8 doubles, or 4 doubles or 8 floats per instruction), a plain loop otherwise; all give the
+// same bits (separate multiplies and adds: this file is compiled without contraction).
 template <int D, int W>
 inline void block_bits(const Real* xi, const Real* const* bx, const Real* brad2, std::size_t m0, Real r2max,
                        unsigned& in, unsigned& far) {
+#if defined(__AVX512F__) && !defined(MOTE_USE_FLOAT)
+  if constexpr (W == 8) {  // one 512-bit register per block, the compares straight into masks
+    __m512d r2 = _mm512_setzero_pd();
+    for (int d = 0; d < D; ++d) {
+      const __m512d dx = _mm512_sub_pd(_mm512_set1_pd(xi[d]), _mm512_loadu_pd(bx[d] + m0));
+      r2 = _mm512_add_pd(r2, _mm512_mul_pd(dx, dx));
+    }
+    in = _mm512_cmp_pd_mask(r2, _mm512_set1_pd(r2max), _CMP_LT_OQ);
+    far = _mm512_cmp_pd_mask(r2, _mm512_loadu_pd(brad2 + m0), _CMP_GE_OQ);
+    return;
+  }
+#endif
 #if defined(__AVX__)
   constexpr int L = static_cast<int>(32 / sizeof(Real));  // lanes per 256-bit register
   static_assert(W % L == 0, "block of whole registers");

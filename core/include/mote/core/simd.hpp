@@ -6,16 +6,18 @@
 #error "mote/core/simd.hpp is a CPU header"
 #endif
 // GCC 12's AVX-512 intrinsics header self-initialises a dummy operand (`__m512d __Y = __Y;` in
-// _mm512_sqrt_pd and others), which -Wmaybe-uninitialized reports at every inlined use on
-// AVX-512 machines (GCC bug 105593, fixed in GCC 13). The diagnostic state follows the location
-// of the warning, inside the header, so it is silenced for the header's text alone: the
-// intrinsics are included here, first, between push and pop.
+// _mm512_sqrt_pd, _mm512_unpacklo_pd and others), which -Wmaybe-uninitialized or -Wuninitialized
+// reports at every inlined use on AVX-512 machines (GCC bug 105593, fixed in GCC 13). The
+// diagnostic state follows the location of the warning, inside the header, so both are silenced
+// for the header's text alone: the intrinsics are included here, first, between push and pop.
 #if defined(__GNUC__) && !defined(__clang__) && (defined(__x86_64__) || defined(__i386__))
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
 #pragma GCC diagnostic pop
 #endif
+#include <cstddef>
 #include <experimental/simd>
 
 #include "mote/core/types.hpp"
@@ -35,5 +37,35 @@ MOTE_INLINE stdx::simd<T, Abi> pos0(const stdx::simd<T, Abi>& x) {
 }  // namespace detail
 
 MOTE_INLINE RealV load_aligned(const Real* p) { return RealV(p, stdx::vector_aligned); }
+
+// Gathers 8 neighbour records into slot-major rows: out[j * ld + l] = rec[l][j] for slots
+// j < nrows (at most 8) and the 8 records l, with 8 unaligned loads, a 3-stage 8x8 transpose in
+// registers and aligned stores (out and ld keep every row 64-byte aligned). Pure data movement,
+// so the pair loops get the same bits as by copying slot by slot. AVX-512 double builds only
+// (MOTE_HAVE_TRANSPOSE8); the pair loops copy slot by slot otherwise.
+#if defined(__AVX512F__) && !defined(MOTE_USE_FLOAT)
+#define MOTE_HAVE_TRANSPOSE8 1
+MOTE_INLINE void transpose8_rows(const Real* const rec[8], int nrows, Real* out, std::size_t ld) {
+  __m512d t[8], u[8];
+  for (int l = 0; l < 8; l += 2) {
+    const __m512d r0 = _mm512_loadu_pd(rec[l]), r1 = _mm512_loadu_pd(rec[l + 1]);
+    t[l] = _mm512_unpacklo_pd(r0, r1);      // r0[0] r1[0] r0[2] r1[2] ...
+    t[l + 1] = _mm512_unpackhi_pd(r0, r1);  // r0[1] r1[1] r0[3] r1[3] ...
+  }
+  const __m512i lo2 = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi2 = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  for (int q = 0; q < 2; ++q) {  // records 4q .. 4q + 3
+    const int b = 4 * q;
+    u[b + 0] = _mm512_permutex2var_pd(t[b], lo2, t[b + 2]);      // slots 0, 4
+    u[b + 2] = _mm512_permutex2var_pd(t[b], hi2, t[b + 2]);      // slots 2, 6
+    u[b + 1] = _mm512_permutex2var_pd(t[b + 1], lo2, t[b + 3]);  // slots 1, 5
+    u[b + 3] = _mm512_permutex2var_pd(t[b + 1], hi2, t[b + 3]);  // slots 3, 7
+  }
+  const __m512i lo4 = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), hi4 = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+  for (int j = 0; j < 4; ++j) {
+    if (j < nrows) _mm512_store_pd(out + j * ld, _mm512_permutex2var_pd(u[j], lo4, u[j + 4]));
+    if (j + 4 < nrows) _mm512_store_pd(out + (j + 4) * ld, _mm512_permutex2var_pd(u[j], hi4, u[j + 4]));
+  }
+}
+#endif
 
 }  // namespace mote

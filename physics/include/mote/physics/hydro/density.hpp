@@ -79,7 +79,37 @@ struct DensityFunctor {
     }
     Real* rb = sc.r.data();
     Real* mb = sc.m.data();
-    for (int k = 0; k < nk; ++k) {
+    int k = 0;
+#if defined(__AVX512F__) && !defined(MOTE_USE_FLOAT)
+    // eight neighbours at a time by hardware gathers, with the same operations in the same order
+    // as the scalar loop below (minimum image as Box::wrap_dx, r^2 by fused multiply-adds as GCC
+    // contracts it), so both give the same bits; the scalar loop takes the tail and two-fluid
+    if (!type) {
+      __m512d xa[D], L[D], halfL[D];
+      for (int d = 0; d < D; ++d) {
+        xa[d] = _mm512_set1_pd(x[d][a]);
+        L[d] = _mm512_set1_pd(box.hi[d] - box.lo[d]);
+        halfL[d] = _mm512_set1_pd(Real(0.5) * (box.hi[d] - box.lo[d]));
+      }
+      for (; k + 8 <= nk; k += 8) {
+        const __m256i idx = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(nbr + k0 + k));
+        __m512d r2 = _mm512_setzero_pd();
+        for (int d = 0; d < D; ++d) {
+          __m512d dx = _mm512_sub_pd(xa[d], _mm512_i32gather_pd(idx, x[d], 8));
+          if (box.periodic[d]) {
+            const __mmask8 up = _mm512_cmp_pd_mask(dx, halfL[d], _CMP_GT_OQ);
+            const __mmask8 dn = _mm512_cmp_pd_mask(dx, _mm512_sub_pd(_mm512_setzero_pd(), halfL[d]), _CMP_LT_OQ);
+            dx = _mm512_mask_sub_pd(dx, up, dx, L[d]);
+            dx = _mm512_mask_add_pd(dx, dn, dx, L[d]);
+          }
+          r2 = d == 0 ? _mm512_mul_pd(dx, dx) : _mm512_fmadd_pd(dx, dx, r2);
+        }
+        _mm512_storeu_pd(rb + k, r2);
+        _mm512_storeu_pd(mb + k, _mm512_i32gather_pd(idx, m, 8));
+      }
+    }
+#endif
+    for (; k < nk; ++k) {
       const LocalIndex b = nbr[k0 + k];
       Real r2 = 0;
       for (int d = 0; d < D; ++d) {
@@ -89,11 +119,11 @@ struct DensityFunctor {
       rb[k] = r2;
       mb[k] = (!type || type[b] == type[a]) ? m[b] : Real(0);
     }
-    for (int k = nk; k < npad; ++k) {
+    for (k = nk; k < npad; ++k) {
       rb[k] = 0;
       mb[k] = 0;
     }
-    for (int k = 0; k < npad; k += simd_width) stdx::sqrt(load_aligned(rb + k)).copy_to(rb + k, stdx::vector_aligned);
+    for (k = 0; k < npad; k += simd_width) stdx::sqrt(load_aligned(rb + k)).copy_to(rb + k, stdx::vector_aligned);
     return npad;
   }
   MOTE_INLINE void sums_cached(std::size_t a, const Scratch& sc, int npad, Real ha, Real& rsum, Real& dsum) const {

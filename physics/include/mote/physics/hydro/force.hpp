@@ -306,7 +306,20 @@ struct HydroForceFunctor {
     phase_range(off, nbr, a, type ? ngas : 0, true, kbeg, kend);
     for (std::uint64_t k0 = kbeg; k0 < kend; k0 += chunk) {
       const int nk = static_cast<int>(kend - k0 < chunk ? kend - k0 : chunk);
-      for (int k = 0; k < nk; ++k) {
+      int k1 = 0;
+#if defined(MOTE_HAVE_TRANSPOSE8)
+      for (; k1 + 8 <= nk; k1 += 8) {  // eight records at a time, transposed in registers
+        const Real* rb[8];
+        for (int l = 0; l < 8; ++l) rb[l] = rec + static_cast<std::size_t>(nbr[k0 + k1 + l]) * stride;
+        for (int j0 = 0; j0 < nbuf; j0 += 8) {
+          const Real* rj[8];
+          for (int l = 0; l < 8; ++l) rj[l] = rb[l] + j0;
+          transpose8_rows(rj, nbuf - j0 < 8 ? nbuf - j0 : 8, &buf[j0][k1], chunk);
+        }
+        if constexpr (X::active) xt.gather8(k1, nbr + k0 + k1);
+      }
+#endif
+      for (int k = k1; k < nk; ++k) {
         const Real* rb = rec + static_cast<std::size_t>(nbr[k0 + k]) * stride;
         for (int j = 0; j < nbuf; ++j) buf[j][k] = rb[j];
         if constexpr (X::active) xt.gather(k, nbr[k0 + k]);

@@ -386,6 +386,14 @@ struct MhdPairLanes {
     const Real* r = f.rec + b * F::stride;
     for (int j = 0; j < F::nslots; ++j) buf[j][k] = r[j];
   }
+#if defined(MOTE_HAVE_TRANSPOSE8)
+  MOTE_INLINE void gather8(int k, const LocalIndex* b) {  // neighbours b[0..8) into lanes k .. k + 7
+    static_assert(F::nslots == 8, "one 8x8 transpose per record");
+    const Real* rb[8];
+    for (int l = 0; l < 8; ++l) rb[l] = f.rec + static_cast<std::size_t>(b[l]) * F::stride;
+    transpose8_rows(rb, F::nslots, &buf[0][k], chunk);
+  }
+#endif
   MOTE_INLINE void pad(int k) {
     for (int j = 0; j < F::nslots; ++j) buf[j][k] = Real(1);
   }
