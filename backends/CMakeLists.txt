@@ -66,11 +66,8 @@ elseif(MOTE_ENABLE_HIP)
        ${CMAKE_SOURCE_DIR}/physics/include/mote/physics/*.hpp ${CMAKE_SOURCE_DIR}/physics/include/mote/physics/*/*.hpp)
   foreach(_src IN LISTS _mote_device_sources)
     get_filename_component(_abs ${_src} ABSOLUTE)
-    get_filename_component(_name ${_src} NAME_WE)
-    get_filename_component(_dir ${_abs} DIRECTORY)
-    get_filename_component(_dir ${_dir} DIRECTORY)
-    get_filename_component(_dir ${_dir} NAME)
-    set(_obj ${CMAKE_CURRENT_BINARY_DIR}/hip/${_dir}_${_name}.o)
+    get_filename_component(_name ${_src} NAME_WE)  # the sources' names are unique
+    set(_obj ${CMAKE_CURRENT_BINARY_DIR}/hip/${_name}.o)
     add_custom_command(
       OUTPUT ${_obj}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/hip
