@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #if defined(__AVX__)
 #include <immintrin.h>
@@ -76,6 +77,66 @@ inline void block_bits(const Real* xi, const Real* const* bx, const Real* brad2,
     far |= static_cast<unsigned>(r2 >= brad2[m0 + l]) << l;
   }
 #endif
+}
+
+
+// One particle's pass over a cell's candidate buffer: for block b (candidates b W .. b W + W),
+// inb[b] gets the bits inside r2max (the particle itself, at buffer slot `self`, excluded) and
+// exb[b] those also at or beyond the candidate's own radius. Returns the number inside. A
+// function of its own taking everything by value, so the pointers and counters stay in
+// registers (byte stores may alias anything reached through a reference).
+template <int D, int W>
+inline unsigned scan_blocks(const Real* xi_in, const Real* const* bx_in, const Real* brad2, std::size_t nb,
+                            std::size_t nbp, Real r2max, std::size_t self, const bool* whole_in, const Box<D>& box,
+                            std::uint8_t* inb, std::uint8_t* exb) {
+  Real xi[D];
+  const Real* bx[D];
+  bool whole[D], any_whole = false;
+  for (int d = 0; d < D; ++d) {
+    xi[d] = xi_in[d];
+    bx[d] = bx_in[d];
+    whole[d] = whole_in[d];
+    any_whole = any_whole || whole[d];
+  }
+  const std::size_t nblk = nbp / W;
+  if (!any_whole) {
+    // common case: straight distances (the padding's overflow to inf compares false)
+    for (std::size_t b = 0; b < nblk; ++b) {
+      unsigned in, far;
+      block_bits<D, W>(xi, bx, brad2, b * W, r2max, in, far);
+      inb[b] = static_cast<std::uint8_t>(in);
+      exb[b] = static_cast<std::uint8_t>(in & far);
+    }
+  } else {
+    for (std::size_t b = 0; b < nblk; ++b) {
+      unsigned in = 0, far = 0;
+      for (int l = 0; l < W; ++l) {
+        const std::size_t m = b * W + static_cast<std::size_t>(l);
+        Real r2 = 0;
+        for (int d = 0; d < D; ++d) {
+          Real dx = xi[d] - bx[d][m];
+          if (whole[d]) dx = box.wrap_dx(d, dx);
+          r2 += dx * dx;
+        }
+        in |= static_cast<unsigned>(r2 < r2max && m < nb) << l;
+        far |= static_cast<unsigned>(r2 >= brad2[m]) << l;
+      }
+      inb[b] = static_cast<std::uint8_t>(in);
+      exb[b] = static_cast<std::uint8_t>(in & far);
+    }
+  }
+  const std::uint8_t keep = static_cast<std::uint8_t>(~(1u << (self % W)));
+  inb[self / W] &= keep;
+  exb[self / W] &= keep;
+  unsigned cnt = 0;
+  std::size_t b = 0;
+  for (; b + 8 <= nblk; b += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, inb + b, 8);
+    cnt += static_cast<unsigned>(__builtin_popcountll(w));
+  }
+  for (; b < nblk; ++b) cnt += static_cast<unsigned>(__builtin_popcount(inb[b]));
+  return cnt;
 }
 
 #if defined(__AVX2__)
@@ -251,15 +312,15 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     rs[k] = rad[cparts[k]];
   });
 
-  // Gather pass over one cell: for each particle i of cell c, calls emit(i, cand, scan), where
-  // scan(take) calls take(m0, in, extra) for every block of W candidates of the cell's buffer
-  // (particle indices cand[m0 .. m0 + W)): bit l of `in` says r_ij < rad_i (j != i) for candidate
-  // m0 + l, bit l of `extra` that it is also at or beyond the candidate's own radius (so i belongs
-  // to E_cand). Candidates of all cells within ceil(max rad in c / cell) are copied with their
-  // periodic image shift into a contiguous buffer, padded to a whole block with far-away points,
-  // so the distance loop needs no wrapping (minimum image is used only in a dimension whose
-  // search range spans the whole periodic box) and compiles to SIMD compares; the bits are then
-  // taken a set bit at a time, so the cost of a list entry is paid only for neighbours.
+  // Gather pass over one cell: for each particle i of cell c, calls emit(i, k, cand, nbp, scan),
+  // where scan(inb, exb) writes a byte per block of W candidates of the cell's buffer (particle
+  // indices cand[b W .. b W + W)) and returns the number inside: bit l of inb[b] says r_ij < rad_i
+  // (j != i) for candidate b W + l, bit l of exb[b] that it is also at or beyond the candidate's
+  // own radius (so i belongs to E_cand). Candidates of all cells within ceil(max rad in c / cell)
+  // are copied with their periodic image shift into a contiguous buffer, padded to a whole block
+  // with far-away points, so the distance loop needs no wrapping (minimum image is used only in a
+  // dimension whose search range spans the whole periodic box) and compiles to SIMD compares; the
+  // bits are kept a byte per block, so the fill pays for a list entry only where there is one.
   constexpr int W = 8;
   struct Span {
     LocalIndex begin, end;
@@ -364,11 +425,9 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
       }
     }
     if (!coords) {  // the candidates' indices only (the fill pass reads the count pass's bits)
-      for (LocalIndex k = cb; k < ce; ++k) emit(cparts[k], k - cb, bj.data(), nbp, [](auto&&) {});
+      for (LocalIndex k = cb; k < ce; ++k) emit(cparts[k], k - cb, bj.data(), nbp, [](std::uint8_t*, std::uint8_t*) { return 0u; });
       return;
     }
-    bool any_whole = false;
-    for (int d = 0; d < D; ++d) any_whole = any_whole || whole[d];
     const Real* bxp[D];
     for (int d = 0; d < D; ++d) bxp[d] = bx[d].data();
     const LocalIndex* bjp = bj.data();
@@ -379,27 +438,8 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
       const std::size_t self = self_base + (k - cb);
       Real xi[D];
       for (int d = 0; d < D; ++d) xi[d] = xs[d][k];
-      emit(i, k - cb, bjp, nbp, [&](auto&& take) {
-        for (std::size_t m0 = 0; m0 < nbp; m0 += W) {
-          unsigned in = 0, far = 0;
-          if (!any_whole) {
-            // common case: straight distances (the padding's overflow to inf compares false)
-            block_bits<D, W>(xi, bxp, brp, m0, r2max, in, far);
-          } else {
-            for (int l = 0; l < W; ++l) {
-              Real r2 = 0;
-              for (int d = 0; d < D; ++d) {
-                Real dx = xi[d] - bxp[d][m0 + l];
-                if (whole[d]) dx = box.wrap_dx(d, dx);
-                r2 += dx * dx;
-              }
-              in |= static_cast<unsigned>(r2 < r2max && m0 + l < nb) << l;
-              far |= static_cast<unsigned>(r2 >= brp[m0 + l]) << l;
-            }
-          }
-          if (self >= m0 && self < m0 + W) in &= ~(1u << (self - m0));
-          take(m0, in, in & far);
-        }
+      emit(i, k - cb, bjp, nbp, [&](std::uint8_t* inb, std::uint8_t* exb) {
+        return scan_blocks<D, W>(xi, bxp, brp, nb, nbp, r2max, self, whole, box, inb, exb);
       });
     }
   };
@@ -415,10 +455,9 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
   LocalIndex* counts = counts_.data();
   std::vector<std::uint64_t> cell_extra(nc + 1, 0);
   std::uint64_t* cex = cell_extra.data();
-  // emit(i, k, cand, nbp, scan) is called once per particle (the k-th of its cell); scan(take)
-  // calls take(m0, inside, extra) for every block of the nbp candidates of the buffer, whose
-  // particle indices are cand[m0 ..]; extra: inside G_i but beyond the candidate's own radius (so
-  // i belongs to E_cand).
+  // emit(i, k, cand, nbp, scan) is called once per particle (the k-th of its cell); scan writes
+  // the inside bits straight into the cell's row and the extra bits (inside G_i but beyond the
+  // candidate's own radius, so i belongs to E_cand) into a scratch row read 8 blocks at a time.
   // The bits of every block are kept per cell (a byte per 8 candidates per particle), so the
   // fill pass rebuilds only the candidates' indices and does no distance again; the (rare)
   // extras are kept per cell as they are found.
@@ -430,14 +469,18 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     gather_cell(c, true, [&](LocalIndex i, std::size_t kl, const LocalIndex* cand, std::size_t nbp, auto&& scan) {
       const std::size_t per = nbp / W;
       if (kl == 0) bits.resize(per * (cstart[c + 1] - cstart[c]));
-      std::uint8_t* pb = bits.data() + kl * per;
-      LocalIndex cnt = 0;
-      scan([&](std::size_t m0, unsigned in, unsigned extra) {
-        cnt += static_cast<LocalIndex>(__builtin_popcount(in));
-        *pb++ = static_cast<std::uint8_t>(in);
-        for (; extra; extra &= extra - 1) ext.push_back({cand[m0 + static_cast<unsigned>(__builtin_ctz(extra))], i});
-      });
-      counts[i] = cnt;
+      thread_local std::vector<std::uint8_t> exb;
+      if (exb.size() < per + 8) exb.resize(per + 64);
+      counts[i] = static_cast<LocalIndex>(scan(bits.data() + kl * per, exb.data()));
+      const std::uint8_t* e = exb.data();
+      for (std::size_t b = 0; b < per; b += 8) {  // the extras are few: skip 8 empty blocks at once
+        std::uint64_t w = 0;
+        std::memcpy(&w, e + b, std::min<std::size_t>(8, per - b));
+        for (; w; w &= w - 1) {
+          const unsigned bit = static_cast<unsigned>(__builtin_ctzll(w));
+          ext.push_back({cand[b * W + bit / 8 * W + bit % 8], i});
+        }
+      }
     });
     cex[c + 1] = ext.size();
   });
