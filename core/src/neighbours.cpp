@@ -11,6 +11,7 @@
 #endif
 #include <sstream>
 #include <tuple>
+#include <utility>
 
 #include "mote/core/parallel.hpp"
 
@@ -79,6 +80,29 @@ inline void block_bits(const Real* xi, const Real* const* bx, const Real* brad2,
 #endif
 }
 
+
+// Stable LSD radix sort of (key, index) pairs by key, a byte at a time, skipping the bytes in
+// which all keys agree (a single phase's group bits, the high bits of a small grid): the cell
+// keys of a step take two or three passes where a comparison sort took log2(n). `tmp` has room
+// for the range; stability keeps equal keys in index order, as the pairs' own order would.
+inline void radix_sort_keys(std::pair<std::uint64_t, LocalIndex>* a, std::pair<std::uint64_t, LocalIndex>* e,
+                            std::pair<std::uint64_t, LocalIndex>* tmp) {
+  const std::size_t n = static_cast<std::size_t>(e - a);
+  if (n < 2) return;
+  std::uint64_t differ = 0;
+  for (std::size_t k = 1; k < n; ++k) differ |= a[k].first ^ a[0].first;
+  auto* src = a;
+  auto* dst = tmp;
+  for (int shift = 0; shift < 64; shift += 8) {
+    if (((differ >> shift) & 0xff) == 0) continue;
+    std::size_t count[257] = {0};
+    for (std::size_t k = 0; k < n; ++k) ++count[((src[k].first >> shift) & 0xff) + 1];
+    for (int b = 0; b < 256; ++b) count[b + 1] += count[b];
+    for (std::size_t k = 0; k < n; ++k) dst[count[(src[k].first >> shift) & 0xff]++] = src[k];
+    std::swap(src, dst);
+  }
+  if (src != a) std::copy(src, src + n, a);
+}
 
 // One particle's pass over a cell's candidate buffer: for block b (candidates b W .. b W + W),
 // inb[b] gets the bits inside r2max (the particle itself, at buffer slot `self`, excluded) and
@@ -257,7 +281,10 @@ std::vector<LocalIndex> NeighbourList<D>::morton_order(const ExecutionSpace& ex,
     ScopedTimer t(ex.profiler(), "neigh::sort");
     const std::size_t ns = static_cast<std::size_t>(std::max(1, std::min(ex.concurrency(), 64)));
     auto edge = [&](std::size_t s) { return keys.begin() + static_cast<std::ptrdiff_t>(n * s / ns); };
-    detail::run_chunks(ex, ns, [&](std::size_t s) { std::sort(edge(s), edge(s + 1)); });
+    std::vector<Key> tmp(n);
+    detail::run_chunks(ex, ns, [&](std::size_t s) {
+      radix_sort_keys(&*edge(s), &*edge(s + 1), tmp.data() + (edge(s) - keys.begin()));
+    });
     for (std::size_t w = 1; w < ns; w *= 2)
       for (std::size_t s = 0; s + w < ns; s += 2 * w)
         std::inplace_merge(edge(s), edge(s + w), edge(std::min(s + 2 * w, ns)));
