@@ -238,6 +238,21 @@ TEST(Transpose8, MatchesSlotBySlotCopy) {
       }
   }
 }
+
+TEST(Transpose8x4, MatchesSlotBySlotCopy) {
+  std::vector<Real> pool(4 * 11 + 3);
+  for (std::size_t i = 0; i < pool.size(); ++i) pool[i] = Real(0.25) + Real(i) * Real(1.5);
+  const int order[8] = {5, 2, 7, 0, 3, 6, 1, 4};  // records out of order, 5 doubles apart, offset 3
+  const Real* rec[8];
+  for (int l = 0; l < 8; ++l) rec[l] = pool.data() + 3 + 5 * order[l];
+  __m512d out[4];
+  transpose8x4(rec, out);
+  for (int s = 0; s < 4; ++s) {
+    alignas(64) Real lanes[8];
+    _mm512_store_pd(lanes, out[s]);
+    for (int l = 0; l < 8; ++l) EXPECT_EQ(lanes[l], rec[l][s]) << "slot " << s << " record " << l;
+  }
+}
 #endif
 
 }  // namespace

@@ -631,6 +631,21 @@ class HydroSolver final : public Solver {
         fn.status = status.data();
         fn.type = types();
         fn.ngas = ngas_;
+#ifdef MOTE_HAVE_TRANSPOSE8
+        if (!fn.type) {  // (x, m) as one record per particle for the AVX-512 gather
+          density_pack_.resize(4 * n);
+          Real* xm = density_pack_.data();
+          const Real* xs[D];
+          for (int d = 0; d < D; ++d) xs[d] = fn.x[d];
+          const Real* ms = fn.m;
+          parallel_for(ex_, "hydro::pack", n, [=](std::size_t a) {
+            for (int d = 0; d < D; ++d) xm[4 * a + d] = xs[d][a];
+            xm[4 * a + D] = ms[a];
+            for (int s = D + 1; s < 4; ++s) xm[4 * a + s] = 0;
+          });
+          fn.xm = xm;
+        }
+#endif
         parallel_for(ex_, "hydro::density", n, fn);
         const std::uint8_t* st = status.data();
         const std::uint8_t worst = parallel_reduce<Max<std::uint8_t>>(
@@ -1217,6 +1232,7 @@ class HydroSolver final : public Solver {
   NeighbourList<D> list_;
   aligned_vector<Real> divv_new_;
   aligned_vector<Real> pack_;  // packed neighbour records of the SIMD force loop
+  aligned_vector<Real> density_pack_;  // (x, m) records of the AVX-512 density gather
   aligned_vector<Real> mhd_pack_;  // and of the MHD terms riding on it
   Real skin_ = Real(0.1);          // the skin of the next list build (adapt_skin)
   long long steps_on_list_ = 0;    // validity checks passed on the current list

@@ -66,6 +66,24 @@ MOTE_INLINE void transpose8_rows(const Real* const rec[8], int nrows, Real* out,
     if (j + 4 < nrows) _mm512_store_pd(out + (j + 4) * ld, _mm512_permutex2var_pd(u[j], hi4, u[j + 4]));
   }
 }
+
+// The four slots of eight 4-slot records (rec[l][0 .. 3], any alignment) as four registers:
+// lane l of out[s] is rec[l][s]. Eight 256-bit loads and eight shuffles, where four hardware
+// gathers would touch four cache lines per record; pure data movement again.
+MOTE_INLINE void transpose8x4(const Real* const rec[8], __m512d out[4]) {
+  __m512d z[4];  // z[l]: record l in the low half, record l + 4 in the high half
+  for (int l = 0; l < 4; ++l)
+    z[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(rec[l])), _mm256_loadu_pd(rec[l + 4]), 1);
+  const __m512d t0 = _mm512_unpacklo_pd(z[0], z[1]);  // r0[0] r1[0] r0[2] r1[2] | r4[0] r5[0] r4[2] r5[2]
+  const __m512d t1 = _mm512_unpackhi_pd(z[0], z[1]);  // the same for slots 1 and 3
+  const __m512d t2 = _mm512_unpacklo_pd(z[2], z[3]);  // r2[0] r3[0] r2[2] r3[2] | r6[0] r7[0] r6[2] r7[2]
+  const __m512d t3 = _mm512_unpackhi_pd(z[2], z[3]);
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  out[0] = _mm512_permutex2var_pd(t0, lo, t2);
+  out[2] = _mm512_permutex2var_pd(t0, hi, t2);
+  out[1] = _mm512_permutex2var_pd(t1, lo, t3);
+  out[3] = _mm512_permutex2var_pd(t1, hi, t3);
+}
 #endif
 
 }  // namespace mote

@@ -32,6 +32,9 @@ struct DensityFunctor {
   std::uint8_t* status;       // 0 converged, 1 list too short (rebuild), 2 no convergence
   const std::int8_t* type = nullptr;  // two-fluid: each phase sums over its own particles only
   LocalIndex ngas = 0;                 // two-fluid: gas ordered first (phase_range), 0: not ordered
+  // optional copy of (x[0 .. D), m) as one 4-slot record per particle (xm + 4 b), read by the
+  // AVX-512 gather eight records at a time; null: the fields are gathered one by one
+  const Real* xm = nullptr;
 
   // rho_a(h) = sum_b m_b W_ab(h) (self term included) and its h-derivative.
   MOTE_INLINE void sums(std::size_t a, Real ha, Real& rsum, Real& dsum) const {
@@ -81,10 +84,12 @@ struct DensityFunctor {
     Real* mb = sc.m.data();
     int k = 0;
 #if defined(__AVX512F__) && !defined(MOTE_USE_FLOAT)
-    // eight neighbours at a time by hardware gathers, with the same operations in the same order
+    // eight neighbours at a time, from the packed records transposed in registers (xm) or by
+    // hardware gathers, with the same operations in the same order
     // as the scalar loop below (minimum image as Box::wrap_dx, r^2 by fused multiply-adds as GCC
     // contracts it), so both give the same bits; the scalar loop takes the tail and two-fluid
     if (!type) {
+      static_assert(D + 1 <= 4, "x and m fill a 4-slot record");
       __m512d xa[D], L[D], halfL[D];
       for (int d = 0; d < D; ++d) {
         xa[d] = _mm512_set1_pd(x[d][a]);
@@ -93,9 +98,18 @@ struct DensityFunctor {
       }
       for (; k + 8 <= nk; k += 8) {
         const __m256i idx = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(nbr + k0 + k));
+        __m512d xb[4];
+        if (xm) {
+          const Real* rec[8];
+          for (int l = 0; l < 8; ++l) rec[l] = xm + 4 * static_cast<std::size_t>(nbr[k0 + k + l]);
+          transpose8x4(rec, xb);
+        } else {
+          for (int d = 0; d < D; ++d) xb[d] = _mm512_i32gather_pd(idx, x[d], 8);
+          xb[D] = _mm512_i32gather_pd(idx, m, 8);
+        }
         __m512d r2 = _mm512_setzero_pd();
         for (int d = 0; d < D; ++d) {
-          __m512d dx = _mm512_sub_pd(xa[d], _mm512_i32gather_pd(idx, x[d], 8));
+          __m512d dx = _mm512_sub_pd(xa[d], xb[d]);
           if (box.periodic[d]) {
             const __mmask8 up = _mm512_cmp_pd_mask(dx, halfL[d], _CMP_GT_OQ);
             const __mmask8 dn = _mm512_cmp_pd_mask(dx, _mm512_sub_pd(_mm512_setzero_pd(), halfL[d]), _CMP_LT_OQ);
@@ -105,7 +119,7 @@ struct DensityFunctor {
           r2 = d == 0 ? _mm512_mul_pd(dx, dx) : _mm512_fmadd_pd(dx, dx, r2);
         }
         _mm512_storeu_pd(rb + k, r2);
-        _mm512_storeu_pd(mb + k, _mm512_i32gather_pd(idx, m, 8));
+        _mm512_storeu_pd(mb + k, xb[D]);
       }
     }
 #endif
