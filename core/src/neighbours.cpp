@@ -7,7 +7,17 @@
 #include <cstring>
 #include <limits>
 #if defined(__AVX__)
+// GCC 12's AVX-512 intrinsics self-initialise dummy operands (GCC bug 105593): silenced for the
+// header's text alone, as in mote/core/simd.hpp
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
 #include <immintrin.h>
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 #endif
 #include <sstream>
 #include <tuple>
@@ -343,8 +353,9 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
   // where scan(inb, exb) writes a byte per block of W candidates of the cell's buffer (particle
   // indices cand[b W .. b W + W)) and returns the number inside: bit l of inb[b] says r_ij < rad_i
   // (j != i) for candidate b W + l, bit l of exb[b] that it is also at or beyond the candidate's
-  // own radius (so i belongs to E_cand). Candidates of all cells within ceil(max rad in c / cell)
-  // are copied with their periodic image shift into a contiguous buffer, padded to a whole block
+  // own radius (so i belongs to E_cand). Candidates of all cells within ceil(max rad in c / cell),
+  // less those out of reach of the cell's particles (below), are copied with their periodic image
+  // shift into a contiguous buffer (their indices also into `kept`), padded to a whole block
   // with far-away points, so the distance loop needs no wrapping (minimum image is used only in a
   // dimension whose search range spans the whole periodic box) and compiles to SIMD compares; the
   // bits are kept a byte per block, so the fill pays for a list entry only where there is one.
@@ -353,7 +364,7 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     LocalIndex begin, end;
     Real shift[D];
   };
-  auto gather_cell = [&](std::size_t c, bool coords, auto&& emit) {
+  auto gather_cell = [&](std::size_t c, std::vector<LocalIndex>& kept, auto&& emit) {
     const LocalIndex cb = cstart[c], ce = cstart[c + 1];
     if (cb == ce) return;
     thread_local std::vector<Span> spans;
@@ -415,46 +426,81 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     if (contiguous)
       std::sort(spans.begin(), spans.end(),
                 [&](const Span& a, const Span& b) { return cparts[a.begin] < cparts[b.begin]; });
-    // the buffer, sized once and filled span by span (straight copies the compiler vectorises)
-    std::size_t nb = 0, self_base = 0;  // self_base: where cell c itself (shift 0, listed once) starts
-    for (const Span& sp : spans) nb += sp.end - sp.begin;
-    const std::size_t nbp = (nb + W - 1) / W * W;
-    if (bj.size() < nbp) {
-      bj.resize(nbp);
-      for (int d = 0; d < D; ++d) bx[d].resize(nbp);
-      brad2.resize(nbp);
+    // The buffer holds only the candidates that can be inside some rad_i of the cell: those
+    // closer than rc to the bounding box of the cell's own particles (in a dimension whose range
+    // spans the whole periodic box, the minimum image is used later: no cut there). Where rc is
+    // below the cell size, this drops the corners of the 3^D cells. The cut keeps a margin of
+    // 1e-9 in r^2 over the rounding of the distance tests; the cell's own particles are always kept.
+    Real blo[D], bhi[D];
+    for (int d = 0; d < D; ++d) {
+      blo[d] = bhi[d] = xs[d][cb];
+      for (LocalIndex k = cb + 1; k < ce; ++k) {
+        blo[d] = xs[d][k] < blo[d] ? xs[d][k] : blo[d];
+        bhi[d] = xs[d][k] > bhi[d] ? xs[d][k] : bhi[d];
+      }
     }
-    {
-      std::size_t pos = 0;
-      for (const Span& sp : spans) {
-        if (sp.begin == cb) self_base = pos;
-        const std::size_t len = sp.end - sp.begin;
-        std::copy(cparts + sp.begin, cparts + sp.end, bj.data() + pos);
-        if (coords) {
+    const Real cut2 = rc * rc * (1 + Real(1e-9));
+    std::size_t nmax = 0, self_base = 0;  // self_base: where cell c itself (shift 0, listed once) starts
+    for (const Span& sp : spans) nmax += sp.end - sp.begin;
+    if (bj.size() < nmax + W) {
+      bj.resize(nmax + W);
+      for (int d = 0; d < D; ++d) bx[d].resize(nmax + W);
+      brad2.resize(nmax + W);
+    }
+    std::size_t nb = 0;
+    for (const Span& sp : spans) {
+      const bool own = sp.begin == cb;
+      if (own) self_base = nb;
+#if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(MOTE_USE_FLOAT)
+      // eight candidates at a time, compacted in registers and stored whole (the rows have W
+      // slots of room past the last candidate); the same operations as the loop below
+      {
+        const __m512d zero = _mm512_setzero_pd(), vcut = _mm512_set1_pd(cut2);
+        for (LocalIndex m = sp.begin; m < sp.end; m += W) {
+          const unsigned left = sp.end - m;
+          const __mmask8 live = static_cast<__mmask8>(left >= 8 ? 0xffu : (1u << left) - 1);
+          __m512d t2 = zero;
+          __m512d q[D];
           for (int d = 0; d < D; ++d) {
-            const Real* src = xs[d].data() + sp.begin;
-            Real* dst = bx[d].data() + pos;
-            const Real sh = sp.shift[d];
-            for (std::size_t m = 0; m < len; ++m) dst[m] = src[m] + sh;
+            q[d] = _mm512_add_pd(_mm512_maskz_loadu_pd(live, xs[d].data() + m), _mm512_set1_pd(sp.shift[d]));
+            const __m512d gap = _mm512_max_pd(_mm512_sub_pd(_mm512_set1_pd(blo[d]), q[d]),
+                                              _mm512_sub_pd(q[d], _mm512_set1_pd(bhi[d])));
+            const __m512d t = whole[d] ? zero : _mm512_max_pd(gap, zero);
+            t2 = _mm512_add_pd(t2, _mm512_mul_pd(t, t));
           }
-          const Real* rsrc = rs.data() + sp.begin;
-          Real* rdst = brad2.data() + pos;
-          for (std::size_t m = 0; m < len; ++m) rdst[m] = rsrc[m] * rsrc[m];
+          const __mmask8 keep = own ? live : static_cast<__mmask8>(live & _mm512_cmp_pd_mask(t2, vcut, _CMP_LT_OQ));
+          for (int d = 0; d < D; ++d) _mm512_storeu_pd(bx[d].data() + nb, _mm512_maskz_compress_pd(keep, q[d]));
+          const __m512d r = _mm512_maskz_loadu_pd(live, rs.data() + m);
+          _mm512_storeu_pd(brad2.data() + nb, _mm512_maskz_compress_pd(keep, _mm512_mul_pd(r, r)));
+          const __m256i j = _mm256_maskz_loadu_epi32(live, cparts + m);
+          _mm256_storeu_si256(reinterpret_cast<__m256i*>(bj.data() + nb), _mm256_maskz_compress_epi32(keep, j));
+          nb += static_cast<std::size_t>(__builtin_popcount(keep));
         }
-        pos += len;
+        continue;
       }
-      for (std::size_t m = nb; m < nbp; ++m) {  // padding: never inside anyone's radius
-        if (coords) {
-          for (int d = 0; d < D; ++d) bx[d][m] = std::numeric_limits<Real>::max();
-          brad2[m] = 0;
+#endif
+      for (LocalIndex m = sp.begin; m < sp.end; ++m) {  // branch-free compaction
+        Real q[D], t2 = 0;
+        for (int d = 0; d < D; ++d) {
+          q[d] = xs[d][m] + sp.shift[d];
+          const Real lo_gap = blo[d] - q[d], hi_gap = q[d] - bhi[d];
+          Real t = lo_gap > hi_gap ? lo_gap : hi_gap;
+          t = (t > 0 && !whole[d]) ? t : Real(0);
+          t2 += t * t;
         }
-        bj[m] = 0;
+        for (int d = 0; d < D; ++d) bx[d][nb] = q[d];
+        brad2[nb] = rs[m] * rs[m];
+        bj[nb] = cparts[m];
+        nb += (own || t2 < cut2) ? 1 : 0;
       }
     }
-    if (!coords) {  // the candidates' indices only (the fill pass reads the count pass's bits)
-      for (LocalIndex k = cb; k < ce; ++k) emit(cparts[k], k - cb, bj.data(), nbp, [](std::uint8_t*, std::uint8_t*) { return 0u; });
-      return;
+    const std::size_t nbp = (nb + W - 1) / W * W;
+    for (std::size_t m = nb; m < nbp; ++m) {  // padding: never inside anyone's radius
+      for (int d = 0; d < D; ++d) bx[d][m] = std::numeric_limits<Real>::max();
+      brad2[m] = 0;
+      bj[m] = 0;
     }
+    kept.assign(bj.begin(), bj.begin() + static_cast<std::ptrdiff_t>(nbp));  // the fill's candidates
     const Real* bxp[D];
     for (int d = 0; d < D; ++d) bxp[d] = bx[d].data();
     const LocalIndex* bjp = bj.data();
@@ -485,15 +531,16 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
   // emit(i, k, cand, nbp, scan) is called once per particle (the k-th of its cell); scan writes
   // the inside bits straight into the cell's row and the extra bits (inside G_i but beyond the
   // candidate's own radius, so i belongs to E_cand) into a scratch row read 8 blocks at a time.
-  // The bits of every block are kept per cell (a byte per 8 candidates per particle), so the
-  // fill pass rebuilds only the candidates' indices and does no distance again; the (rare)
+  // The bits of every block are kept per cell (a byte per 8 candidates per particle) with the
+  // cell's candidate indices, so the fill pass does no search and no distance again; the (rare)
   // extras are kept per cell as they are found.
   std::vector<std::vector<std::uint8_t>> cell_bits(nc);
+  std::vector<std::vector<LocalIndex>> cell_cand(nc);
   std::vector<std::vector<std::pair<LocalIndex, LocalIndex>>> cell_ext(nc);
   parallel_for(ex, "neigh::count", nc, [&](std::size_t c) {
     std::vector<std::uint8_t>& bits = cell_bits[c];
     std::vector<std::pair<LocalIndex, LocalIndex>>& ext = cell_ext[c];
-    gather_cell(c, true, [&](LocalIndex i, std::size_t kl, const LocalIndex* cand, std::size_t nbp, auto&& scan) {
+    gather_cell(c, cell_cand[c], [&](LocalIndex i, std::size_t kl, const LocalIndex* cand, std::size_t nbp, auto&& scan) {
       const std::size_t per = nbp / W;
       if (kl == 0) bits.resize(per * (cstart[c + 1] - cstart[c]));
       thread_local std::vector<std::uint8_t> exb;
@@ -552,7 +599,11 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
   parallel_for(ex, "neigh::fill", nc, [&](std::size_t c) {
     thread_local std::vector<LocalIndex> row;
     const std::uint8_t* bits = cell_bits[c].data();
-    gather_cell(c, false, [&](LocalIndex i, std::size_t kl, const LocalIndex* cand, std::size_t nbp, auto&&) {
+    const LocalIndex* cand = cell_cand[c].data();
+    const std::size_t nbp = cell_cand[c].size();
+    for (LocalIndex kc = cstart[c]; kc < cstart[c + 1]; ++kc) {
+      const LocalIndex i = cparts[kc];
+      const std::size_t kl = kc - cstart[c];
       const std::uint8_t* pb = bits + kl * (nbp / W);  // this particle's bits, block by block
       const std::size_t cnt = go[i + 1] - go[i];
       if (row.size() < cnt + W) row.resize(cnt + W + 256);
@@ -579,7 +630,7 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
       if (e == ee) {
         std::copy(g, g + cnt, w);
         counts[i] = static_cast<LocalIndex>(cnt);
-        return;
+        continue;
       }
       const LocalIndex* ge = g + cnt;
       LocalIndex* w0 = w;
@@ -593,8 +644,9 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
       }
       counts[i] = static_cast<LocalIndex>(w - w0);
       if (w - w0 != static_cast<std::ptrdiff_t>(off[i + 1] - off[i])) holes.store(true, std::memory_order_relaxed);
-    });
+    }
     std::vector<std::uint8_t>().swap(cell_bits[c]);
+    std::vector<LocalIndex>().swap(cell_cand[c]);
   });
   if (holes.load()) {
     ScopedTimer t(ex.profiler(), "neigh::merge");
