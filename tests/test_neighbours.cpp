@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <random>
 #include <set>
+#include <tuple>
 #include <vector>
 
 #include "harness.hpp"
@@ -16,6 +18,12 @@ namespace mote {
 namespace {
 
 class NeighbourTest : public test::EverySpace {
+ public:
+  template <int D>
+  void check_list(const test::Positions<D>& p, const std::vector<Real>& rad, const Box<D>& box) {
+    check<D>(p, rad, box);
+  }
+
  protected:
   // Builds the list on `ex` and checks it against brute force and against the serial space's list.
   template <int D>
@@ -283,6 +291,69 @@ TEST_P(NeighbourTest, TinySets) {
     list.build(ex, xp.data(), rad.data(), n, box);
     ASSERT_EQ(list.size(), n);
     EXPECT_EQ(list.total(), n == 1 ? 0u : 2u);
+  }
+}
+
+// The solver's case: particles in Morton order (each cell a contiguous index range, so every list
+// comes out sorted without a sort) with radii differing by up to 1.9x, so the cells are sized by
+// the largest radius and most cells' candidates are cut to the reach of their own particles.
+template <int D>
+void check_morton_ordered(NeighbourTest& t, const ExecutionSpace& ex, const Box<D>& box, std::size_t n,
+                          std::uint64_t seed, double rlo, double rhi) {
+  const auto p0 = test::random_positions<D>(n, box, seed);
+  std::mt19937_64 rng(seed + 1);
+  std::vector<Real> rad0(n);
+  for (auto& v : rad0) v = test::uniform(rng, rlo, rhi);
+  const auto x0 = p0.ptrs();
+  const CellGrid<D> g = NeighbourList<D>::make_grid(ex, x0.data(), rad0.data(), n, box);
+  const auto order = NeighbourList<D>::morton_order(ex, x0.data(), n, g);
+  test::Positions<D> p;
+  p.resize(n);
+  std::vector<Real> rad(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    for (int d = 0; d < D; ++d) p.x[d][k] = p0.x[d][order[k]];
+    rad[k] = rad0[order[k]];
+  }
+  t.check_list<D>(p, rad, box);
+  NeighbourList<D> list;
+  const auto xp = p.ptrs();
+  list.build(ex, xp.data(), rad.data(), n, box);
+  for (std::size_t i = 0; i < n; ++i)
+    EXPECT_TRUE(std::is_sorted(list.indices() + list.offsets()[i], list.indices() + list.offsets()[i + 1]))
+        << "list of particle " << i << " not in index order";
+}
+
+TEST_P(NeighbourTest, MortonOrderedWithVariedRadii) {
+  check_morton_ordered<3>(*this, ex, test::cube_box<3>(1.0, true), 3000, 111, 0.05, 0.095);
+  check_morton_ordered<3>(*this, ex, test::cube_box<3>(1.0, false), 2000, 112, 0.04, 0.075);
+  check_morton_ordered<2>(*this, ex, test::cube_box<2>(1.0, true), 1500, 113, 0.03, 0.057);
+  check_morton_ordered<1>(*this, ex, test::cube_box<1>(1.0, true), 400, 114, 0.01, 0.019);
+  // few cells per periodic dimension: the minimum image, no cut in that dimension
+  check_morton_ordered<3>(*this, ex, test::cube_box<3>(1.0, true), 800, 115, 0.2, 0.3);
+}
+
+// The radix-sorted order is the comparison sort's: ascending (group, cell key), ties in index
+// order, with and without groups (two-fluid: gas 1, dust 7).
+TEST_P(NeighbourTest, MortonOrderIsTheSortedKeyOrder) {
+  const Box<3> box = test::cube_box<3>(1.0, true);
+  const std::size_t n = 5000;
+  const auto p = test::random_positions<3>(n, box, 121);
+  const std::vector<Real> rad(n, Real(0.03));
+  const auto xp = p.ptrs();
+  const CellGrid<3> g = NeighbourList<3>::make_grid(ex, xp.data(), rad.data(), n, box);
+  std::vector<std::int8_t> group(n);
+  for (std::size_t i = 0; i < n; ++i) group[i] = (i % 3 == 0) ? 7 : 1;
+  for (const std::int8_t* gr : {static_cast<const std::int8_t*>(nullptr), static_cast<const std::int8_t*>(group.data())}) {
+    std::vector<std::tuple<int, std::uint64_t, LocalIndex>> ref(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      int c[3];
+      for (int d = 0; d < 3; ++d) c[d] = g.coord(d, p.x[d][i]);
+      ref[i] = {gr ? gr[i] : 0, morton_key<3>(c), static_cast<LocalIndex>(i)};
+    }
+    std::sort(ref.begin(), ref.end());
+    const auto order = NeighbourList<3>::morton_order(ex, xp.data(), n, g, gr);
+    ASSERT_EQ(order.size(), n);
+    for (std::size_t k = 0; k < n; ++k) ASSERT_EQ(order[k], std::get<2>(ref[k])) << "position " << k;
   }
 }
 
