@@ -218,39 +218,43 @@ TEST(KernelChoice, NamesParseAndVisit) {
 
 
 #if defined(MOTE_HAVE_TRANSPOSE8)
-// The record transpose of the AVX-512 pair loops against slot-by-slot copies: every slot count
+// Eight records out of order, `stride` doubles apart from `offset` into a pool of distinct values
+// (so unaligned, and no slot equals another).
+struct ScatteredRecords {
+  std::vector<Real> pool;
+  const Real* rec[8];
+  ScatteredRecords(int stride, int offset) : pool(static_cast<std::size_t>(8 * stride + offset + 8)) {
+    for (std::size_t i = 0; i < pool.size(); ++i) pool[i] = Real(0.5) + Real(i) * Real(1.25);
+    const int order[8] = {3, 0, 7, 1, 6, 2, 5, 4};
+    for (int l = 0; l < 8; ++l) rec[l] = pool.data() + offset + stride * order[l];
+  }
+};
+
+// The record transposes of the AVX-512 pair loops against slot-by-slot copies: every slot count
 // 1..8, records at unaligned addresses, rows of a padded buffer; exact (pure data movement).
 TEST(Transpose8, MatchesSlotBySlotCopy) {
-  std::vector<Real> pool(8 * 13 + 5);
-  for (std::size_t i = 0; i < pool.size(); ++i) pool[i] = Real(0.5) + Real(i) * Real(1.25);
-  const int order[8] = {3, 0, 7, 1, 6, 2, 5, 4};  // records out of order, 13 doubles apart, offset 1
-  const Real* rec[8];
-  for (int l = 0; l < 8; ++l) rec[l] = pool.data() + 1 + 13 * order[l];
+  const ScatteredRecords r(13, 1);
   for (int nrows = 1; nrows <= 8; ++nrows) {
     constexpr std::size_t ld = 24;
     alignas(64) Real out[8 * ld];
     for (Real& o : out) o = Real(-1);
-    transpose8_rows(rec, nrows, out, ld);
+    transpose8_rows(r.rec, nrows, out, ld);
     for (int j = 0; j < 8; ++j)
       for (int l = 0; l < 8; ++l) {
-        const Real want = j < nrows ? rec[l][j] : Real(-1);  // rows past nrows untouched
+        const Real want = j < nrows ? r.rec[l][j] : Real(-1);  // rows past nrows untouched
         EXPECT_EQ(out[j * ld + l], want) << "nrows " << nrows << " slot " << j << " record " << l;
       }
   }
 }
 
-TEST(Transpose8x4, MatchesSlotBySlotCopy) {
-  std::vector<Real> pool(4 * 11 + 3);
-  for (std::size_t i = 0; i < pool.size(); ++i) pool[i] = Real(0.25) + Real(i) * Real(1.5);
-  const int order[8] = {5, 2, 7, 0, 3, 6, 1, 4};  // records out of order, 5 doubles apart, offset 3
-  const Real* rec[8];
-  for (int l = 0; l < 8; ++l) rec[l] = pool.data() + 3 + 5 * order[l];
+TEST(Transpose8x4, MatchesSlotBySlotCopy) {  // the density's (x, m) records
+  const ScatteredRecords r(5, 3);
   __m512d out[4];
-  transpose8x4(rec, out);
+  transpose8x4(r.rec, out);
   for (int s = 0; s < 4; ++s) {
     alignas(64) Real lanes[8];
     _mm512_store_pd(lanes, out[s]);
-    for (int l = 0; l < 8; ++l) EXPECT_EQ(lanes[l], rec[l][s]) << "slot " << s << " record " << l;
+    for (int l = 0; l < 8; ++l) EXPECT_EQ(lanes[l], r.rec[l][s]) << "slot " << s << " record " << l;
   }
 }
 #endif
