@@ -369,7 +369,6 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     if (cb == ce) return;
     thread_local std::vector<Span> spans;
     thread_local std::vector<Real> bx[3];
-    thread_local std::vector<LocalIndex> bj;
     thread_local std::vector<Real> brad2;  // candidates' own squared radii
     Real rc = 0;
     for (LocalIndex k = cb; k < ce; ++k) rc = rs[k] > rc ? rs[k] : rc;
@@ -442,8 +441,9 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     const Real cut2 = rc * rc * (1 + Real(1e-9));
     std::size_t nmax = 0, self_base = 0;  // self_base: where cell c itself (shift 0, listed once) starts
     for (const Span& sp : spans) nmax += sp.end - sp.begin;
-    if (bj.size() < nmax + W) {
-      bj.resize(nmax + W);
+    kept.resize(nmax + W);  // the candidates' indices, written straight into the fill's copy
+    LocalIndex* bj = kept.data();
+    if (brad2.size() < nmax + W) {
       for (int d = 0; d < D; ++d) bx[d].resize(nmax + W);
       brad2.resize(nmax + W);
     }
@@ -473,7 +473,7 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
           const __m512d r = _mm512_maskz_loadu_pd(live, rs.data() + m);
           _mm512_storeu_pd(brad2.data() + nb, _mm512_maskz_compress_pd(keep, _mm512_mul_pd(r, r)));
           const __m256i j = _mm256_maskz_loadu_epi32(live, cparts + m);
-          _mm256_storeu_si256(reinterpret_cast<__m256i*>(bj.data() + nb), _mm256_maskz_compress_epi32(keep, j));
+          _mm256_storeu_si256(reinterpret_cast<__m256i*>(bj + nb), _mm256_maskz_compress_epi32(keep, j));
           nb += static_cast<std::size_t>(__builtin_popcount(keep));
         }
         continue;
@@ -500,10 +500,9 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
       brad2[m] = 0;
       bj[m] = 0;
     }
-    kept.assign(bj.begin(), bj.begin() + static_cast<std::ptrdiff_t>(nbp));  // the fill's candidates
+    kept.resize(nbp);  // shrinks in place: bj stays valid
     const Real* bxp[D];
     for (int d = 0; d < D; ++d) bxp[d] = bx[d].data();
-    const LocalIndex* bjp = bj.data();
     const Real* brp = brad2.data();
     for (LocalIndex k = cb; k < ce; ++k) {
       const LocalIndex i = cparts[k];
@@ -511,7 +510,7 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
       const std::size_t self = self_base + (k - cb);
       Real xi[D];
       for (int d = 0; d < D; ++d) xi[d] = xs[d][k];
-      emit(i, k - cb, bjp, nbp, [&](std::uint8_t* inb, std::uint8_t* exb) {
+      emit(i, k - cb, bj, nbp, [&](std::uint8_t* inb, std::uint8_t* exb) {
         return scan_blocks<D, W>(xi, bxp, brp, nb, nbp, r2max, self, whole, box, inb, exb);
       });
     }
