@@ -73,7 +73,9 @@ app::AppSpec dustywave_spec() {
       for (std::size_t i = first; i < ps.size(); ++i) {
         Real& x = ps.data(f.x, 0)[i];
         const double x0 = x;
-        x = static_cast<Real>(x0 + A / k * std::cos(k * x0));
+        double xp = x0 + A / k * std::cos(k * x0);
+        xp -= std::floor(xp);  // into the periodic box [0, 1): A / k moves the last particles past 1
+        x = static_cast<Real>(xp);
         ps.data(f.v, 0)[i] = static_cast<Real>(A * std::sin(k * x));
       }
     };
