@@ -1,8 +1,10 @@
 // The whole step on the device (backend cuda, physics/src/device_solver.cpp) against the CPU
-// (serial): Sod (1D hydro), the dusty wave with the full one fluid (1D) and the Orszag-Tang vortex
-// (2D MHD) set up from their scenes, one step (and a few), every restart and output field compared
+// (serial): Sod (1D hydro), the dusty wave with the full one fluid and with terminal-velocity dust
+// (1D), the dust diffusion blob (3D, terminal velocity), the Orszag-Tang vortex (2D MHD, ideal and
+// Ohmic) and the non-ideal standing Alfven wave (1.5D: Ohmic, Hall, ambipolar super-time-stepped)
+// set up from their scenes, one step (and a few), every restart and output field compared
 // particle by particle (matched by id, as the rebuild reorders both) to 1e-12 of the field's
-// largest magnitude (double). Label device: skipped, with the runtime's reason, where no GPU is
+// largest magnitude over its components (double; looser where a test says why). Label device: skipped, with the runtime's reason, where no GPU is
 // usable; the refusals of scenes the device step does not cover run in a device build everywhere.
 #include <algorithm>
 #include <cmath>
@@ -34,12 +36,13 @@ double max_difference(Solver& cpu, Solver& gpu, std::string& worst) {
     const FieldRef f = a.handle(static_cast<int>(k));
     const FieldInfo& info = a.info(f);
     if (!info.output && !info.restart) continue;
+    double scale = 0;  // over every component: a component zero but for rounding (B_x in 1.5D) is not scaled alone
+    for (int c = 0; c < f.ncomp; ++c)
+      for (std::size_t i = 0; i < n; ++i) scale = std::max(scale, std::fabs(double(a.data(f, c)[i])));
+    if (scale == 0) scale = 1;
     for (int c = 0; c < f.ncomp; ++c) {
       const Real* pa = a.data(f, c);
       const Real* pb = b.data(f, c);
-      double scale = 0;
-      for (std::size_t i = 0; i < n; ++i) scale = std::max(scale, std::fabs(double(pa[i])));
-      if (scale == 0) scale = 1;
       for (std::size_t i = 0; i < n; ++i) {
         EXPECT_EQ(a.id[ia[i]], b.id[ib[i]]);
         const double d = std::fabs(double(pa[ia[i]]) - double(pb[ib[i]])) / scale;
@@ -61,6 +64,8 @@ void expect_same_steps(const app::AppSpec& spec, std::vector<std::string> overri
   ASSERT_EQ(gpu.solver->nsteps(), steps);
   EXPECT_NEAR(gpu.solver->time(), cpu.solver->time(), tol * cpu.solver->time());
   EXPECT_NEAR(gpu.solver->dt(), cpu.solver->dt(), tol * cpu.solver->dt());
+  EXPECT_EQ(gpu.solver->nderivs(), cpu.solver->nderivs());
+  EXPECT_EQ(gpu.solver->sts_substeps(), cpu.solver->sts_substeps());
   std::string worst;
   const double d = max_difference(*cpu.solver, *gpu.solver, worst);
   std::printf("%s, %d step(s): largest difference %.3g (%s)\n", spec.name.c_str(), steps, d, worst.c_str());
@@ -82,6 +87,60 @@ TEST(DeviceStep, DustyWaveOneFluidOneStepMatchesTheCpu) {
 TEST(DeviceStep, OrszagTangOneStepMatchesTheCpu) {
   MOTE_REQUIRE_DEVICE();
   expect_same_steps(problems::orszagtang_spec(), {"setup.nx=32"}, 1, 1e-12);
+}
+
+// Terminal-velocity dust: the moving dusty wave (1D, s = sqrt(eps rho) and eps) and the dust
+// diffusion blob (3D, particles fixed, where the diffusion step sets dt), with the validity counts.
+void expect_same_validity(const app::AppSpec& spec, std::vector<std::string> overrides, int steps) {
+  overrides.push_back("run.nmax=" + std::to_string(steps));
+  auto cpu = app::run_in_memory(spec, overrides, ExecutionSpace::serial());
+  auto gpu = app::run_in_memory(spec, overrides, ExecutionSpace::create(Backend::Cuda, 1));
+  const DustValidity &vc = cpu.solver->dust_validity(), &vg = gpu.solver->dust_validity();
+  EXPECT_EQ(vg.steps_diffusion_limited, vc.steps_diffusion_limited);
+  EXPECT_EQ(vg.steps_ts_above_dt, vc.steps_ts_above_dt);
+  EXPECT_EQ(vg.particles_ts_above_dt, vc.particles_ts_above_dt);
+  EXPECT_NEAR(vg.max_ts_over_dt, vc.max_ts_over_dt, 1e-12 * vc.max_ts_over_dt);
+}
+
+TEST(DeviceStep, DustyWaveTerminalVelocityMatchesTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  // amplitude 0.01 (A/k = 0.0016: the set-up keeps every particle in the box): the host's SIMD pair
+  // loop and the device's scalar one round differently, and the wave's accelerations are a small
+  // remainder of O(1) pressure terms, so 1e-11 after one step (1.6e-12 measured)
+  for (const char* var : {"dust.variable=sqrt_rho_eps", "dust.variable=eps"}) {
+    expect_same_steps(problems::dustywave_spec(), {"dust.method=tva", "dust.K=1000", "setup.amplitude=0.01", var}, 1, 1e-11);
+    expect_same_steps(problems::dustywave_spec(), {"dust.method=tva", "dust.K=1000", "setup.amplitude=0.01", var}, 5, 1e-9);
+  }
+  // t_s above the step: counted alike (K = 10 gives t_s = 0.05, above dt)
+  expect_same_validity(problems::dustywave_spec(), {"dust.method=tva", "dust.K=10"}, 3);
+}
+
+TEST(DeviceStep, DustyDiffuseTerminalVelocityMatchesTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  expect_same_steps(problems::dustydiffuse_spec(), {"setup.nx=12", "kernel.type=M4"}, 1, 1e-12);
+  expect_same_steps(problems::dustydiffuse_spec(), {"setup.nx=12", "kernel.type=M4", "dust.variable=eps"}, 1, 1e-12);
+  expect_same_validity(problems::dustydiffuse_spec(), {"setup.nx=12", "kernel.type=M4"}, 3);
+}
+
+// Non-ideal MHD: the standing Alfven wave (1.5D) damped by Ohmic resistivity (explicit), with the
+// Hall term, and damped by strong-coupling ambipolar diffusion super-time-stepped (6 substeps in 3
+// steps); the Orszag-Tang vortex (2D) with Ohmic resistivity.
+TEST(DeviceStep, NonIdealMhdMatchesTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  // the wave's longitudinal motion (div v, a_x) is second order in the amplitude, a remainder of
+  // the magnetic and gas pressures: 1e-9 for the different roundings of the host's SIMD and the
+  // device's scalar loops (measured at amplitude 0.05: Ohmic 9.9e-12, Hall 2.1e-10, ambipolar
+  // 2.6e-11; at the default amplitude 1e-3 the ideal wave already differs by 1.3e-7)
+  const app::AppSpec wave = problems::mhdwave_spec();
+  const std::vector<std::string> base = {"setup.nx=64", "kernel.type=M4", "setup.amplitude=0.05"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.begin(), base.begin(), base.end());
+    return extra;
+  };
+  expect_same_steps(wave, with({"mhd.eta_ohm=0.01"}), 3, 1e-9);
+  expect_same_steps(wave, with({"mhd.eta_hall=0.01"}), 3, 1e-9);
+  expect_same_steps(wave, with({"mhd.gamma_ad=50", "mhd.rho_ion=1", "mhd.sts=true"}), 3, 1e-9);
+  expect_same_steps(problems::orszagtang_spec(), {"setup.nx=32", "mhd.eta_ohm=0.001"}, 1, 1e-12);
 }
 
 // A few steps (list kept, h iterated from the predicted h, switches integrated): rounding grows,

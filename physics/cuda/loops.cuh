@@ -21,7 +21,11 @@
   MOTE_DEVICE_LOOP(HydroForceFunctor<D, M4Kernel, DustTerms::None>) \
   MOTE_DEVICE_LOOP(HydroForceFunctor<D, M4Kernel, DustTerms::Full>) \
   MOTE_DEVICE_LOOP(HydroForceFunctor<D, M4Kernel, DustTerms::HeavyFluid>) \
+  MOTE_DEVICE_LOOP(HydroForceFunctor<D, M4Kernel, DustTerms::DiffuseEps>) \
+  MOTE_DEVICE_LOOP(HydroForceFunctor<D, M4Kernel, DustTerms::DiffuseSqrt>) \
   MOTE_DEVICE_LOOP(MhdForceFunctor<D, M4Kernel>)                    \
+  MOTE_DEVICE_LOOP(CurlBFunctor<D, M4Kernel>)                       \
+  MOTE_DEVICE_LOOP(NonIdealFunctor<D, M4Kernel>)                    \
   MOTE_DEVICE_LOOP(loops::Drift<D>)                                 \
   MOTE_DEVICE_LOOP(loops::StoppingTime<D>)                          \
   MOTE_DEVICE_LOOP(loops::ExternalForce<D>)                         \

@@ -11,9 +11,11 @@
 // particles(), diagnostics(), check_finite() (snapshots and logs). Until the upload (initialise(),
 // or the first step after a restart) the host particle set is the state; after it, the device's.
 //
-// What the device step covers: kernel M4; dust none, one_fluid (full) and heavy; ideal MHD with
-// cleaning and resistivity; external forces. Other scenes are refused at construction with the
-// reason (two-fluid and terminal-velocity dust, non-ideal MHD, accretion).
+// What the device step covers: kernel M4; dust none, one_fluid (full), tva (terminal velocity,
+// either variable, with its diffusion step and validity counts) and heavy; ideal MHD with
+// cleaning and resistivity, and the non-ideal terms (Ohmic, Hall, ambipolar; the parabolic ones
+// explicit or super-time-stepped); external forces. Other scenes are refused at construction with
+// the reason (two-fluid dust, accretion).
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -46,10 +48,12 @@ std::string device_refusal(const SolverConfig& c) {
   switch (c.dust.method) {
     case DustMethod::None:
     case DustMethod::OneFluid:
+    case DustMethod::TerminalVelocity:
     case DustMethod::HeavyFluid: break;
-    default: return std::string("dust.method = ") + dust_method_name(c.dust.method) + " (the device runs none, one_fluid and heavy)";
+    default:
+      return std::string("dust.method = ") + dust_method_name(c.dust.method) +
+             " (the device runs none, one_fluid, tva and heavy)";
   }
-  if (c.mhd.enabled && c.mhd.nonideal()) return "non-ideal MHD (the device runs ideal MHD)";
   if (c.external.point_mass && c.external.accretion_radius > 0) return "external.accretion_radius > 0";
   return "";
 }
@@ -93,7 +97,9 @@ class DeviceSolver final : public Solver {
     host_->initialise();
     dt_next_ = host_->dt();
     nderivs_ = host_->nderivs();
+    sts_substeps_ = host_->sts_substeps();
     nrebuilds_ = host_->nrebuilds();
+    validity_ = host_->dust_validity();  // the set-up's first step, counted there
     upload();
   }
 
@@ -120,9 +126,11 @@ class DeviceSolver final : public Solver {
     copy_predictor(hdt);
     derivs(dt);
     kick(hdt);
+    if (cfg_.mhd.enabled && cfg_.mhd.sts && cfg_.mhd.parabolic()) super_time_step(dt);  // operator split
     time_ += dt;
     ++nsteps_;
     dt_next_ = timestep();
+    check_dust_validity(dt_next_);
     host_current_ = false;
   }
 
@@ -178,6 +186,7 @@ class DeviceSolver final : public Solver {
       alpha_new_ = device::Array<Real>(n);
       rfac_ = device::Array<Real>(n);
       hinv_ = device::Array<Real>(n);
+      if (cfg_.mhd.sts && cfg_.mhd.parabolic()) sts_d_ = device::Array<Real>(4 * n);
     }
     skin_ = cfg_.hydro.skin;
     rebuild_next_ = true;
@@ -478,6 +487,80 @@ class DeviceSolver final : public Solver {
     launch("mhd::force", fn);
     // the switch of the next evaluation (read by every pair of this one, so written after it)
     launch("mhd::force", loops::Copy{dp(F().alphaB), alpha_new_.data()});
+    // non-ideal terms from J = curl B, which the MHD loop has just written (as the host: Hall
+    // always, Ohmic and ambipolar here unless they are super-time-stepped)
+    if (cfg_.mhd.nonideal()) {
+      nonideal_coefficients(F().Bpred);
+      Real* dB[3] = {dp(F().dB, 0), dp(F().dB, 1), dp(F().dB, 2)};
+      nonideal_rates(F().Bpred, !cfg_.mhd.sts, true, dB, dp_or_null(F().dudt), false);
+    }
+  }
+
+  void nonideal_coefficients(FieldRef Bf) {
+    launch("mhd::eta", loops::NonIdealCoefficients{cfg_.mhd,
+                                                   {dp(Bf, 0), dp(Bf, 1), dp(Bf, 2)},
+                                                   dp(F().rho),
+                                                   {dp(F().etaO), dp(F().etaH), dp(F().etaA)}});
+  }
+  void nonideal_rates(FieldRef Bf, bool ohm_ad, bool hall, Real* const dB[3], Real* dudt, bool assign) {
+    NonIdealFunctor<D, Kern> fn;
+    for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
+    for (int i = 0; i < 3; ++i) {
+      fn.B[i] = dp(Bf, i);
+      fn.J[i] = dp(F().curlB, i);
+      fn.dB[i] = dB[i];
+    }
+    fn.eta[0] = dp(F().etaO);
+    fn.eta[1] = dp(F().etaH);
+    fn.eta[2] = dp(F().etaA);
+    fn.ohm_ad = ohm_ad;
+    fn.hall = hall;
+    pair_inputs(fn);
+    fn.dudt = dudt;
+    fn.assign = assign;
+    launch("mhd::nonideal", fn);
+  }
+  loops::NonIdealStep nonideal_step(bool hall, bool parabolic) const {
+    return {dp(F().h), {dp(F().etaO), dp(F().etaH), dp(F().etaA)}, double(cfg_.mhd.c_nonideal), hall, parabolic,
+            scratch_.data()};
+  }
+
+  // Super-time-stepping of the Ohmic and ambipolar terms over dt, substep for substep the host's
+  // (hydro_solver.cpp, super_time_step): the substep count and lengths from the explicit
+  // parabolic step, then per substep eta, J and -curl E of the current field at fixed positions.
+  void super_time_step(double dt) {
+    nonideal_coefficients(F().B);
+    const double dtp = reduce("mhd::timestep", nonideal_step(false, true), false);
+    const double nu = cfg_.mhd.sts_nu, snu = std::sqrt(nu);
+    auto total = [&](int N) {
+      const double a = std::pow(1 + snu, 2 * N), b = std::pow(1 - snu, 2 * N);
+      return dtp * N / (2 * snu) * (a - b) / (a + b);
+    };
+    int N = 1;
+    while (total(N) < dt && N < 1000) ++N;
+    const double scale = dt / total(N);
+    Real* dB[3] = {sts_d_.data(), sts_d_.data() + n(), sts_d_.data() + 2 * n()};
+    Real* du = F().u.valid() ? sts_d_.data() + 3 * n() : nullptr;
+    const double pi = 3.141592653589793;
+    for (int j = 1; j <= N; ++j) {
+      const double tau = N == 1 ? dt : dtp * scale / ((nu - 1) * std::cos((2 * j - 1) * pi / (2 * N)) + nu + 1);
+      if (j > 1) nonideal_coefficients(F().B);
+      {
+        CurlBFunctor<D, Kern> fn;
+        for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
+        for (int i = 0; i < 3; ++i) {
+          fn.B[i] = dp(F().B, i);
+          fn.J[i] = dp(F().curlB, i);
+        }
+        pair_inputs(fn);
+        launch("mhd::current", fn);
+      }
+      nonideal_rates(F().B, true, false, dB, du, true);
+      const Real t = Real(tau);
+      for (int c = 0; c < 3; ++c) launch("mhd::sts", loops::Axpy{dp(F().B, c), dB[c], t});
+      if (du) launch("mhd::sts", loops::Axpy{dp(F().u), du, t});
+      ++sts_substeps_;
+    }
   }
 
   void force() {
@@ -485,6 +568,10 @@ class DeviceSolver final : public Solver {
     switch (cfg_.dust.method) {
       case DustMethod::OneFluid: force_loop<DustTerms::Full>(); break;
       case DustMethod::HeavyFluid: force_loop<DustTerms::HeavyFluid>(); break;
+      case DustMethod::TerminalVelocity:
+        if (cfg_.dust.sqrt_rho_eps) force_loop<DustTerms::DiffuseSqrt>();
+        else force_loop<DustTerms::DiffuseEps>();
+        break;
       default: force_loop<DustTerms::None>(); break;
     }
     if (cfg_.mhd.enabled) mhd_loop();
@@ -509,13 +596,37 @@ class DeviceSolver final : public Solver {
     sl.ch = cfg_.mhd.enabled && cfg_.mhd.cleaning ? double(ch_) : 0.0;
     sl.fixed = cfg_.fixed_particles;
     sl.out = scratch_.data();
-    const double dt = reduce("step::timestep", sl, false);
+    double dt = reduce("step::timestep", sl, false);
+    if (cfg_.mhd.enabled && cfg_.mhd.nonideal()) {  // Hall always; Ohmic and ambipolar unless super-time-stepped
+      dt = std::min(dt, reduce("mhd::timestep", nonideal_step(true, !cfg_.mhd.sts), false));  // eta of the last evaluation
+    }
+    if (cfg_.dust.diffuses()) {  // as the host (hydro_solver.cpp, timestep_raw)
+      const loops::DiffusionStep ds{dp(F().h), dp(F().eps), dp(F().tstop), dp(F().cs), double(cfg_.dust.c_diff),
+                                    scratch_.data()};
+      const double dtd = reduce("dust::timestep", ds, false);
+      if (dtd < dt) ++validity_.steps_diffusion_limited;
+      dt = std::min(dt, dtd);
+    }
     if (!(dt > 0) || !std::isfinite(dt)) {
       std::ostringstream os;
       os << "time step collapsed to " << dt << " at t = " << time_ << " (step " << nsteps_ << ", device)";
       throw NonFiniteError(os.str());
     }
     return dt;
+  }
+
+  // Where the terminal-velocity approximation is used with t_s above the step (as the host's
+  // check_dust_validity): the largest t_s / dt, and the steps and particles where t_s > dt.
+  void check_dust_validity(double dt) {
+    if (!cfg_.dust.diffuses()) return;
+    const double tsmax = reduce("dust::validity", loops::StoppingTimeOverStep{dp(F().tstop), dt, false, scratch_.data()}, true);
+    validity_.max_ts_over_dt = std::max(validity_.max_ts_over_dt, tsmax / dt);
+    if (tsmax > dt) {
+      ++validity_.steps_ts_above_dt;
+      device::parallel_for(n(), loops::StoppingTimeOverStep{dp(F().tstop), dt, true, scratch_.data()});
+      validity_.particles_ts_above_dt = static_cast<long long>(device::reduce_sum(scratch_.data(), n()));
+      if (validity_.time_first_violation < 0) validity_.time_first_violation = time_;
+    }
   }
 
   ExecutionSpace ex_;
@@ -527,6 +638,7 @@ class DeviceSolver final : public Solver {
   mutable device::Array<double> scratch_;  // per-particle values to reduce
   device::Array<std::uint8_t> status_;
   device::Array<Real> divv_new_, alpha_new_, rfac_, hinv_;
+  device::Array<Real> sts_d_;  // super-time-stepping: the substep's dB (3 n) and du/dt (n)
   Real ch_ = 0;
   Real skin_ = Real(0.1);
   long long steps_on_list_ = 0;

@@ -993,16 +993,11 @@ class HydroSolver final : public Solver {
   // eta_A = |B|^2 / (gamma_AD rho_i rho)
   void nonideal_coefficients(FieldRef Bf) {
     const std::size_t n = ps_.size();
-    const Real* B[3] = {ps_.data(Bf, 0), ps_.data(Bf, 1), ps_.data(Bf, 2)};
-    const Real* rho = ps_.data(f_.rho);
-    Real *eo = ps_.data(f_.etaO), *eh = ps_.data(f_.etaH), *ea = ps_.data(f_.etaA);
-    const MhdParams p = mhd_;
-    parallel_for(ex_, "mhd::eta", n, [=](std::size_t i) {
-      eo[i] = p.eta_ohm;
-      eh[i] = p.eta_hall;
-      const Real b2 = B[0][i] * B[0][i] + B[1][i] * B[1][i] + B[2][i] * B[2][i];
-      ea[i] = p.gamma_ad > 0 ? b2 / (p.gamma_ad * p.rho_ion * rho[i]) : p.eta_ad;
-    });
+    const loops::NonIdealCoefficients fn{mhd_,
+                                         {ps_.data(Bf, 0), ps_.data(Bf, 1), ps_.data(Bf, 2)},
+                                         ps_.data(f_.rho),
+                                         {ps_.data(f_.etaO), ps_.data(f_.etaH), ps_.data(f_.etaA)}};
+    parallel_for(ex_, "mhd::eta", n, fn);
   }
 
   void current_density(FieldRef Bf) {
@@ -1041,13 +1036,13 @@ class HydroSolver final : public Solver {
 
   // The explicit step of the parabolic non-ideal terms, min_a c h_a^2 / (eta_O + eta_A)_a.
   double parabolic_timestep() const {
-    const Real* h = ps_.data(f_.h);
-    const Real *eo = ps_.data(f_.etaO), *ea = ps_.data(f_.etaA);
-    const double c = mhd_.c_nonideal;
-    return parallel_reduce<Min<double>>(ex_, "mhd::timestep", ps_.size(), [=](std::size_t i, double& s) {
-      const double eta = double(eo[i]) + ea[i];
-      if (eta > 0) s = std::min(s, c * double(h[i]) * h[i] / eta);
-    });
+    const loops::NonIdealStep ns = nonideal_step(false, true);
+    return parallel_reduce<Min<double>>(ex_, "mhd::timestep", ps_.size(),
+                                        [=](std::size_t i, double& s) { s = std::min(s, ns.value(i)); });
+  }
+  loops::NonIdealStep nonideal_step(bool hall, bool parabolic) const {
+    return {ps_.data(f_.h), {ps_.data(f_.etaO), ps_.data(f_.etaH), ps_.data(f_.etaA)}, double(mhd_.c_nonideal), hall, parabolic,
+            nullptr};
   }
 
   // Super-time-stepping of the Ohmic and ambipolar terms over dt (Alexiades, Amiez & Gremaud
@@ -1171,13 +1166,9 @@ class HydroSolver final : public Solver {
     }
     if (mhd_.enabled && mhd_.nonideal()) {
       // dt < c h^2 / eta: Hall always, Ohmic and ambipolar unless super-time-stepped
-      const Real *eo = ps_.data(f_.etaO), *eh = ps_.data(f_.etaH), *ea = ps_.data(f_.etaA);
-      const bool par = !mhd_.sts;
-      const double c = mhd_.c_nonideal;
-      dt = std::min(dt, parallel_reduce<Min<double>>(ex_, "mhd::timestep", n, [=](std::size_t i, double& s) {
-        const double eta = std::fabs(double(eh[i])) + (par ? double(eo[i]) + ea[i] : 0.0);
-        if (eta > 0) s = std::min(s, c * double(h[i]) * h[i] / eta);
-      }));
+      const loops::NonIdealStep ns = nonideal_step(true, !mhd_.sts);
+      dt = std::min(dt, parallel_reduce<Min<double>>(ex_, "mhd::timestep", n,
+                                                     [=](std::size_t i, double& s) { s = std::min(s, ns.value(i)); }));
     }
     if (dust_.diffuses()) {
       const double dtd = diffusion_timestep();
@@ -1189,15 +1180,10 @@ class HydroSolver final : public Solver {
 
   // Terminal-velocity approximation: dt < c_diff h^2 / (eps t_s c_s^2) (PHYSICS.md section 4).
   double diffusion_timestep() const {
-    const Real* h = ps_.data(f_.h);
-    const Real* eps = ps_.data(f_.eps);
-    const Real* ts = ps_.data(f_.tstop);
-    const Real* cs = ps_.data(f_.cs);
-    const Real c = dust_.c_diff;
-    return parallel_reduce<Min<double>>(ex_, "dust::timestep", ps_.size(), [=](std::size_t i, double& s) {
-      const double diff = double(eps[i]) * ts[i] * cs[i] * cs[i];
-      if (diff > 0) s = std::min(s, c * double(h[i]) * h[i] / diff);
-    });
+    const loops::DiffusionStep ds{ps_.data(f_.h), ps_.data(f_.eps), ps_.data(f_.tstop), ps_.data(f_.cs), double(dust_.c_diff),
+                                  nullptr};
+    return parallel_reduce<Min<double>>(ex_, "dust::timestep", ps_.size(),
+                                        [=](std::size_t i, double& s) { s = std::min(s, ds.value(i)); });
   }
 
   // Counts where the terminal-velocity approximation is used outside its validity: t_s above dt.

@@ -19,6 +19,7 @@
 #include "mote/physics/dust/params.hpp"
 #include "mote/physics/external.hpp"
 #include "mote/physics/hydro/params.hpp"
+#include "mote/physics/mhd/params.hpp"
 
 namespace mote::loops {
 
@@ -169,6 +170,62 @@ struct StoppingTime {
       for (int d = 0; d < D; ++d) dv2 += dv[d][i] * dv[d][i];
     ts[i] = dust::stopping_time(dust, rho[i], eps[i], cs[i], std::sqrt(dv2));
   }
+};
+
+// Terminal-velocity dust: the diffusion step c_diff h^2 / (eps t_s c_s^2) (PHYSICS.md section 4),
+// DBL_MAX where eps t_s = 0 (written to out).
+struct DiffusionStep {
+  const Real* h;
+  const Real* eps;
+  const Real* ts;
+  const Real* cs;
+  double c;
+  double* out;
+  MOTE_INLINE double value(std::size_t i) const {
+    const double diff = double(eps[i]) * ts[i] * cs[i] * cs[i];
+    return diff > 0 ? c * double(h[i]) * h[i] / diff : DBL_MAX;
+  }
+  MOTE_INLINE void operator()(std::size_t i) const { out[i] = value(i); }
+};
+
+// The validity of the terminal-velocity approximation, t_s against the time step: t_s itself
+// (count false: for the largest t_s / dt) or 1 where t_s > dt, else 0 (count true), written to out.
+struct StoppingTimeOverStep {
+  const Real* ts;
+  double dt;
+  bool count;
+  double* out;
+  MOTE_INLINE void operator()(std::size_t i) const { out[i] = count ? (double(ts[i]) > dt ? 1.0 : 0.0) : double(ts[i]); }
+};
+
+// Non-ideal MHD coefficients per particle: eta_O and eta_H the constants, eta_A the constant or
+// the strong-coupling form |B|^2 / (gamma_AD rho_i rho).
+struct NonIdealCoefficients {
+  MhdParams p;
+  const Real* B[3];
+  const Real* rho;
+  Real* eta[3];  // eta_O, eta_H, eta_A
+  MOTE_INLINE void operator()(std::size_t i) const {
+    eta[0][i] = p.eta_ohm;
+    eta[1][i] = p.eta_hall;
+    const Real b2 = B[0][i] * B[0][i] + B[1][i] * B[1][i] + B[2][i] * B[2][i];
+    eta[2][i] = p.gamma_ad > 0 ? b2 / (p.gamma_ad * p.rho_ion * rho[i]) : p.eta_ad;
+  }
+};
+
+// Non-ideal step limit c h^2 / eta, with eta = |eta_H| (hall) + eta_O + eta_A (parabolic: the
+// explicit Ohmic and ambipolar terms); DBL_MAX where eta = 0 (written to out).
+struct NonIdealStep {
+  const Real* h;
+  const Real* eta[3];
+  double c;
+  bool hall, parabolic;
+  double* out;
+  MOTE_INLINE double value(std::size_t i) const {
+    const double e = (hall ? std::fabs(double(eta[1][i])) : 0.0) + (parabolic ? double(eta[0][i]) + eta[2][i] : 0.0);
+    return e > 0 ? c * double(h[i]) * h[i] / e : DBL_MAX;
+  }
+  MOTE_INLINE void operator()(std::size_t i) const { out[i] = value(i); }
 };
 
 // External accelerations added to a.
