@@ -58,10 +58,13 @@ app::AppSpec soundwave_spec() {
     // sound speed 1: adiabatic P0 = rho0/gamma; isothermal hydro.cs is the sound speed
     const double c = s.params().eos == Eos::Adiabatic ? 1.0 : s.params().cs0;
     const double u0 = 1.0 / (gam * (gam - 1));
+    const double lo = s.box_lo()[0], L = s.box_hi()[0] - lo;
     for (std::size_t i = 0; i < ps.size(); ++i) {
       Real& x = ps.data(f.x, 0)[i];
       const double x0 = x;
-      x = static_cast<Real>(x0 + A / k * std::cos(k * x0));
+      double xp = x0 + A / k * std::cos(k * x0);
+      xp -= L * std::floor((xp - lo) / L);  // into the periodic box: A / k can move the last particles past its end
+      x = static_cast<Real>(xp);
       const double sn = std::sin(k * x);
       ps.data(f.v, 0)[i] = static_cast<Real>(c * A * sn);
       if (f.u.valid()) ps.data(f.u)[i] = static_cast<Real>(u0 * (1 + (gam - 1) * A * sn));
