@@ -34,6 +34,7 @@
 #include "mote/physics/hydro/force.hpp"
 #include "mote/physics/kernels.hpp"
 #include "mote/physics/mhd/force.hpp"
+#include "mote/physics/mhd/sts.hpp"
 #include "mote/physics/step_loops.hpp"
 
 namespace mote {
@@ -530,20 +531,11 @@ class DeviceSolver final : public Solver {
   // parabolic step, then per substep eta, J and -curl E of the current field at fixed positions.
   void super_time_step(double dt) {
     nonideal_coefficients(F().B);
-    const double dtp = reduce("mhd::timestep", nonideal_step(false, true), false);
-    const double nu = cfg_.mhd.sts_nu, snu = std::sqrt(nu);
-    auto total = [&](int N) {
-      const double a = std::pow(1 + snu, 2 * N), b = std::pow(1 - snu, 2 * N);
-      return dtp * N / (2 * snu) * (a - b) / (a + b);
-    };
-    int N = 1;
-    while (total(N) < dt && N < 1000) ++N;
-    const double scale = dt / total(N);
+    const StsSchedule sts = sts_schedule(dt, reduce("mhd::timestep", nonideal_step(false, true), false), cfg_.mhd.sts_nu);
     Real* dB[3] = {sts_d_.data(), sts_d_.data() + n(), sts_d_.data() + 2 * n()};
     Real* du = F().u.valid() ? sts_d_.data() + 3 * n() : nullptr;
-    const double pi = 3.141592653589793;
-    for (int j = 1; j <= N; ++j) {
-      const double tau = N == 1 ? dt : dtp * scale / ((nu - 1) * std::cos((2 * j - 1) * pi / (2 * N)) + nu + 1);
+    for (int j = 1; j <= sts.N; ++j) {
+      const double tau = sts.tau(j);
       if (j > 1) nonideal_coefficients(F().B);
       {
         CurlBFunctor<D, Kern> fn;

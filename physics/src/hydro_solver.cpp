@@ -11,6 +11,7 @@
 #include "mote/physics/hydro/eos.hpp"
 #include "mote/physics/hydro/force.hpp"
 #include "mote/physics/mhd/force.hpp"
+#include "mote/physics/mhd/sts.hpp"
 #include "mote/physics/solver.hpp"
 #include "mote/physics/step_loops.hpp"
 #include "device_solver.hpp"
@@ -1046,29 +1047,18 @@ class HydroSolver final : public Solver {
   }
 
   // Super-time-stepping of the Ohmic and ambipolar terms over dt (Alexiades, Amiez & Gremaud
-  // 1996; PHYSICS.md section 6): N substeps tau_j = dt_par / ((nu - 1) cos((2j - 1) pi / (2N)) + nu + 1)
-  // whose sum, dt_par N / (2 sqrt nu) [(1 + sqrt nu)^2N - (1 - sqrt nu)^2N] / [(1 + sqrt nu)^2N + (1 - sqrt nu)^2N],
-  // is the first that reaches dt (dt_par is then scaled so the sum is dt exactly); each substep
-  // takes J and -curl E of the current field (two neighbour passes) at fixed positions and h.
+  // 1996; the substeps from sts_schedule, mhd/sts.hpp); each substep takes J and -curl E of the
+  // current field (two neighbour passes) at fixed positions and h.
   void super_time_step(double dt) {
     const std::size_t n = ps_.size();
     nonideal_coefficients(f_.B);
-    const double dtp = parabolic_timestep();
-    const double nu = mhd_.sts_nu, snu = std::sqrt(nu);
-    auto total = [&](int N) {
-      const double a = std::pow(1 + snu, 2 * N), b = std::pow(1 - snu, 2 * N);
-      return dtp * N / (2 * snu) * (a - b) / (a + b);
-    };
-    int N = 1;
-    while (total(N) < dt && N < 1000) ++N;
-    const double scale = dt / total(N);
+    const StsSchedule sts = sts_schedule(dt, parabolic_timestep(), mhd_.sts_nu);
     sts_dB_.resize(3 * n);
     sts_du_.resize(n);
     Real* dB[3] = {sts_dB_.data(), sts_dB_.data() + n, sts_dB_.data() + 2 * n};
     Real* du = f_.u.valid() ? sts_du_.data() : nullptr;
-    const double pi = 3.141592653589793;
-    for (int j = 1; j <= N; ++j) {
-      const double tau = N == 1 ? dt : dtp * scale / ((nu - 1) * std::cos((2 * j - 1) * pi / (2 * N)) + nu + 1);
+    for (int j = 1; j <= sts.N; ++j) {
+      const double tau = sts.tau(j);
       if (j > 1) nonideal_coefficients(f_.B);
       current_density(f_.B);
       nonideal_rates(f_.B, true, false, dB, du, true);
