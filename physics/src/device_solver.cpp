@@ -521,6 +521,17 @@ class DeviceSolver final : public Solver {
     fn.assign = assign;
     launch("mhd::nonideal", fn);
   }
+  // J = curl B of the field Bf (the super-time-stepping substeps; a full evaluation's MHD loop writes it)
+  void current_density(FieldRef Bf) {
+    CurlBFunctor<D, Kern> fn;
+    for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
+    for (int i = 0; i < 3; ++i) {
+      fn.B[i] = dp(Bf, i);
+      fn.J[i] = dp(F().curlB, i);
+    }
+    pair_inputs(fn);
+    launch("mhd::current", fn);
+  }
   loops::NonIdealStep nonideal_step(bool hall, bool parabolic) const {
     return {dp(F().h), {dp(F().etaO), dp(F().etaH), dp(F().etaA)}, double(cfg_.mhd.c_nonideal), hall, parabolic,
             scratch_.data()};
@@ -537,16 +548,7 @@ class DeviceSolver final : public Solver {
     for (int j = 1; j <= sts.N; ++j) {
       const double tau = sts.tau(j);
       if (j > 1) nonideal_coefficients(F().B);
-      {
-        CurlBFunctor<D, Kern> fn;
-        for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
-        for (int i = 0; i < 3; ++i) {
-          fn.B[i] = dp(F().B, i);
-          fn.J[i] = dp(F().curlB, i);
-        }
-        pair_inputs(fn);
-        launch("mhd::current", fn);
-      }
+      current_density(F().B);
       nonideal_rates(F().B, true, false, dB, du, true);
       const Real t = Real(tau);
       for (int c = 0; c < 3; ++c) launch("mhd::sts", loops::Axpy{dp(F().B, c), dB[c], t});

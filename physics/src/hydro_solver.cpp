@@ -1179,15 +1179,16 @@ class HydroSolver final : public Solver {
   // Counts where the terminal-velocity approximation is used outside its validity: t_s above dt.
   void check_dust_validity(double dt) {
     if (!dust_.diffuses()) return;
-    const Real* ts = ps_.data(f_.tstop);
     const std::size_t n = ps_.size();
+    const loops::StoppingTimeOverStep ts{ps_.data(f_.tstop), dt, false, nullptr};
     const double tsmax = parallel_reduce<Max<double>>(ex_, "dust::validity", n,
-                                                      [=](std::size_t i, double& s) { s = std::max(s, double(ts[i])); });
+                                                      [=](std::size_t i, double& s) { s = std::max(s, ts.value(i)); });
     validity_.max_ts_over_dt = std::max(validity_.max_ts_over_dt, tsmax / dt);
     if (tsmax > dt) {
       ++validity_.steps_ts_above_dt;
+      const loops::StoppingTimeOverStep above{ps_.data(f_.tstop), dt, true, nullptr};
       validity_.particles_ts_above_dt = static_cast<long long>(parallel_reduce<Sum<double>>(
-          ex_, "dust::validity", n, [=](std::size_t i, double& s) { s += ts[i] > dt ? 1.0 : 0.0; }));
+          ex_, "dust::validity", n, [=](std::size_t i, double& s) { s += above.value(i); }));
       if (validity_.time_first_violation < 0) validity_.time_first_violation = time_;
     }
   }

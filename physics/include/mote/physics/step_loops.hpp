@@ -195,7 +195,8 @@ struct StoppingTimeOverStep {
   double dt;
   bool count;
   double* out;
-  MOTE_INLINE void operator()(std::size_t i) const { out[i] = count ? (double(ts[i]) > dt ? 1.0 : 0.0) : double(ts[i]); }
+  MOTE_INLINE double value(std::size_t i) const { return count ? (double(ts[i]) > dt ? 1.0 : 0.0) : double(ts[i]); }
+  MOTE_INLINE void operator()(std::size_t i) const { out[i] = value(i); }
 };
 
 // Non-ideal MHD coefficients per particle: eta_O and eta_H the constants, eta_A the constant or
