@@ -451,6 +451,39 @@ TEST_P(DensityForceTest, BitIdenticalAcrossSpaces) {
   }
 }
 
+// (d) A set-up that places particles outside a periodic box (periodic images, one of them more
+// than a box length away) gets the same state as one that places them inside: initialise()
+// maps them back. The lattice sits at dyadic cell centres, so the shifts are exact.
+TEST_P(DensityForceTest, PositionsOutsideThePeriodicBoxAreWrapped) {
+  Case c;
+  c.dim = 3;
+  c.np = 8;
+  c.jitter = 0;
+  c.seed = 41;
+  auto s = make_case<3>(c, ex);
+  auto r = make_case<3>(c, ex);
+  ParticleSet& ps = s->particles();
+  const HydroFields& f = s->fields();
+  const double shift[3][3] = {{1, 0, 0}, {0, -1, 0}, {2, 0, -3}};
+  for (std::size_t i = 0; i < 3; ++i)
+    for (int d = 0; d < 3; ++d) ps.data(f.x, d)[i] += Real(shift[i][d]);
+  ASSERT_GT(ps.data(f.x, 0)[0], Real(1));
+  s->initialise();
+  r->initialise();
+  const State a = read_state(*s), b = read_state(*r);
+  ASSERT_EQ(a.id, b.id) << "particle order";
+  for (int d = 0; d < 3; ++d) {
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_GE(a.x[d][i], 0.0) << "particle " << a.id[i];
+      ASSERT_LT(a.x[d][i], 1.0) << "particle " << a.id[i];
+    }
+    EXPECT_EQ(a.x[d], b.x[d]);
+    EXPECT_EQ(a.a[d], b.a[d]);
+  }
+  EXPECT_EQ(a.rho, b.rho);
+  EXPECT_EQ(a.dudt, b.dudt);
+}
+
 MOTE_INSTANTIATE_EVERY_SPACE(DensityForceTest);
 
 }  // namespace

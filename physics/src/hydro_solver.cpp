@@ -126,6 +126,14 @@ class HydroSolver final : public Solver {
   void initialise() override {
     const std::size_t n = ps_.size();
     if (n == 0) throw std::runtime_error("solver has no particles");
+    // A set-up may place particles outside a periodic box (a displaced lattice, a periodic image):
+    // the neighbour grid and the minimum image assume [lo, hi), so they are mapped back first.
+    for (int d = 0; d < D; ++d) {
+      if (!box_.periodic[d]) continue;
+      Real* xd = ps_.data(f_.x, d);
+      const Box<D> box = box_;
+      parallel_for(ex_, "step::wrap", n, [=](std::size_t i) { xd[i] = box.wrap_x(d, xd[i]); });
+    }
     if (f_.alpha.valid()) {
       Real* al = ps_.data(f_.alpha);
       for (std::size_t i = 0; i < n; ++i) al[i] = p_.alpha;
