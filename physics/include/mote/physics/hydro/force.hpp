@@ -26,7 +26,9 @@ MOTE_INLINE T signal_speed(Real ca, const T& cb, Real beta, const U& vdotr) {
 }  // namespace hydro
 
 // A pair loop riding on the hydro SIMD loop (the MHD terms): gathers its own record slots of each
-// neighbour alongside the hydro record, and takes the pair geometry the hydro loop has computed.
+// neighbour alongside the hydro record, is handed the pair geometry the hydro loop has computed
+// (stash, per SIMD vector) and evaluates its terms over each chunk of neighbours after the hydro
+// terms (chunk_pairs), so the two sets of accumulators are not live in registers at once.
 // NoPairExtra: nothing rides.
 struct NoPairExtra {
   static constexpr bool active = false;
@@ -373,11 +375,7 @@ struct HydroForceFunctor {
         }
         fr *= rinv;
         for (int d = 0; d < D; ++d) vfa[d] += fr * dxv[d];
-        if constexpr (X::active) {
-          RealV vb[D];
-          for (int d = 0; d < D; ++d) vb[d] = load_aligned(buf[sv + d] + k);
-          xt.lanes(k, dxv, rinv, mb, Fa, Fb, vb, cb, rhobar_inv);
-        }
+        if constexpr (X::active) xt.stash(k, dxv, rinv, mb, Fa, Fb, rhobar_inv);
         if constexpr (diffuse) {
           const RealV grad2 = (Pa - Pb) * (Real(-2) * Fbar * rinv) * mb / rhob;
           const RealV deps_ab = Real(0.5) * (Da + load_aligned(buf[sD] + k)) * grad2 / rhoa;
@@ -389,6 +387,11 @@ struct HydroForceFunctor {
             vdd += Real(0.25) * (load_aligned(buf[ss] + k) * Dsa + load_aligned(buf[sDs] + k)) * grad2;
           }
         }
+      }
+      if constexpr (X::active) {  // the riding terms over the chunk, from the stashed geometry
+        const Real* vb[D];
+        for (int d = 0; d < D; ++d) vb[d] = buf[sv + d];
+        xt.chunk_pairs(npad, vb, buf[scs]);
       }
     }
     for (int l = 0; l < simd_width; ++l) {

@@ -348,10 +348,13 @@ struct MhdForceFunctor {
 
 #if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
 // The MHD pair terms a SIMD vector of neighbours at a time, riding on the hydro SIMD loop
-// (HydroForceFunctor::simd_pairs calls gather, pad and lanes): the hydro loop supplies the
-// separation, 1/r, m_b (zero outside both supports and in padding), F_a, F_b, v_b in the plane,
+// (HydroForceFunctor::simd_pairs calls gather, pad, stash and chunk_pairs): the hydro loop supplies
+// the separation, 1/r, m_b (zero outside both supports and in padding), F_a, F_b, v_b in the plane,
 // the fast speed of the neighbours and 1/rhobar; lanes are summed in a fixed order (the same bits on
-// every CPU backend and thread count). div B and curl B are read off the gradient tensor
+// every CPU backend and thread count). The terms run over each chunk of 32 neighbours after the
+// hydro terms, in two passes (forces; induction and gradient), so that no pass holds more than
+// about 15 vector accumulators: hydro and MHD in one pass held 30, more than the 32 registers of
+// AVX-512 leave room for, and spilled. div B and curl B are read off the gradient tensor
 // sum_b m_b (B_a - B_b) r_hat F_a (its trace and antisymmetric part).
 template <int D, class K>
 struct MhdPairLanes {
@@ -360,6 +363,7 @@ struct MhdPairLanes {
   static constexpr int chunk = 32;  // the hydro loop's chunk
   const F& f;
   alignas(64) Real buf[F::nslots][chunk];
+  alignas(64) Real g_rh[D][chunk], g_mb[chunk], g_mFa[chunk], g_Fa[chunk], g_Fb[chunk], g_rbi[chunk];
   Real Ba[3], va[3], B2a, psia, ra, cfa, alpha_a;
   bool resist;
   RealV fm[3], ind1[3], grad[3][D], gpsi[3], res[3], fdiv, ind2, du_res;
@@ -397,48 +401,84 @@ struct MhdPairLanes {
   MOTE_INLINE void pad(int k) {
     for (int j = 0; j < F::nslots; ++j) buf[j][k] = Real(1);
   }
-  MOTE_INLINE void lanes(int k, const RealV* dx, const RealV& rinv, const RealV& mb, const RealV& Fa, const RealV& Fb,
-                         const RealV* vbp, const RealV& cfb, const RealV& rhobar_inv) {
+  // The geometry of lanes k .. k + W of the chunk, from the hydro loop: r_hat, m_b (zero outside
+  // both supports and in padding), m_b F_a, F_a, F_b and 1/rhobar.
+  MOTE_INLINE void stash(int k, const RealV* dx, const RealV& rinv, const RealV& mb, const RealV& Fa, const RealV& Fb,
+                         const RealV& rhobar_inv) {
+    for (int d = 0; d < D; ++d) (dx[d] * rinv).copy_to(g_rh[d] + k, stdx::vector_aligned);
+    mb.copy_to(g_mb + k, stdx::vector_aligned);
+    (mb * Fa).copy_to(g_mFa + k, stdx::vector_aligned);
+    Fa.copy_to(g_Fa + k, stdx::vector_aligned);
+    Fb.copy_to(g_Fb + k, stdx::vector_aligned);
+    rhobar_inv.copy_to(g_rbi + k, stdx::vector_aligned);
+  }
+  // The MHD terms of the chunk's npad lanes, in two passes that each keep only their own
+  // accumulators live: the forces, the resistivity and its heating, then the induction and the
+  // gradient tensor. Every accumulator still sums its lanes in neighbour order, with the
+  // operations of a single pass. vb: the neighbours' in-plane velocities, cfb their fast speeds
+  // (the hydro loop's buffer rows).
+  MOTE_INLINE void chunk_pairs(int npad, const Real* const* vb, const Real* cfb) {
+    for (int k = 0; k < npad; k += simd_width) forces(k, cfb);
+    for (int k = 0; k < npad; k += simd_width) induction(k, vb);
+  }
+  MOTE_INLINE void forces(int k, const Real* cfbrow) {
     RealV rh[D];
-    for (int d = 0; d < D; ++d) rh[d] = dx[d] * rinv;
-    const RealV mFa = mb * Fa;
-    const RealV wa = ra * mFa, wb = mb * load_aligned(buf[F::srf] + k) * Fb;
-    RealV Bb[3], vab[3], dBab[3];
-    for (int i = 0; i < 3; ++i) {
-      Bb[i] = load_aligned(buf[F::sB + i] + k);
-      vab[i] = va[i] - (i < D ? vbp[i] : load_aligned(buf[F::svout + (i - D)] + k));
-      dBab[i] = Ba[i] - Bb[i];
-    }
-    RealV B2b = Bb[0] * Bb[0], Bar = Ba[0] * rh[0], Bbr = Bb[0] * rh[0], vabr = vab[0] * rh[0];
+    for (int d = 0; d < D; ++d) rh[d] = load_aligned(g_rh[d] + k);
+    const RealV mb = load_aligned(g_mb + k);
+    const RealV wa = ra * load_aligned(g_mFa + k), wb = mb * load_aligned(buf[F::srf] + k) * load_aligned(g_Fb + k);
+    RealV Bb[3];
+    for (int i = 0; i < 3; ++i) Bb[i] = load_aligned(buf[F::sB + i] + k);
+    RealV B2b = Bb[0] * Bb[0], Bar = Ba[0] * rh[0], Bbr = Bb[0] * rh[0];
     for (int i = 1; i < 3; ++i) {
       B2b += Bb[i] * Bb[i];
       if (i < D) {
         Bar += Ba[i] * rh[i];
         Bbr += Bb[i] * rh[i];
-        vabr += vab[i] * rh[i];
       }
     }
     const RealV half_B2 = Real(0.5) * (B2a * wa + B2b * wb);
-    const RealV Bar_wa = Bar * wa, Bbr_wb = Bbr * wb, mFa_Bar = mFa * Bar;
+    const RealV Bar_wa = Bar * wa, Bbr_wb = Bbr * wb;
     for (int i = 0; i < 3; ++i) {
       fm[i] += Ba[i] * Bar_wa + Bb[i] * Bbr_wb;
       if (i < D) fm[i] -= half_B2 * rh[i];
-      ind1[i] += vab[i] * mFa_Bar;
-      const RealV dBm = dBab[i] * mFa;
-      for (int j = 0; j < D; ++j) grad[i][j] += dBm * rh[j];
     }
     fdiv += Bar_wa + Bbr_wb;
-    ind2 += mFa * vabr;
     if (f.p.cleaning) {
       const RealV gp = psia * wa + f.ch * load_aligned(buf[F::spsi] + k) * wb;
       for (int d = 0; d < D; ++d) gpsi[d] += gp * rh[d];
     }
     if (resist) {
-      const RealV coef = mb * (Real(0.125) * (alpha_a + load_aligned(buf[F::salpha] + k))) * (cfa + cfb) * (Fa + Fb) *
+      const RealV rhobar_inv = load_aligned(g_rbi + k);
+      const RealV coef = mb * (Real(0.125) * (alpha_a + load_aligned(buf[F::salpha] + k))) *
+                         (cfa + load_aligned(cfbrow + k)) * (load_aligned(g_Fa + k) + load_aligned(g_Fb + k)) *
                          (rhobar_inv * rhobar_inv);
+      RealV dBab[3];
+      for (int i = 0; i < 3; ++i) dBab[i] = Ba[i] - Bb[i];
       for (int i = 0; i < 3; ++i) res[i] += coef * dBab[i];
       du_res -= Real(0.5) * coef * (dBab[0] * dBab[0] + dBab[1] * dBab[1] + dBab[2] * dBab[2]);
     }
+  }
+  MOTE_INLINE void induction(int k, const Real* const* vbrow) {
+    RealV rh[D];
+    for (int d = 0; d < D; ++d) rh[d] = load_aligned(g_rh[d] + k);
+    const RealV mFa = load_aligned(g_mFa + k);
+    RealV vab[3], dBab[3];
+    for (int i = 0; i < 3; ++i) {
+      vab[i] = va[i] - load_aligned((i < D ? vbrow[i] : buf[F::svout + (i - D)]) + k);
+      dBab[i] = Ba[i] - load_aligned(buf[F::sB + i] + k);
+    }
+    RealV Bar = Ba[0] * rh[0], vabr = vab[0] * rh[0];
+    for (int i = 1; i < D; ++i) {
+      Bar += Ba[i] * rh[i];
+      vabr += vab[i] * rh[i];
+    }
+    const RealV mFa_Bar = mFa * Bar;
+    for (int i = 0; i < 3; ++i) {
+      ind1[i] += vab[i] * mFa_Bar;
+      const RealV dBm = dBab[i] * mFa;
+      for (int j = 0; j < D; ++j) grad[i][j] += dBm * rh[j];
+    }
+    ind2 += mFa * vabr;
   }
   MOTE_INLINE void reduce(typename F::Sums& s) const {
     for (int l = 0; l < simd_width; ++l) {
