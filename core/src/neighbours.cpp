@@ -173,6 +173,55 @@ inline unsigned scan_blocks(const Real* xi_in, const Real* const* bx_in, const R
   return cnt;
 }
 
+#if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(MOTE_USE_FLOAT)
+// One span of candidate cells [m0, m1) of the cell-ordered arrays, shifted by its periodic image:
+// the candidates closer than sqrt(cut2) to the box [blo, bhi] (every one where `own`, no cut in a
+// `whole` dimension) are compacted eight at a time in registers into bx, brad2 (squared radii)
+// and bj (particle indices) from slot nb, stored whole (the rows have W slots of room past the
+// last candidate). Returns the new nb. A function of its own taking everything by value: the
+// intrinsic stores may alias anything, so pointers reached through references or thread-locals
+// were reloaded after every store.
+template <int D>
+inline std::size_t compact_span(const Real* const* xs_in, const Real* rs, const LocalIndex* cparts, LocalIndex m0,
+                                LocalIndex m1, const Real* shift, const Real* blo, const Real* bhi,
+                                const bool* whole_in, bool own, Real cut2, Real* const* bx_in, Real* brad2,
+                                LocalIndex* bj, std::size_t nb) {
+  const Real* xs[D];
+  Real* bx[D];
+  __m512d vshift[D], vlo[D], vhi[D];
+  bool whole[D];
+  for (int d = 0; d < D; ++d) {
+    xs[d] = xs_in[d];
+    bx[d] = bx_in[d];
+    vshift[d] = _mm512_set1_pd(shift[d]);
+    vlo[d] = _mm512_set1_pd(blo[d]);
+    vhi[d] = _mm512_set1_pd(bhi[d]);
+    whole[d] = whole_in[d];
+  }
+  const __m512d zero = _mm512_setzero_pd(), vcut = _mm512_set1_pd(cut2);
+  for (LocalIndex m = m0; m < m1; m += 8) {
+    const unsigned left = m1 - m;
+    const __mmask8 live = static_cast<__mmask8>(left >= 8 ? 0xffu : (1u << left) - 1);
+    __m512d t2 = zero;
+    __m512d q[D];
+    for (int d = 0; d < D; ++d) {
+      q[d] = _mm512_add_pd(_mm512_maskz_loadu_pd(live, xs[d] + m), vshift[d]);
+      const __m512d gap = _mm512_max_pd(_mm512_sub_pd(vlo[d], q[d]), _mm512_sub_pd(q[d], vhi[d]));
+      const __m512d t = whole[d] ? zero : _mm512_max_pd(gap, zero);
+      t2 = _mm512_add_pd(t2, _mm512_mul_pd(t, t));
+    }
+    const __mmask8 keep = own ? live : static_cast<__mmask8>(live & _mm512_cmp_pd_mask(t2, vcut, _CMP_LT_OQ));
+    for (int d = 0; d < D; ++d) _mm512_storeu_pd(bx[d] + nb, _mm512_maskz_compress_pd(keep, q[d]));
+    const __m512d r = _mm512_maskz_loadu_pd(live, rs + m);
+    _mm512_storeu_pd(brad2 + nb, _mm512_maskz_compress_pd(keep, _mm512_mul_pd(r, r)));
+    const __m256i j = _mm256_maskz_loadu_epi32(live, cparts + m);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(bj + nb), _mm256_maskz_compress_epi32(keep, j));
+    nb += static_cast<std::size_t>(__builtin_popcount(keep));
+  }
+  return nb;
+}
+#endif
+
 #if defined(__AVX2__)
 // compress8[mask]: the positions of mask's set bits in increasing order, then zeros (the lane
 // permutation that packs a block's selected candidates to its front).
@@ -452,30 +501,16 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
       const bool own = sp.begin == cb;
       if (own) self_base = nb;
 #if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(MOTE_USE_FLOAT)
-      // eight candidates at a time, compacted in registers and stored whole (the rows have W
-      // slots of room past the last candidate); the same operations as the loop below
+      // eight candidates at a time, compacted in registers; the same operations as the loop below
       {
-        const __m512d zero = _mm512_setzero_pd(), vcut = _mm512_set1_pd(cut2);
-        for (LocalIndex m = sp.begin; m < sp.end; m += W) {
-          const unsigned left = sp.end - m;
-          const __mmask8 live = static_cast<__mmask8>(left >= 8 ? 0xffu : (1u << left) - 1);
-          __m512d t2 = zero;
-          __m512d q[D];
-          for (int d = 0; d < D; ++d) {
-            q[d] = _mm512_add_pd(_mm512_maskz_loadu_pd(live, xs[d].data() + m), _mm512_set1_pd(sp.shift[d]));
-            const __m512d gap = _mm512_max_pd(_mm512_sub_pd(_mm512_set1_pd(blo[d]), q[d]),
-                                              _mm512_sub_pd(q[d], _mm512_set1_pd(bhi[d])));
-            const __m512d t = whole[d] ? zero : _mm512_max_pd(gap, zero);
-            t2 = _mm512_add_pd(t2, _mm512_mul_pd(t, t));
-          }
-          const __mmask8 keep = own ? live : static_cast<__mmask8>(live & _mm512_cmp_pd_mask(t2, vcut, _CMP_LT_OQ));
-          for (int d = 0; d < D; ++d) _mm512_storeu_pd(bx[d].data() + nb, _mm512_maskz_compress_pd(keep, q[d]));
-          const __m512d r = _mm512_maskz_loadu_pd(live, rs.data() + m);
-          _mm512_storeu_pd(brad2.data() + nb, _mm512_maskz_compress_pd(keep, _mm512_mul_pd(r, r)));
-          const __m256i j = _mm256_maskz_loadu_epi32(live, cparts + m);
-          _mm256_storeu_si256(reinterpret_cast<__m256i*>(bj + nb), _mm256_maskz_compress_epi32(keep, j));
-          nb += static_cast<std::size_t>(__builtin_popcount(keep));
+        const Real* xsp[D];
+        Real* bxp[D];
+        for (int d = 0; d < D; ++d) {
+          xsp[d] = xs[d].data();
+          bxp[d] = bx[d].data();
         }
+        nb = compact_span<D>(xsp, rs.data(), cparts, sp.begin, sp.end, sp.shift, blo, bhi, whole, own, cut2, bxp,
+                             brad2.data(), bj, nb);
         continue;
       }
 #endif
