@@ -44,7 +44,9 @@ endif()
 # it takes their include paths rather than linking their (host) libraries.
 set(_mote_device_sources cuda/runtime.cu cuda/patterns.cu cuda/neighbours.cu cuda/fields.cu
     ${CMAKE_SOURCE_DIR}/physics/cuda/loops.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops_1d.cu
-    ${CMAKE_SOURCE_DIR}/physics/cuda/loops_2d.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops_3d.cu)
+    ${CMAKE_SOURCE_DIR}/physics/cuda/loops_2d.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops_3d.cu
+    ${CMAKE_SOURCE_DIR}/physics/cuda/loops_1d_wendland.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops_2d_wendland.cu
+    ${CMAKE_SOURCE_DIR}/physics/cuda/loops_3d_wendland.cu)
 if(MOTE_ENABLE_CUDA)
   add_library(mote_device STATIC ${_mote_device_sources} src/device_fields.cpp)
   target_link_libraries(mote_device PUBLIC CUDA::cudart)

@@ -1,11 +1,13 @@
 // The whole step on the device (backend cuda, physics/src/device_solver.cpp) against the CPU
-// (serial): Sod (1D hydro), the dusty wave with the full one fluid and with terminal-velocity dust
-// (1D), the dust diffusion blob (3D, terminal velocity), the Orszag-Tang vortex (2D MHD, ideal and
-// Ohmic) and the non-ideal standing Alfven wave (1.5D: Ohmic, Hall, ambipolar super-time-stepped)
-// set up from their scenes, one step (and a few), every restart and output field compared
-// particle by particle (matched by id, as the rebuild reorders both) to 1e-12 of the field's
-// largest magnitude over its components (double; looser where a test says why). Label device: skipped, with the runtime's reason, where no GPU is
-// usable; the refusals of scenes the device step does not cover run in a device build everywhere.
+// (serial): Sod (1D hydro), the dusty wave with the full one fluid, terminal-velocity dust and
+// two-fluid dust (explicit and implicit drag; 1D), the dust diffusion blob (3D, terminal
+// velocity), the Orszag-Tang vortex (2D MHD, ideal and Ohmic), the
+// non-ideal standing Alfven wave (1.5D: Ohmic, Hall, ambipolar super-time-stepped), every kernel,
+// and the dusty disc with accretion (3D, heavy fluid and two-fluid), set up from their scenes, one
+// step (and a few), every restart and output field compared particle by particle (matched by id,
+// as the rebuild reorders both) to 1e-12 of the field's largest magnitude over its components
+// (double; looser where a test says why). Label device: skipped, with the runtime's reason, where
+// no GPU is usable.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -89,6 +91,22 @@ TEST(DeviceStep, OrszagTangOneStepMatchesTheCpu) {
   expect_same_steps(problems::orszagtang_spec(), {"setup.nx=32"}, 1, 1e-12);
 }
 
+// Every kernel: the device loops are instantiated for each (physics/cuda/loops*.cu). Sod (1D)
+// with each; the Orszag-Tang vortex (2D MHD) and the dust diffusion blob (3D, terminal velocity,
+// its default kernel) with the quintic spline and a Wendland kernel.
+TEST(DeviceStep, EveryKernelMatchesTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  for (const char* k : {"M4", "M5", "M6", "WendlandC2", "WendlandC4", "WendlandC6"}) {
+    SCOPED_TRACE(k);
+    expect_same_steps(problems::sod_spec(), {"setup.nx=200", std::string("kernel.type=") + k}, 1, 1e-12);
+  }
+  for (const char* k : {"M6", "WendlandC4"}) {
+    SCOPED_TRACE(k);
+    expect_same_steps(problems::orszagtang_spec(), {"setup.nx=32", std::string("kernel.type=") + k}, 1, 1e-12);
+    expect_same_steps(problems::dustydiffuse_spec(), {"setup.nx=10", std::string("kernel.type=") + k}, 1, 1e-12);
+  }
+}
+
 // Terminal-velocity dust: the moving dusty wave (1D, s = sqrt(eps rho) and eps) and the dust
 // diffusion blob (3D, particles fixed, where the diffusion step sets dt), with the validity counts.
 void expect_same_validity(const app::AppSpec& spec, std::vector<std::string> overrides, int steps) {
@@ -150,16 +168,42 @@ TEST(DeviceStep, OrszagTangTenStepsStayClose) {
   expect_same_steps(problems::orszagtang_spec(), {"setup.nx=32"}, 10, 1e-10);
 }
 
-TEST(DeviceStep, RefusesWhatItDoesNotCover) {
-  if (!device::built()) GTEST_SKIP() << device::why();
-  // refused before any device is touched, naming the key
-  try {
-    app::run_in_memory(problems::dustywave_spec(), {"dust.method=two_fluid", "run.nmax=0"},
-                       ExecutionSpace::create(Backend::Cuda, 1));
-    FAIL() << "two-fluid dust accepted on the device";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("dust.method = two_fluid"), std::string::npos) << e.what();
-  }
+// Accretion onto the point mass (the disc, heavy-fluid dust; the inner edge inside the accretion
+// radius, so particles go in the first step): the same particles removed, the same mass counted,
+// and the survivors' steps the CPU's.
+TEST(DeviceStep, AccretionMatchesTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  const std::vector<std::string> ov = {"setup.n=3000", "setup.r_in=10", "setup.r_out=60", "dust.method=heavy",
+                                       "external.accretion_radius=12", "run.tmax=1e30"};
+  expect_same_steps(problems::dustydisc_spec(), ov, 3, 1e-10);
+  std::vector<std::string> o3 = ov;
+  o3.push_back("run.nmax=3");
+  auto cpu = app::run_in_memory(problems::dustydisc_spec(), o3, ExecutionSpace::serial());
+  auto gpu = app::run_in_memory(problems::dustydisc_spec(), o3, ExecutionSpace::create(Backend::Cuda, 1));
+  EXPECT_GT(cpu.solver->naccreted(), 0);
+  EXPECT_EQ(gpu.solver->naccreted(), cpu.solver->naccreted());
+  EXPECT_EQ(gpu.solver->particles().size(), cpu.solver->particles().size());
+  EXPECT_NEAR(gpu.solver->accreted_mass(), cpu.solver->accreted_mass(), 1e-12 * cpu.solver->accreted_mass());
+}
+
+// Two-fluid dust (gas and dust particles, ordered gas first at each rebuild): the dusty wave (1D)
+// with explicit drag (the drag step sets dt) and with the implicit drag operator in the kicks; the
+// disc (3D, two-fluid cm grains, with accretion). (Not the dusty box: in a uniform mixture div v
+// and the pressure accelerations are round-off, with no scale to compare them against.)
+TEST(DeviceStep, TwoFluidMatchesTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  // amplitude 0.01: as with terminal-velocity dust, the accelerations are a small remainder of
+  // O(1) pressure terms, and the host's SIMD drag loop and the device's scalar one round
+  // differently (at the default 1e-4: 1.4e-10 after one step, 100 times the 0.01 figure)
+  const char* amp = "setup.amplitude=0.01";
+  expect_same_steps(problems::dustywave_spec(), {"dust.method=two_fluid", "dust.K=1", amp}, 1, 1e-11);
+  expect_same_steps(problems::dustywave_spec(), {"dust.method=two_fluid", "dust.K=100", amp}, 5, 1e-10);
+  expect_same_steps(problems::dustywave_spec(),
+                    {"dust.method=two_fluid", "dust.K=100", "dust.drag_integration=implicit", amp}, 5, 1e-10);
+  expect_same_steps(problems::dustydisc_spec(),
+                    {"setup.n=3000", "setup.r_in=10", "setup.r_out=60", "dust.method=two_fluid", "setup.grain_size_cm=1",
+                     "external.accretion_radius=12", "run.tmax=1e30"},
+                    3, 1e-10);
 }
 
 }  // namespace

@@ -46,11 +46,13 @@ __global__ void keys_of(CellGrid<D> g, const Real* const* x, const std::int8_t* 
 }
 }  // namespace
 
-void ParticleFields::permute(const LocalIndex* order) {
+void ParticleFields::permute(const LocalIndex* order, std::size_t m) {
+  if (m > n_) throw std::runtime_error("device fields: permute to more particles than there are");
   for (auto& field : comps_)
-    for (auto& comp : field) permute_array(comp, order, n_);
-  permute_array(itype_, order, n_);
-  permute_array(id_, order, n_);
+    for (auto& comp : field) permute_array(comp, order, m);
+  permute_array(itype_, order, m);
+  permute_array(id_, order, m);
+  n_ = m;
 }
 
 template <int D>

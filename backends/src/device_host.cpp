@@ -95,11 +95,13 @@ void permute_array(Array<T>& a, const LocalIndex* order, std::size_t n) {
   a = std::move(out);
 }
 }  // namespace
-void ParticleFields::permute(const LocalIndex* order) {
+void ParticleFields::permute(const LocalIndex* order, std::size_t m) {
+  if (m > n_) throw std::runtime_error("device fields: permute to more particles than there are");
   for (auto& f : comps_)
-    for (auto& c : f) permute_array(c, order, n_);
-  permute_array(itype_, order, n_);
-  permute_array(id_, order, n_);
+    for (auto& c : f) permute_array(c, order, m);
+  permute_array(itype_, order, m);
+  permute_array(id_, order, m);
+  n_ = m;
 }
 
 template <int D>

@@ -1,5 +1,5 @@
-// Device loop instantiations (loops.cuh): the per-particle loops of any dimension, and the
-// kernels beyond M4 that the loop tests compare (tests/test_device.cpp).
+// Device loop instantiations (loops.cuh): the per-particle loops of any dimension (the pair loops
+// of every kernel are in loops_<D>d.cu and loops_<D>d_wendland.cu).
 #include "loops.cuh"
 
 namespace mote::device {
@@ -21,10 +21,6 @@ MOTE_DEVICE_LOOP(loops::DiffusionStep)
 MOTE_DEVICE_LOOP(loops::NonIdealCoefficients)
 MOTE_DEVICE_LOOP(loops::NonIdealStep)
 MOTE_DEVICE_LOOP(loops::StoppingTimeOverStep)
-
-// the kernels the loop tests compare beyond M4 (tests/test_device.cpp)
-MOTE_DEVICE_LOOP(DensityFunctor<3, M6Kernel>)
-MOTE_DEVICE_LOOP(DensityFunctor<3, WendlandC4Kernel>)
-MOTE_DEVICE_LOOP(HydroForceFunctor<3, M6Kernel, DustTerms::None>)
+MOTE_DEVICE_LOOP(loops::GasFlag)
 
 }  // namespace mote::device

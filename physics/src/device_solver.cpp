@@ -11,11 +11,11 @@
 // particles(), diagnostics(), check_finite() (snapshots and logs). Until the upload (initialise(),
 // or the first step after a restart) the host particle set is the state; after it, the device's.
 //
-// What the device step covers: kernel M4; dust none, one_fluid (full), tva (terminal velocity,
+// What the device step covers: every kernel; dust none, one_fluid (full), tva (terminal velocity,
 // either variable, with its diffusion step and validity counts) and heavy; ideal MHD with
 // cleaning and resistivity, and the non-ideal terms (Ohmic, Hall, ambipolar; the parabolic ones
-// explicit or super-time-stepped); external forces. Other scenes are refused at construction with
-// the reason (two-fluid dust, accretion).
+// explicit or super-time-stepped); two-fluid dust (explicit or implicit drag); external forces and
+// accretion.
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -29,6 +29,7 @@
 #include "mote/backends/device_fields.hpp"
 #include "mote/backends/device_for.hpp"
 #include "mote/backends/device_neighbours.hpp"
+#include "mote/physics/dust/two_fluid.hpp"
 #include "mote/physics/hydro/density.hpp"
 #include "mote/physics/hydro/eos.hpp"
 #include "mote/physics/hydro/force.hpp"
@@ -41,31 +42,10 @@ namespace mote {
 
 namespace {
 
-using Kern = M4Kernel;  // the kernel of the device loops (physics/cuda/loops.cu)
-
-// What the device step does not cover yet, or "" when it covers the scene.
-std::string device_refusal(const SolverConfig& c) {
-  if (c.hydro.kernel != KernelType::M4) return "kernel = " + std::string(kernel_name(c.hydro.kernel)) + " (the device runs M4)";
-  switch (c.dust.method) {
-    case DustMethod::None:
-    case DustMethod::OneFluid:
-    case DustMethod::TerminalVelocity:
-    case DustMethod::HeavyFluid: break;
-    default:
-      return std::string("dust.method = ") + dust_method_name(c.dust.method) +
-             " (the device runs none, one_fluid, tva and heavy)";
-  }
-  if (c.external.point_mass && c.external.accretion_radius > 0) return "external.accretion_radius > 0";
-  return "";
-}
-
 template <int D>
 class DeviceSolver final : public Solver {
  public:
   DeviceSolver(const SolverConfig& cfg, const ExecutionSpace& ex) : ex_(ex), cfg_(cfg) {
-    const std::string why = device_refusal(cfg);
-    if (!why.empty())
-      throw std::invalid_argument("backend cuda: the device step does not cover " + why + "; use backend openmp");
     if (device::count() == 0) throw std::runtime_error("backend cuda: no usable device (" + device::why() + ")");
     const Backend hb = backend_enabled(Backend::OpenMP) ? Backend::OpenMP : Backend::Serial;
     host_ = make_solver(cfg, ExecutionSpace::create(hb, 0));
@@ -74,6 +54,9 @@ class DeviceSolver final : public Solver {
       box_.hi[d] = static_cast<Real>(cfg.box_hi.at(d));
       box_.periodic[d] = cfg.periodic.at(d);
     }
+    if (cfg.dust.two_fluid())
+      sigma_drag_ = visit_kernel(cfg.hydro.kernel, [](auto kern) { return Real(double_hump_norm<decltype(kern)>(D)); });
+    drag_rate_ = host_->particles().find("dragrate");  // registered by the host solver (implicit drag)
   }
 
   int dim() const override { return D; }
@@ -130,14 +113,55 @@ class DeviceSolver final : public Solver {
     if (cfg_.mhd.enabled && cfg_.mhd.sts && cfg_.mhd.parabolic()) super_time_step(dt);  // operator split
     time_ += dt;
     ++nsteps_;
+    accrete();
     dt_next_ = timestep();
     check_dust_validity(dt_next_);
     host_current_ = false;
   }
 
+  // The host's accretion (hydro_solver.cpp, accrete): the particles inside the radius counted on
+  // the device; where there are any, their flags and masses come to the host, which orders the
+  // survivors (accretion_order, so the same particles go with the same mass sums), and the device
+  // keeps the survivors' fields in that order; the next step rebuilds the list.
+  void accrete() {
+    const ExternalForces& ext = host_->external();
+    if (!ext.point_mass || !(ext.accretion_radius > 0)) return;
+    loops::Accreted<D> acc;
+    acc.ext = ext;
+    for (int d = 0; d < D; ++d) acc.x[d] = dp(F().x, d);
+    acc.out = scratch_.data();
+    launch("external::accrete", acc);
+    const std::size_t nold = n();
+    const double count = [&] {
+      ScopedTimer t(ex_.profiler(), "external::accrete");
+      return device::reduce_sum(scratch_.data(), nold);
+    }();
+    if (count == 0) return;
+    ScopedTimer t(ex_.profiler(), "external::accrete");
+    std::vector<double> flag(nold);
+    std::vector<Real> m(nold);
+    device::to_host(flag.data(), scratch_.data(), nold * sizeof(double));
+    device::to_host(m.data(), dp(F().m), nold * sizeof(Real));
+    const std::vector<LocalIndex> order =
+        accretion_order(nold, [&](std::size_t i) { return flag[i] != 0; }, m.data(), accreted_mass_, naccreted_);
+    const std::size_t nnew = nold - static_cast<std::size_t>(count);
+    const device::Array<LocalIndex> dorder(order.data(), nnew);
+    dev_.permute(dorder.data(), nnew);
+    host_current_ = false;
+    force_rebuild();
+  }
+
   void force_rebuild() override {
     rebuild_next_ = true;
     skin_ = cfg_.hydro.skin;
+    ngas_ = 0;  // until the rebuild orders the phases again
+    if (implicit_drag() && on_device_) {
+      // as the host: the first kick's drag operator needs the list, densities and sound speeds
+      copy_predictor(0);
+      rebuild();
+      density();
+      eos();
+    }
   }
 
   Diagnostics diagnostics() const override {
@@ -193,6 +217,9 @@ class DeviceSolver final : public Solver {
     rebuild_next_ = true;
     on_device_ = true;
     host_current_ = true;
+    // the implicit drag acts in the first kick, before any search: it takes the list built here
+    // (the densities and sound speeds it needs came with the fields)
+    if (implicit_drag()) rebuild();
   }
 
   template <class Fn>
@@ -210,7 +237,9 @@ class DeviceSolver final : public Solver {
   // The device fields back into the host particle set (and the host solver's clock), when stale.
   void to_host() const {
     if (!on_device_ || host_current_) return;
-    dev_.download(host_->particles());
+    ParticleSet& ps = host_->particles();
+    if (ps.size() != dev_.size()) ps.resize(dev_.size());  // accreted on the device
+    dev_.download(ps);
     host_->set_time(time_);
     host_->set_dt(dt_next_);
     host_->set_nsteps(nsteps_);
@@ -221,8 +250,10 @@ class DeviceSolver final : public Solver {
 
   void kick(Real hdt) {
     const bool fixed = cfg_.fixed_particles;
-    if (!fixed)
+    if (!fixed) {
       for (int d = 0; d < D; ++d) axpy("step::kick", F().v, F().a, d, hdt);
+      if (implicit_drag()) drag_operator(hdt);
+    }
     if (F().u.valid()) axpy("step::kick", F().u, F().dudt, 0, hdt);
     if (cfg_.mhd.enabled) {
       for (int c = 0; c < 3; ++c) axpy("mhd::kick", F().B, F().dB, c, hdt);
@@ -289,7 +320,8 @@ class DeviceSolver final : public Solver {
     {
       ScopedTimer t(ex_.profiler(), "neigh::reorder");
       const CellGrid<D> grid = device::NeighbourList<D>::make_grid(x, dp(F().rlist), n(), box_);
-      const device::Array<LocalIndex> order = device::morton_order<D>(x, n(), grid, nullptr);
+      // two-fluid: gas before dust, so each sorted list holds one phase after the other
+      const device::Array<LocalIndex> order = device::morton_order<D>(x, n(), grid, types());
       dev_.permute(order.data());
     }
     for (int d = 0; d < D; ++d) x[d] = dp(F().x, d);
@@ -299,6 +331,11 @@ class DeviceSolver final : public Solver {
     }
     for (int d = 0; d < D; ++d) launch("neigh::radius", loops::Copy{dp(F().xbuild, d), dp(F().x, d)});
     npairs_ = list_.total();
+    ngas_ = 0;
+    if (types()) {
+      launch("neigh::reorder", loops::GasFlag{types(), scratch_.data()});
+      ngas_ = static_cast<LocalIndex>(device::reduce_sum(scratch_.data(), n()));
+    }
     ++nrebuilds_;
     rebuild_next_ = false;
   }
@@ -312,27 +349,42 @@ class DeviceSolver final : public Solver {
     fn.off = list_.offsets();
     fn.nbr = list_.indices();
     fn.box = box_;
-    fn.type = nullptr;
-    fn.ngas = 0;
+    fn.type = types();
+    fn.ngas = ngas_;
+  }
+
+  // Calls f(K{}) with the scene's kernel as a type: the device loops are instantiated for every
+  // kernel (physics/cuda/loops*.cu).
+  template <class Fn>
+  void with_kernel(Fn&& f) {
+    visit_kernel(cfg_.hydro.kernel, f);
+  }
+
+  // One density and h pass (DensityFunctor) over the cached list; the status is reduced by density().
+  template <class Kern>
+  void density_pass() {
+    DensityFunctor<D, Kern> fn;
+    for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
+    fn.m = dp(F().m);
+    fn.rlist = dp(F().rlist);
+    fn.off = list_.offsets();
+    fn.nbr = list_.indices();
+    fn.box = box_;
+    fn.hfact = cfg_.hydro.hfact;
+    fn.tol = cfg_.hydro.tol_h;
+    fn.maxit = cfg_.hydro.max_h_iterations;
+    fn.h = dp(F().h);
+    fn.rho = dp(F().rho);
+    fn.omega = dp(F().omega);
+    fn.status = status_.data();
+    fn.type = types();
+    fn.ngas = ngas_;
+    launch("hydro::density", fn);
   }
 
   void density() {
     for (int attempt = 0;; ++attempt) {
-      DensityFunctor<D, Kern> fn;
-      for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
-      fn.m = dp(F().m);
-      fn.rlist = dp(F().rlist);
-      fn.off = list_.offsets();
-      fn.nbr = list_.indices();
-      fn.box = box_;
-      fn.hfact = cfg_.hydro.hfact;
-      fn.tol = cfg_.hydro.tol_h;
-      fn.maxit = cfg_.hydro.max_h_iterations;
-      fn.h = dp(F().h);
-      fn.rho = dp(F().rho);
-      fn.omega = dp(F().omega);
-      fn.status = status_.data();
-      launch("hydro::density", fn);
+      with_kernel([&](auto kern) { density_pass<decltype(kern)>(); });
       const double worst = reduce("hydro::density", loops::StatusValue{status_.data(), scratch_.data()}, true);
       if (worst == 0) return;
       if (worst == 2 || attempt > 20) {
@@ -358,13 +410,23 @@ class DeviceSolver final : public Solver {
     to_host();
   }
 
+  void eos() {
+    const HydroParams& p = cfg_.hydro;
+    EosFunctor fn{p.eos, p.gamma, p.cs0, p.q_cs, p.r0, D,
+                  dp(F().rho), dp_or_null(F().upred), dp(F().x, 0), D > 1 ? dp(F().x, 1) : nullptr,
+                  dp(F().P), dp(F().cs)};
+    fn.eps = dp_or_null(F().eps);
+    fn.type = types();
+    launch("hydro::eos", fn);
+  }
+
   void derivs(double dt) {
     ++nderivs_;
     if (!list_valid()) rebuild();
     density();
     const bool sw = F().alpha.valid();
-    if (sw) {
-      VelocityDerivsFunctor<D, Kern> fn;
+    if (sw) with_kernel([&](auto kern) {
+      VelocityDerivsFunctor<D, decltype(kern)> fn;
       for (int d = 0; d < D; ++d) {
         fn.x[d] = dp(F().x, d);
         fn.v[d] = dp(F().vpred, d);
@@ -373,19 +435,12 @@ class DeviceSolver final : public Solver {
       fn.divv = divv_new_.data();
       fn.curlv = dp_or_null(F().curlv);
       launch("hydro::divv", fn);
-    }
+    });
     if (cfg_.dust.one_fluid()) {
       const bool sq = cfg_.dust.diffuses() && cfg_.dust.sqrt_rho_eps;
       launch("dust::state", loops::DustFraction{dp(F().dustpred), dp(F().rho), dp(F().eps), sq});
     }
-    {
-      const HydroParams& p = cfg_.hydro;
-      EosFunctor fn{p.eos, p.gamma, p.cs0, p.q_cs, p.r0, D,
-                    dp(F().rho), dp_or_null(F().upred), dp(F().x, 0), D > 1 ? dp(F().x, 1) : nullptr,
-                    dp(F().P), dp(F().cs)};
-      fn.eps = dp_or_null(F().eps);
-      launch("hydro::eos", fn);
-    }
+    eos();
     if (cfg_.mhd.enabled) {
       loops::FastSpeed fs{dp(F().cs), dp(F().rho), {dp(F().Bpred, 0), dp(F().Bpred, 1), dp(F().Bpred, 2)}, dp(F().cfast)};
       launch("mhd::fast", fs);
@@ -414,6 +469,10 @@ class DeviceSolver final : public Solver {
 
   template <DustTerms Dust>
   void force_loop() {
+    with_kernel([&](auto kern) { force_loop<Dust, decltype(kern)>(); });
+  }
+  template <DustTerms Dust, class Kern>
+  void force_loop() {
     HydroForceFunctor<D, Kern, Dust> fn;
     const HydroParams& p = cfg_.hydro;
     for (int d = 0; d < D; ++d) {
@@ -438,8 +497,8 @@ class DeviceSolver final : public Solver {
     fn.dudt = dp_or_null(F().dudt);
     fn.vsigmax = dp(F().vsig);
     fn.divv_out = F().alpha.valid() ? nullptr : dp(F().divv);
-    fn.type = nullptr;
-    fn.ngas = 0;
+    fn.type = types();
+    fn.ngas = ngas_;
     if constexpr (Dust != DustTerms::None) {
       fn.eps = dp(F().eps);
       fn.tstop = dp(F().tstop);
@@ -456,6 +515,19 @@ class DeviceSolver final : public Solver {
   }
 
   void mhd_loop() {
+    with_kernel([&](auto kern) { mhd_pass<decltype(kern)>(); });
+    // the switch of the next evaluation (read by every pair of this one, so written after it)
+    launch("mhd::force", loops::Copy{dp(F().alphaB), alpha_new_.data()});
+    // non-ideal terms from J = curl B, which the MHD loop has just written (as the host: Hall
+    // always, Ohmic and ambipolar here unless they are super-time-stepped)
+    if (cfg_.mhd.nonideal()) {
+      nonideal_coefficients(F().Bpred);
+      Real* dB[3] = {dp(F().dB, 0), dp(F().dB, 1), dp(F().dB, 2)};
+      nonideal_rates(F().Bpred, !cfg_.mhd.sts, true, dB, dp_or_null(F().dudt), false);
+    }
+  }
+  template <class Kern>
+  void mhd_pass() {
     MhdForceFunctor<D, Kern> fn;
     for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
     for (int i = 0; i < 3; ++i) {
@@ -486,15 +558,6 @@ class DeviceSolver final : public Solver {
       }
     }
     launch("mhd::force", fn);
-    // the switch of the next evaluation (read by every pair of this one, so written after it)
-    launch("mhd::force", loops::Copy{dp(F().alphaB), alpha_new_.data()});
-    // non-ideal terms from J = curl B, which the MHD loop has just written (as the host: Hall
-    // always, Ohmic and ambipolar here unless they are super-time-stepped)
-    if (cfg_.mhd.nonideal()) {
-      nonideal_coefficients(F().Bpred);
-      Real* dB[3] = {dp(F().dB, 0), dp(F().dB, 1), dp(F().dB, 2)};
-      nonideal_rates(F().Bpred, !cfg_.mhd.sts, true, dB, dp_or_null(F().dudt), false);
-    }
   }
 
   void nonideal_coefficients(FieldRef Bf) {
@@ -504,33 +567,37 @@ class DeviceSolver final : public Solver {
                                                    {dp(F().etaO), dp(F().etaH), dp(F().etaA)}});
   }
   void nonideal_rates(FieldRef Bf, bool ohm_ad, bool hall, Real* const dB[3], Real* dudt, bool assign) {
-    NonIdealFunctor<D, Kern> fn;
-    for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
-    for (int i = 0; i < 3; ++i) {
-      fn.B[i] = dp(Bf, i);
-      fn.J[i] = dp(F().curlB, i);
-      fn.dB[i] = dB[i];
-    }
-    fn.eta[0] = dp(F().etaO);
-    fn.eta[1] = dp(F().etaH);
-    fn.eta[2] = dp(F().etaA);
-    fn.ohm_ad = ohm_ad;
-    fn.hall = hall;
-    pair_inputs(fn);
-    fn.dudt = dudt;
-    fn.assign = assign;
-    launch("mhd::nonideal", fn);
+    with_kernel([&](auto kern) {
+      NonIdealFunctor<D, decltype(kern)> fn;
+      for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
+      for (int i = 0; i < 3; ++i) {
+        fn.B[i] = dp(Bf, i);
+        fn.J[i] = dp(F().curlB, i);
+        fn.dB[i] = dB[i];
+      }
+      fn.eta[0] = dp(F().etaO);
+      fn.eta[1] = dp(F().etaH);
+      fn.eta[2] = dp(F().etaA);
+      fn.ohm_ad = ohm_ad;
+      fn.hall = hall;
+      pair_inputs(fn);
+      fn.dudt = dudt;
+      fn.assign = assign;
+      launch("mhd::nonideal", fn);
+    });
   }
   // J = curl B of the field Bf (the super-time-stepping substeps; a full evaluation's MHD loop writes it)
   void current_density(FieldRef Bf) {
-    CurlBFunctor<D, Kern> fn;
-    for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
-    for (int i = 0; i < 3; ++i) {
-      fn.B[i] = dp(Bf, i);
-      fn.J[i] = dp(F().curlB, i);
-    }
-    pair_inputs(fn);
-    launch("mhd::current", fn);
+    with_kernel([&](auto kern) {
+      CurlBFunctor<D, decltype(kern)> fn;
+      for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
+      for (int i = 0; i < 3; ++i) {
+        fn.B[i] = dp(Bf, i);
+        fn.J[i] = dp(F().curlB, i);
+      }
+      pair_inputs(fn);
+      launch("mhd::current", fn);
+    });
   }
   loops::NonIdealStep nonideal_step(bool hall, bool parabolic) const {
     return {dp(F().h), {dp(F().etaO), dp(F().etaH), dp(F().etaA)}, double(cfg_.mhd.c_nonideal), hall, parabolic,
@@ -557,6 +624,58 @@ class DeviceSolver final : public Solver {
     }
   }
 
+  // Two-fluid dust: the particle types (gas 1, dust 7), or null.
+  const std::int8_t* types() const { return cfg_.dust.two_fluid() ? dev_.itype() : nullptr; }
+  bool implicit_drag() const { return cfg_.dust.two_fluid() && cfg_.dust.implicit_drag; }
+
+  // The inputs both two-fluid drag functors share, with velocities v (hydro_solver.cpp, fill_drag_inputs).
+  template <class Fn>
+  void drag_inputs(Fn& fn, FieldRef v) {
+    for (int d = 0; d < D; ++d) {
+      fn.x[d] = dp(F().x, d);
+      fn.v[d] = dp(v, d);
+    }
+    fn.m = dp(F().m);
+    fn.h = dp(F().h);
+    fn.rho = dp(F().rho);
+    fn.cs = dp(F().cs);
+    fn.type = types();
+    fn.ngas = ngas_;
+    fn.off = list_.offsets();
+    fn.nbr = list_.indices();
+    fn.box = box_;
+    fn.dust = cfg_.dust;
+    fn.sigma_d = sigma_drag_;
+    fn.tsmin = dp(F().tstop);
+  }
+  // Explicit two-fluid drag between gas and dust particles, added to the accelerations.
+  void drag_loop() {
+    with_kernel([&](auto kern) {
+      TwoFluidDragFunctor<D, decltype(kern)> fn;
+      drag_inputs(fn, F().vpred);
+      for (int d = 0; d < D; ++d) fn.acc[d] = dp(F().a, d);
+      fn.dudt = dp_or_null(F().dudt);
+      launch("dust::drag", fn);
+    });
+  }
+  // Implicit two-fluid drag over tau (the host's implicit_drag): rates, then the new velocities
+  // into vpred (free during a kick), copied back into v.
+  void drag_operator(Real tau) {
+    with_kernel([&](auto kern) {
+      ImplicitDragFunctor<D, decltype(kern)> fn;
+      drag_inputs(fn, F().v);
+      for (int d = 0; d < D; ++d) fn.vnew[d] = dp(F().vpred, d);
+      fn.tau = tau;
+      fn.rate = dp(drag_rate_);
+      fn.u = dp_or_null(F().u);
+      fn.rate_pass = true;
+      launch("dust::drag_implicit", fn);
+      fn.rate_pass = false;
+      launch("dust::drag_implicit", fn);
+    });
+    for (int d = 0; d < D; ++d) launch("dust::drag_implicit", loops::Copy{dp(F().v, d), dp(F().vpred, d)});
+  }
+
   void force() {
     if (cfg_.mhd.enabled) launch("mhd::factors", loops::MhdFactors{dp(F().h), dp(F().rho), dp(F().omega), rfac_.data(), hinv_.data()});
     switch (cfg_.dust.method) {
@@ -565,6 +684,10 @@ class DeviceSolver final : public Solver {
       case DustMethod::TerminalVelocity:
         if (cfg_.dust.sqrt_rho_eps) force_loop<DustTerms::DiffuseSqrt>();
         else force_loop<DustTerms::DiffuseEps>();
+        break;
+      case DustMethod::TwoFluid:
+        force_loop<DustTerms::None>();
+        if (!cfg_.dust.implicit_drag) drag_loop();  // implicit: applied in the kicks instead
         break;
       default: force_loop<DustTerms::None>(); break;
     }
@@ -591,6 +714,10 @@ class DeviceSolver final : public Solver {
     sl.fixed = cfg_.fixed_particles;
     sl.out = scratch_.data();
     double dt = reduce("step::timestep", sl, false);
+    if (cfg_.dust.two_fluid() && !cfg_.dust.implicit_drag) {
+      const double tsmin = reduce("dust::timestep", loops::StoppingTimeOverStep{dp(F().tstop), 0, false, scratch_.data()}, false);
+      dt = std::min(dt, double(cfg_.dust.c_drag) * tsmin);
+    }
     if (cfg_.mhd.enabled && cfg_.mhd.nonideal()) {  // Hall always; Ohmic and ambipolar unless super-time-stepped
       dt = std::min(dt, reduce("mhd::timestep", nonideal_step(true, !cfg_.mhd.sts), false));  // eta of the last evaluation
     }
@@ -634,6 +761,9 @@ class DeviceSolver final : public Solver {
   device::Array<Real> divv_new_, alpha_new_, rfac_, hinv_;
   device::Array<Real> sts_d_;  // super-time-stepping: the substep's dB (3 n) and du/dt (n)
   Real ch_ = 0;
+  Real sigma_drag_ = 0;  // two-fluid: the double-hump normalisation
+  FieldRef drag_rate_;   // implicit two-fluid drag: the relaxation rate per particle
+  LocalIndex ngas_ = 0;  // two-fluid: particles [0, ngas_) are gas after each rebuild (0: no phases)
   Real skin_ = Real(0.1);
   long long steps_on_list_ = 0;
   bool rebuild_next_ = true;

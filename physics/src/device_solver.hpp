@@ -1,6 +1,8 @@
 // The device solver (device_solver.cpp): make_solver hands it scenes run with backend cuda.
 #pragma once
+#include <cstddef>
 #include <memory>
+#include <vector>
 
 #include "mote/physics/solver.hpp"
 
@@ -14,8 +16,23 @@ inline Real next_skin(Real per_step, Real configured) {
   return 2 * per_step > configured ? (skin_fast < configured ? skin_fast : configured) : configured;
 }
 
-// Throws std::invalid_argument naming what a scene needs that the device step does not cover,
-// and std::runtime_error where no device is usable.
+// Accretion (external.accretion_radius): the new order of the particles, the survivors in their
+// order and then the accreted, whose mass and number are added to mass and count in index order;
+// the host and device solvers both take it, so every space removes the same particles with the
+// same sums.
+template <class Inside>
+std::vector<LocalIndex> accretion_order(std::size_t n, Inside inside, const Real* m, double& mass, long long& count) {
+  std::vector<LocalIndex> order, gone;
+  order.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) (inside(i) ? gone : order).push_back(static_cast<LocalIndex>(i));
+  for (LocalIndex i : gone) mass += m[i];
+  count += static_cast<long long>(gone.size());
+  order.insert(order.end(), gone.begin(), gone.end());
+  return order;
+}
+
+// The device step of any scene the host solver runs; throws std::runtime_error where no device is
+// usable.
 std::unique_ptr<Solver> make_device_solver(const SolverConfig& config, const ExecutionSpace& ex);
 
 }  // namespace mote

@@ -1107,25 +1107,15 @@ class HydroSolver final : public Solver {
   void accrete() {
     if (!ext_.point_mass || !(ext_.accretion_radius > 0)) return;
     const std::size_t n = ps_.size();
-    const Real* x[D];
-    for (int d = 0; d < D; ++d) x[d] = ps_.data(f_.x, d);
-    const ExternalForces ext = ext_;
-    const Real racc2 = ext.accretion_radius * ext.accretion_radius;
-    auto inside = [=](std::size_t i) {
-      Real r2 = 0;
-      for (int d = 0; d < D; ++d) r2 += (x[d][i] - ext.centre[d]) * (x[d][i] - ext.centre[d]);
-      return r2 < racc2;
-    };
+    loops::Accreted<D> acc;
+    acc.ext = ext_;
+    for (int d = 0; d < D; ++d) acc.x[d] = ps_.data(f_.x, d);
+    acc.out = nullptr;
     const std::size_t count = parallel_reduce<Sum<std::size_t>>(
-        ex_, "external::accrete", n, [=](std::size_t i, std::size_t& c) { c += inside(i) ? 1 : 0; });
+        ex_, "external::accrete", n, [=](std::size_t i, std::size_t& c) { c += acc.inside(i) ? 1 : 0; });
     if (count == 0) return;
-    std::vector<LocalIndex> order, gone;  // survivors in their order, then the accreted
-    order.reserve(n);
-    for (std::size_t i = 0; i < n; ++i) (inside(i) ? gone : order).push_back(static_cast<LocalIndex>(i));
-    const Real* m = ps_.data(f_.m);
-    for (LocalIndex i : gone) accreted_mass_ += m[i];
-    naccreted_ += static_cast<long long>(gone.size());
-    order.insert(order.end(), gone.begin(), gone.end());
+    std::vector<LocalIndex> order = accretion_order(n, [&](std::size_t i) { return acc.inside(i); },
+                                                    ps_.data(f_.m), accreted_mass_, naccreted_);
     ps_.permute(order);
     ps_.resize(n - count);
     force_rebuild();

@@ -26,8 +26,10 @@ class ParticleFields {
   const Real* data(FieldRef f, int comp = 0) const { return comps_.at(f.id).at(comp).data(); }
   std::int8_t* itype() { return itype_.data(); }
   std::int64_t* id() { return id_.data(); }
-  // New index k holds old index order[k] (order: a device array of size()).
-  void permute(const LocalIndex* order);
+  // New index k holds old index order[k] for k < m (order: a device array of m entries, m at most
+  // size(), by default size()); the particles not listed are dropped (accretion).
+  void permute(const LocalIndex* order) { permute(order, n_); }
+  void permute(const LocalIndex* order, std::size_t m);
 
  private:
   std::size_t n_ = 0;

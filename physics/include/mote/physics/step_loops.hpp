@@ -246,6 +246,29 @@ struct ExternalForce {
   }
 };
 
+// Two-fluid: 1 for a gas particle (type 1), 0 for dust (the device counts the gas particles, which
+// a rebuild orders first).
+struct GasFlag {
+  const std::int8_t* type;
+  double* out;
+  MOTE_INLINE void operator()(std::size_t i) const { out[i] = type[i] == 1 ? 1.0 : 0.0; }
+};
+
+// Accretion: particle i lies closer than external.accretion_radius to the point mass (out[i]: 1
+// inside, 0 outside; the device counts them with a sum).
+template <int D>
+struct Accreted {
+  ExternalForces ext;
+  const Real* x[D];
+  double* out;
+  MOTE_INLINE bool inside(std::size_t i) const {
+    Real r2 = 0;
+    for (int d = 0; d < D; ++d) r2 += (x[d][i] - ext.centre[d]) * (x[d][i] - ext.centre[d]);
+    return r2 < ext.accretion_radius * ext.accretion_radius;
+  }
+  MOTE_INLINE void operator()(std::size_t i) const { out[i] = inside(i) ? 1.0 : 0.0; }
+};
+
 // Per-particle step, min(C_cour h / max(vsig, c_h), C_force sqrt(h / |a|)) (written to out).
 template <int D>
 struct StepLimit {

@@ -18,6 +18,9 @@
 
 namespace mote {
 
+// The smallest pair stopping time of a particle without a pair of the other phase.
+inline constexpr Real kNoStoppingTime = std::numeric_limits<Real>::max();
+
 // Normalisation of the double-hump kernel, sigma_D = 1 / int q^2 f(q) dV_q (Simpson quadrature;
 // PHYSICS.md quotes M4: 2, 70/(31 pi), 10/(9 pi) in 1D, 2D, 3D).
 template <class K>
@@ -66,7 +69,7 @@ struct TwoFluidDragFunctor {
     const bool gas_a = type[a] == 1;
     Real fa[D];
     for (int d = 0; d < D; ++d) fa[d] = 0;
-    Real heat = 0, tmin = std::numeric_limits<Real>::max();
+    Real heat = 0, tmin = kNoStoppingTime;
 #if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
     if (rec && simd_law()) {
       std::uint64_t kb, ke;
@@ -316,7 +319,7 @@ struct ImplicitDragFunctor {
     const bool gas_a = type[a] == 1;
     Real mat[D * (D + 1) / 2] = {};
     Real dva[D] = {};
-    Real heat = 0, tmin = std::numeric_limits<Real>::max();
+    Real heat = 0, tmin = kNoStoppingTime;
     std::uint64_t kb, ke;
     phase_range(off, nbr, a, ngas, !gas_a, kb, ke);
     for (std::uint64_t k = kb; k < ke; ++k) {

@@ -1,0 +1,8 @@
+// Device loop instantiations (loops.cuh): the step's pair loops in 2D with the Wendland kernels.
+#include "loops.cuh"
+
+namespace mote::device {
+
+MOTE_DEVICE_WENDLAND_LOOPS(2)
+
+}  // namespace mote::device
