@@ -5,15 +5,16 @@
 #      and builds only what the check needs (test_device, test_device_step, mote-bench,
 #      mote-gpu-bench);
 #   2. runs the device tests (label "device": patterns, list, reordering, the density, hydro force
-#      and MHD loops against the CPU to 1e-12; one step of Sod, the dusty wave (one fluid and
-#      terminal velocity), the dust diffusion blob and Orszag-Tang on the device against the CPU
-#      to 1e-12);
+#      and MHD loops against the CPU to 1e-12; a few steps of each covered form on the device
+#      against the CPU: Sod with every kernel, the dusty wave (one fluid, terminal velocity,
+#      two-fluid), the dust diffusion blob, Orszag-Tang, the non-ideal Alfven wave, the dusty disc
+#      with accretion);
 #   3. runs mote-bench --backend cuda (the whole step on the device, 3D hydro box, M4, double) at
-#      1e6 and 1.6e7 particles, and the dusty box at 1e6 with the full one fluid and with
-#      terminal-velocity dust; then mote-gpu-bench (the list,
+#      1e6 and 1.6e7 particles, and the dusty box at 1e6 with the full one fluid, with
+#      terminal-velocity dust and with two-fluid dust; then mote-gpu-bench (the list,
 #      density and force loops alone, and the device list checked against the host's);
 # and writes the results under OUT (default: gpu_check/): device_tests.log, bench.json,
-# bench_dust.json, bench_tva.json, gpu_bench.json, nvidia-smi.txt.
+# bench_dust.json, bench_tva.json, bench_two_fluid.json, gpu_bench.json, nvidia-smi.txt.
 #
 #   bash bench/gpu_check.sh [OUT]      env: MOTE_CUDA_ARCH (90), MOTE_GPU_SIZES (1000000,16000000)
 set -uo pipefail
@@ -48,6 +49,10 @@ echo "== mote-bench --backend cuda, terminal-velocity dust (whole step)"
 MOTE_PROFILE=1 "$BUILD/bench/mote-bench" --backend cuda --n 1000000 --steps 5 --repeats 3 --no-stream \
   --set dust.method=tva --set setup.dust_to_gas=0.01 --set dust.ts=1e-4 \
   --json "$OUT/bench_tva.json" 2>&1 | tee "$OUT/bench_tva.txt" || rc=$?
+echo "== mote-bench --backend cuda, two-fluid dust (whole step; a dust lattice beside the gas)"
+MOTE_PROFILE=1 "$BUILD/bench/mote-bench" --backend cuda --n 1000000 --steps 5 --repeats 3 --no-stream \
+  --set dust.method=two_fluid --set setup.dust_to_gas=0.01 \
+  --json "$OUT/bench_two_fluid.json" 2>&1 | tee "$OUT/bench_two_fluid.txt" || rc=$?
 echo "== mote-gpu-bench --n $SIZES (loops alone)"
 "$BUILD/bench/mote-gpu-bench" --n "$SIZES" --json "$OUT/gpu_bench.json" 2>&1 | tee "$OUT/gpu_bench.txt" || rc=$?
 echo "== results in $OUT (status $rc)"
