@@ -41,18 +41,17 @@ rc=0
 echo "== mote-bench --backend cuda --n $SIZES (whole step)"
 "$BUILD/bench/mote-bench" --backend cuda --n "$SIZES" --steps 5 --repeats 3 --no-stream \
   --json "$OUT/bench.json" 2>&1 | tee "$OUT/bench.txt" || rc=$?
-echo "== mote-bench --backend cuda, one-fluid dust (whole step)"
-MOTE_PROFILE=1 "$BUILD/bench/mote-bench" --backend cuda --n 1000000 --steps 5 --repeats 3 --no-stream \
-  --set dust.method=one_fluid --set setup.dust_to_gas=0.01 \
-  --json "$OUT/bench_dust.json" 2>&1 | tee "$OUT/bench_dust.txt" || rc=$?
-echo "== mote-bench --backend cuda, terminal-velocity dust (whole step)"
-MOTE_PROFILE=1 "$BUILD/bench/mote-bench" --backend cuda --n 1000000 --steps 5 --repeats 3 --no-stream \
-  --set dust.method=tva --set setup.dust_to_gas=0.01 --set dust.ts=1e-4 \
-  --json "$OUT/bench_tva.json" 2>&1 | tee "$OUT/bench_tva.txt" || rc=$?
-echo "== mote-bench --backend cuda, two-fluid dust (whole step; a dust lattice beside the gas)"
-MOTE_PROFILE=1 "$BUILD/bench/mote-bench" --backend cuda --n 1000000 --steps 5 --repeats 3 --no-stream \
-  --set dust.method=two_fluid --set setup.dust_to_gas=0.01 \
-  --json "$OUT/bench_two_fluid.json" 2>&1 | tee "$OUT/bench_two_fluid.txt" || rc=$?
+# the dusty box at 1e6 gas particles, dust-to-gas 0.01, with one dust method: dust_bench NAME WHAT ARGS
+dust_bench() {
+  local name="$1" what="$2"
+  shift 2
+  echo "== mote-bench --backend cuda, $what (whole step)"
+  MOTE_PROFILE=1 "$BUILD/bench/mote-bench" --backend cuda --n 1000000 --steps 5 --repeats 3 --no-stream \
+    --set setup.dust_to_gas=0.01 "$@" --json "$OUT/bench_$name.json" 2>&1 | tee "$OUT/bench_$name.txt" || rc=$?
+}
+dust_bench dust "one-fluid dust" --set dust.method=one_fluid
+dust_bench tva "terminal-velocity dust" --set dust.method=tva --set dust.ts=1e-4
+dust_bench two_fluid "two-fluid dust, a dust lattice beside the gas" --set dust.method=two_fluid
 echo "== mote-gpu-bench --n $SIZES (loops alone)"
 "$BUILD/bench/mote-gpu-bench" --n "$SIZES" --json "$OUT/gpu_bench.json" 2>&1 | tee "$OUT/gpu_bench.txt" || rc=$?
 echo "== results in $OUT (status $rc)"

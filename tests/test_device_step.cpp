@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "device_harness.hpp"
@@ -58,12 +59,13 @@ double max_difference(Solver& cpu, Solver& gpu, std::string& worst) {
   return diff;
 }
 
-void expect_same_steps(const app::AppSpec& spec, std::vector<std::string> overrides, int steps, double tol) {
+// Returns both runs, for checks of their own.
+auto expect_same_steps(const app::AppSpec& spec, std::vector<std::string> overrides, int steps, double tol) {
   overrides.push_back("run.nmax=" + std::to_string(steps));
   auto cpu = app::run_in_memory(spec, overrides, ExecutionSpace::serial());
   auto gpu = app::run_in_memory(spec, overrides, ExecutionSpace::create(Backend::Cuda, 1));
-  ASSERT_EQ(cpu.solver->nsteps(), steps);
-  ASSERT_EQ(gpu.solver->nsteps(), steps);
+  EXPECT_EQ(cpu.solver->nsteps(), steps);
+  EXPECT_EQ(gpu.solver->nsteps(), steps);
   EXPECT_NEAR(gpu.solver->time(), cpu.solver->time(), tol * cpu.solver->time());
   EXPECT_NEAR(gpu.solver->dt(), cpu.solver->dt(), tol * cpu.solver->dt());
   EXPECT_EQ(gpu.solver->nderivs(), cpu.solver->nderivs());
@@ -74,6 +76,7 @@ void expect_same_steps(const app::AppSpec& spec, std::vector<std::string> overri
   EXPECT_LE(d, tol) << worst;
   const Diagnostics dc = cpu.solver->diagnostics(), dg = gpu.solver->diagnostics();
   EXPECT_NEAR(dg.etot, dc.etot, tol * std::fabs(dc.etot));
+  return std::make_pair(std::move(cpu), std::move(gpu));
 }
 
 TEST(DeviceStep, SodOneStepMatchesTheCpu) {
@@ -175,11 +178,7 @@ TEST(DeviceStep, AccretionMatchesTheCpu) {
   MOTE_REQUIRE_DEVICE();
   const std::vector<std::string> ov = {"setup.n=3000", "setup.r_in=10", "setup.r_out=60", "dust.method=heavy",
                                        "external.accretion_radius=12", "run.tmax=1e30"};
-  expect_same_steps(problems::dustydisc_spec(), ov, 3, 1e-10);
-  std::vector<std::string> o3 = ov;
-  o3.push_back("run.nmax=3");
-  auto cpu = app::run_in_memory(problems::dustydisc_spec(), o3, ExecutionSpace::serial());
-  auto gpu = app::run_in_memory(problems::dustydisc_spec(), o3, ExecutionSpace::create(Backend::Cuda, 1));
+  const auto [cpu, gpu] = expect_same_steps(problems::dustydisc_spec(), ov, 3, 1e-10);
   EXPECT_GT(cpu.solver->naccreted(), 0);
   EXPECT_EQ(gpu.solver->naccreted(), cpu.solver->naccreted());
   EXPECT_EQ(gpu.solver->particles().size(), cpu.solver->particles().size());

@@ -46,14 +46,9 @@ __global__ void keys_of(CellGrid<D> g, const Real* const* x, const std::int8_t* 
 }
 }  // namespace
 
-void ParticleFields::permute(const LocalIndex* order, std::size_t m) {
-  if (m > n_) throw std::runtime_error("device fields: permute to more particles than there are");
-  for (auto& field : comps_)
-    for (auto& comp : field) permute_array(comp, order, m);
-  permute_array(itype_, order, m);
-  permute_array(id_, order, m);
-  n_ = m;
-}
+void gather_into(Array<Real>& a, const LocalIndex* order, std::size_t m) { permute_array(a, order, m); }
+void gather_into(Array<std::int8_t>& a, const LocalIndex* order, std::size_t m) { permute_array(a, order, m); }
+void gather_into(Array<std::int64_t>& a, const LocalIndex* order, std::size_t m) { permute_array(a, order, m); }
 
 template <int D>
 Array<LocalIndex> morton_order(const Real* const x[D], std::size_t n, const CellGrid<D>& grid, const std::int8_t* group) {

@@ -1,5 +1,5 @@
-// device::ParticleFields upload and download (device_fields.hpp): host code over device::Array,
-// shared by the CUDA backend (backends/cuda/fields.cu holds the permutation and the Morton keys)
+// device::ParticleFields upload, download and permute (device_fields.hpp): host code over device::Array,
+// shared by the CUDA backend (backends/cuda/fields.cu holds the gather and the Morton keys)
 // and the host emulation (backends/src/device_host.cpp).
 #include <stdexcept>
 
@@ -28,6 +28,15 @@ void ParticleFields::download(ParticleSet& ps) const {
   }
   itype_.download(ps.itype.data(), n_);
   id_.download(ps.id.data(), n_);
+}
+
+void ParticleFields::permute(const LocalIndex* order, std::size_t m) {
+  if (m > n_) throw std::runtime_error("device fields: permute to more particles than there are");
+  for (auto& field : comps_)
+    for (auto& comp : field) gather_into(comp, order, m);
+  gather_into(itype_, order, m);
+  gather_into(id_, order, m);
+  n_ = m;
 }
 
 }  // namespace mote::device

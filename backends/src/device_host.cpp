@@ -95,14 +95,9 @@ void permute_array(Array<T>& a, const LocalIndex* order, std::size_t n) {
   a = std::move(out);
 }
 }  // namespace
-void ParticleFields::permute(const LocalIndex* order, std::size_t m) {
-  if (m > n_) throw std::runtime_error("device fields: permute to more particles than there are");
-  for (auto& f : comps_)
-    for (auto& c : f) permute_array(c, order, m);
-  permute_array(itype_, order, m);
-  permute_array(id_, order, m);
-  n_ = m;
-}
+void gather_into(Array<Real>& a, const LocalIndex* order, std::size_t m) { permute_array(a, order, m); }
+void gather_into(Array<std::int8_t>& a, const LocalIndex* order, std::size_t m) { permute_array(a, order, m); }
+void gather_into(Array<std::int64_t>& a, const LocalIndex* order, std::size_t m) { permute_array(a, order, m); }
 
 template <int D>
 Array<LocalIndex> morton_order(const Real* const x[D], std::size_t n, const CellGrid<D>& grid, const std::int8_t* group) {

@@ -42,7 +42,7 @@ template class NeighbourList<3>;
 
 void ParticleFields::upload(const ParticleSet&) { none("upload fields"); }
 void ParticleFields::download(ParticleSet&) const { none("download fields"); }
-void ParticleFields::permute(const LocalIndex*) { none("permute fields"); }
+void ParticleFields::permute(const LocalIndex*, std::size_t) { none("permute fields"); }
 template <int D>
 Array<LocalIndex> morton_order(const Real* const*, std::size_t, const CellGrid<D>&, const std::int8_t*) {
   none("morton order");

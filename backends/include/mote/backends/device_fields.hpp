@@ -38,6 +38,13 @@ class ParticleFields {
   Array<std::int64_t> id_;
 };
 
+// The gather of one array through a permutation, out[k] = a[order[k]] for k < m (a replaced by
+// out): what each backend supplies (backends/cuda/fields.cu, backends/src/device_host.cpp) for
+// ParticleFields::permute, which is shared (backends/src/device_fields.cpp).
+void gather_into(Array<Real>& a, const LocalIndex* order, std::size_t m);
+void gather_into(Array<std::int8_t>& a, const LocalIndex* order, std::size_t m);
+void gather_into(Array<std::int64_t>& a, const LocalIndex* order, std::size_t m);
+
 // The host's morton_order on the device: x[d] device positions, group (device, may be null) with
 // values in [0, 15]. Returns the order in a device array.
 template <int D>
