@@ -124,20 +124,17 @@ class DeviceSolver final : public Solver {
   // survivors (accretion_order, so the same particles go with the same mass sums), and the device
   // keeps the survivors' fields in that order; the next step rebuilds the list.
   void accrete() {
-    const ExternalForces& ext = host_->external();
+    const ExternalForces& ext = cfg_.external;
     if (!ext.point_mass || !(ext.accretion_radius > 0)) return;
     loops::Accreted<D> acc;
     acc.ext = ext;
     for (int d = 0; d < D; ++d) acc.x[d] = dp(F().x, d);
     acc.out = scratch_.data();
     launch("external::accrete", acc);
-    const std::size_t nold = n();
-    const double count = [&] {
-      ScopedTimer t(ex_.profiler(), "external::accrete");
-      return device::reduce_sum(scratch_.data(), nold);
-    }();
-    if (count == 0) return;
     ScopedTimer t(ex_.profiler(), "external::accrete");
+    const std::size_t nold = n();
+    const double count = device::reduce_sum(scratch_.data(), nold);
+    if (count == 0) return;
     std::vector<double> flag(nold);
     std::vector<Real> m(nold);
     device::to_host(flag.data(), scratch_.data(), nold * sizeof(double));
@@ -566,21 +563,27 @@ class DeviceSolver final : public Solver {
                                                    dp(F().rho),
                                                    {dp(F().etaO), dp(F().etaH), dp(F().etaA)}});
   }
+  // The inputs the pair loops over J = curl B share (CurlBFunctor, NonIdealFunctor): positions,
+  // the field Bf, J, and the list.
+  template <class Fn>
+  void current_inputs(Fn& fn, FieldRef Bf) {
+    for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
+    for (int i = 0; i < 3; ++i) {
+      fn.B[i] = dp(Bf, i);
+      fn.J[i] = dp(F().curlB, i);
+    }
+    pair_inputs(fn);
+  }
   void nonideal_rates(FieldRef Bf, bool ohm_ad, bool hall, Real* const dB[3], Real* dudt, bool assign) {
     with_kernel([&](auto kern) {
       NonIdealFunctor<D, decltype(kern)> fn;
-      for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
-      for (int i = 0; i < 3; ++i) {
-        fn.B[i] = dp(Bf, i);
-        fn.J[i] = dp(F().curlB, i);
-        fn.dB[i] = dB[i];
-      }
+      current_inputs(fn, Bf);
+      for (int i = 0; i < 3; ++i) fn.dB[i] = dB[i];
       fn.eta[0] = dp(F().etaO);
       fn.eta[1] = dp(F().etaH);
       fn.eta[2] = dp(F().etaA);
       fn.ohm_ad = ohm_ad;
       fn.hall = hall;
-      pair_inputs(fn);
       fn.dudt = dudt;
       fn.assign = assign;
       launch("mhd::nonideal", fn);
@@ -590,12 +593,7 @@ class DeviceSolver final : public Solver {
   void current_density(FieldRef Bf) {
     with_kernel([&](auto kern) {
       CurlBFunctor<D, decltype(kern)> fn;
-      for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
-      for (int i = 0; i < 3; ++i) {
-        fn.B[i] = dp(Bf, i);
-        fn.J[i] = dp(F().curlB, i);
-      }
-      pair_inputs(fn);
+      current_inputs(fn, Bf);
       launch("mhd::current", fn);
     });
   }
