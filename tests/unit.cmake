@@ -6,7 +6,8 @@ add_executable(mote_unit_tests
   ${CMAKE_CURRENT_LIST_DIR}/test_kernels.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_neighbours.cpp
   ${CMAKE_CURRENT_LIST_DIR}/test_density_force.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/test_dust_drag.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/test_dust_drag.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/test_list_check.cpp)
 target_include_directories(mote_unit_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 target_link_libraries(mote_unit_tests PRIVATE mote::physics GTest::gtest GTest::gtest_main)
 if(TARGET mote_flags)

@@ -261,6 +261,8 @@ void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_
           "segmented sort");
     detail::check_launch("segmented sort");
   }
+  start_ = std::move(start);  // kept for the relative list check
+  parts_ = std::move(parts);
 }
 
 template class NeighbourList<1>;

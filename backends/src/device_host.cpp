@@ -82,6 +82,10 @@ void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_
   grid_ = host.grid();
   off_ = Array<std::uint64_t>(host.offsets(), n + 1);
   idx_ = Array<LocalIndex>(host.indices(), total_);
+  const std::size_t nc = grid_.ncells();
+  const std::vector<std::uint64_t> start(host.cell_starts(), host.cell_starts() + nc + 1);
+  start_ = Array<std::uint64_t>(start);
+  parts_ = Array<LocalIndex>(host.cell_particles(), n);
 }
 template class NeighbourList<1>;
 template class NeighbourList<2>;

@@ -39,7 +39,10 @@
   MOTE_DEVICE_LOOP(loops::Accreted<D>)          \
   MOTE_DEVICE_LOOP(loops::StepLimit<D>)         \
   MOTE_DEVICE_LOOP(loops::Displacement<D>)      \
-  MOTE_DEVICE_LOOP(loops::ListSlack<D>)
+  MOTE_DEVICE_LOOP(loops::RelativeListSlack<D>) \
+  MOTE_DEVICE_LOOP(loops::AbsoluteListSlack<D>) \
+  MOTE_DEVICE_LOOP(loops::CellWindowUnion<D>)   \
+  MOTE_DEVICE_LOOP(loops::CellDisplacementBox<D, std::uint64_t>)
 
 // the B-spline kernels (loops_<D>d.cu) and the Wendland kernels (loops_<D>d_wendland.cu)
 #define MOTE_DEVICE_STEP_LOOPS(D)            \

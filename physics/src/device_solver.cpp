@@ -284,8 +284,8 @@ class DeviceSolver final : public Solver {
                loops::DecayDeltav{dp(F().deltavpred, d), dp(F().deltav, d), dp(F().ddeltav, d), dp(F().tstop), hdt});
   }
 
-  // The host's rule (hydro_solver.cpp, list_valid): the list stays complete while
-  // R h_a + |dx_a| + max_b |dx_b| <= rlist_a.
+  // The host's rule (hydro_solver.cpp, list_valid; step_loops.hpp, RelativeListSlack): the list
+  // stays complete while R h_a + |dx_a - dx_b| <= rlist_a for every b that can be in range now.
   bool list_valid() {
     if (rebuild_next_ || !cfg_.hydro.cache_neighbours) return false;
     loops::Displacement<D> disp;
@@ -295,13 +295,76 @@ class DeviceSolver final : public Solver {
     }
     disp.box = box_;
     disp.out = scratch_.data();
-    const Real maxdisp = Real(reduce("neigh::check", disp, true));
-    loops::ListSlack<D> sl{disp, dp(F().h), dp(F().rlist), kernel_radius(cfg_.hydro.kernel), maxdisp, false, scratch_.data()};
-    const double worst = reduce("neigh::check", sl, true);
+    const Real R = kernel_radius(cfg_.hydro.kernel);
     ++steps_on_list_;
+    const Real maxabs = Real(reduce("neigh::check", disp, true));
+    const loops::AbsoluteListSlack<D> ab{disp, dp(F().h), dp(F().rlist), R, maxabs, scratch_.data(), dp(F().rvalid)};
+    if (reduce("neigh::check", ab, true) <= 0) return true;
+
+    Real u[D];
+    for (int d = 0; d < D; ++d) {  // the reference displacement: the centre of their bounding box
+      disp.component = d;
+      const Real lo = Real(reduce("neigh::check", disp, false));
+      const Real hi = Real(reduce("neigh::check", disp, true));
+      u[d] = Real(0.5) * (lo + hi);
+    }
+    disp.component = -1;
+    for (int d = 0; d < D; ++d) disp.u[d] = u[d];
+    const Real maxdisp = Real(reduce("neigh::check", disp, true));
+    const Real rlmin = Real(reduce("neigh::check", loops::Value{dp(F().rlist), scratch_.data()}, false));
+
+    const CellGrid<D>& g = list_.grid();
+    const std::size_t nc = g.ncells();
+    if (cell_box_[0].size() != nc)
+      for (auto& a : cell_box_) a = device::Array<Real>(nc);
+    loops::CellDisplacementBox<D, std::uint64_t> cb;
+    loops::RelativeListSlack<D> sl;
+    for (int d = 0; d < D; ++d) {
+      cb.x[d] = sl.x[d] = disp.x[d];
+      cb.xb[d] = sl.xb[d] = disp.xb[d];
+      cb.lo[d] = cell_box_[d].data();
+      cb.hi[d] = cell_box_[D + d].data();
+      sl.u[d] = u[d];
+    }
+    cb.box = sl.box = box_;
+    cb.start = list_.cell_starts();
+    cb.parts = list_.cell_particles();
+    loops::window_widths(g, rlmin + 2 * maxdisp, sl.width);
+    int src = 0;  // the set of cell_box_ holding the boxes so far (the host's relative_slack)
+    {
+      ScopedTimer t(ex_.profiler(), "neigh::check");
+      device::parallel_for(nc, cb);
+      for (int dim = 0; dim < D; ++dim) {
+        if (sl.width[dim] == 1) continue;
+        loops::CellWindowUnion<D> wu;
+        wu.grid = g;
+        wu.dim = dim;
+        wu.width = sl.width[dim];
+        for (int d = 0; d < D; ++d) {
+          wu.slo[d] = cell_box_[2 * D * src + d].data();
+          wu.shi[d] = cell_box_[2 * D * src + D + d].data();
+          wu.dlo[d] = cell_box_[2 * D * (1 - src) + d].data();
+          wu.dhi[d] = cell_box_[2 * D * (1 - src) + D + d].data();
+        }
+        device::parallel_for(nc, wu);
+        src = 1 - src;
+      }
+    }
+    for (int d = 0; d < D; ++d) {
+      sl.lo[d] = cell_box_[2 * D * src + d].data();
+      sl.hi[d] = cell_box_[2 * D * src + D + d].data();
+    }
+    sl.grid = g;
+    sl.h = dp(F().h);
+    sl.rlist = dp(F().rlist);
+    sl.R = R;
+    sl.maxdisp = maxdisp;
+    sl.r = 2 * maxdisp;
+    sl.out = scratch_.data();
+    sl.valid = dp(F().rvalid);
+    const double worst = reduce("neigh::check", sl, true);
     if (worst > 0) {
-      sl.approach = true;
-      const double q = reduce("neigh::check", sl, true);
+      const double q = reduce("neigh::check", loops::ListApproach{dp(F().rlist), dp(F().rvalid), dp(F().h), R, scratch_.data()}, true);
       skin_ = next_skin(Real(q / double(steps_on_list_)), cfg_.hydro.skin);
     }
     return worst <= 0;
@@ -327,6 +390,7 @@ class DeviceSolver final : public Solver {
       list_.build(x, dp(F().rlist), n(), box_);
     }
     for (int d = 0; d < D; ++d) launch("neigh::radius", loops::Copy{dp(F().xbuild, d), dp(F().x, d)});
+    launch("neigh::radius", loops::Copy{dp(F().rvalid), dp(F().rlist)});
     npairs_ = list_.total();
     ngas_ = 0;
     if (types()) {
@@ -363,7 +427,7 @@ class DeviceSolver final : public Solver {
     DensityFunctor<D, Kern> fn;
     for (int d = 0; d < D; ++d) fn.x[d] = dp(F().x, d);
     fn.m = dp(F().m);
-    fn.rlist = dp(F().rlist);
+    fn.rlist = dp(F().rvalid);
     fn.off = list_.offsets();
     fn.nbr = list_.indices();
     fn.box = box_;
@@ -755,6 +819,7 @@ class DeviceSolver final : public Solver {
   mutable device::ParticleFields dev_;
   device::NeighbourList<D> list_;
   mutable device::Array<double> scratch_;  // per-particle values to reduce
+  device::Array<Real> cell_box_[4 * D];    // the list check's displacement boxes per cell (lo, hi; two sets)
   device::Array<std::uint8_t> status_;
   device::Array<Real> divv_new_, alpha_new_, rfac_, hinv_;
   device::Array<Real> sts_d_;  // super-time-stepping: the substep's dB (3 n) and du/dt (n)

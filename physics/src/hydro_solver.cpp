@@ -51,6 +51,7 @@ class HydroSolver final : public Solver {
     f_.vpred = ps_.add_field({"vpred", D, false, false});
     if (p_.evolve_u()) f_.upred = ps_.add_field({"upred", 1, false, false});
     f_.rlist = ps_.add_field({"rlist", 1, false, false});
+    f_.rvalid = ps_.add_field({"rvalid", 1, false, false});
     f_.xbuild = ps_.add_field({"xbuild", D, false, false});
     if (dust_.one_fluid()) {
       // Phantom's names: dustfrac (eps) and tstop are written; the evolved variable is
@@ -529,48 +530,131 @@ class HydroSolver final : public Solver {
   }
 
   // The cached list stays complete while every particle satisfies
-  // R h_a + |dx_a| + max_b |dx_b| <= rlist_a (dx: displacement since the build): a pair within
-  // R max(h_a, h_b) now was then within rlist of the particle with the larger h.
+  // R h_a + |dx_a - dx_b| <= rlist_a for every b that can be within R max(h_a, h_b) now (dx:
+  // displacement since the build): such a pair was then within rlist of the particle with the
+  // larger h. |dx_a - dx_b| is bounded first by |dx_a| + max |dx| (cheap), and where that fails,
+  // relative to the bulk motion and to the neighbourhood (step_loops.hpp, RelativeListSlack).
+  // rvalid keeps rlist less the bound, the radius the density iteration may grow R h to.
   bool list_valid() {
     if (rebuild_next_ || !p_.cache_neighbours) return false;
     const std::size_t n = ps_.size();
-    const Real* x[D];
-    const Real* xb[D];
+    loops::Displacement<D> disp;
     for (int d = 0; d < D; ++d) {
-      x[d] = ps_.data(f_.x, d);
-      xb[d] = ps_.data(f_.xbuild, d);
+      disp.x[d] = ps_.data(f_.x, d);
+      disp.xb[d] = ps_.data(f_.xbuild, d);
     }
-    const Box<D> box = box_;
-    auto disp = [=](std::size_t i) {
-      Real r2 = 0;
-      for (int d = 0; d < D; ++d) {
-        const Real dx = box.wrap_dx(d, x[d][i] - xb[d][i]);
-        r2 += dx * dx;
-      }
-      return std::sqrt(r2);
-    };
-    const Real maxdisp = parallel_reduce<Max<Real>>(ex_, "neigh::check", n,
-                                                    [=](std::size_t i, Real& s) { s = std::max(s, disp(i)); });
+    disp.box = box_;
     const Real* h = ps_.data(f_.h);
     const Real* rl = ps_.data(f_.rlist);
+    Real* rv = ps_.data(f_.rvalid);
     const Real R = kernel_radius(p_.kernel);
-    const Real worst = parallel_reduce<Max<Real>>(ex_, "neigh::check", n, [=](std::size_t i, Real& s) {
-      s = std::max(s, R * h[i] + disp(i) + maxdisp - rl[i]);
-    });
     ++steps_on_list_;
+    const Real maxabs = parallel_reduce<Max<Real>>(ex_, "neigh::check", n,
+                                                   [=](std::size_t i, Real& s) { s = std::max(s, disp.value(i)); });
+    const loops::AbsoluteListSlack<D> ab{disp, h, rl, R, maxabs, nullptr, rv};
+    const Real worst_abs = parallel_reduce<Max<Real>>(ex_, "neigh::check", n,
+                                                      [=](std::size_t i, Real& s) { s = std::max(s, ab.slack(i)); });
+    if (worst_abs <= 0) return true;
+
+    // the reference displacement, the centre of the displacements' bounding box, and the
+    // shortest rlist, in one pass
+    const typename DisplacementBox::value_type db = parallel_reduce<DisplacementBox>(ex_, "neigh::check", n, [=](std::size_t i, auto& s) {
+      for (int d = 0; d < D; ++d) {
+        const Real dx = box_.wrap_dx(d, disp.x[d][i] - disp.xb[d][i]);
+        s.lo[d] = std::min(s.lo[d], dx);
+        s.hi[d] = std::max(s.hi[d], dx);
+      }
+      s.lo[D] = std::min(s.lo[D], rl[i]);
+    });
+    for (int d = 0; d < D; ++d) disp.u[d] = Real(0.5) * (db.lo[d] + db.hi[d]);
+    const Real rlmin = db.lo[D];
+    const Real maxdisp = parallel_reduce<Max<Real>>(ex_, "neigh::check", n,
+                                                    [=](std::size_t i, Real& s) { s = std::max(s, disp.value(i)); });
+    loops::RelativeListSlack<D> sl = relative_slack(disp, maxdisp, rlmin);
+    sl.valid = rv;
+    const Real worst = parallel_reduce<Max<Real>>(ex_, "neigh::check", n,
+                                                  [=](std::size_t i, Real& s) { s = std::max(s, sl.slack(i)); });
     if (worst > 0) {
       // how far pairs have approached since the build, per step, in units of R h
-      const Real q = parallel_reduce<Max<Real>>(ex_, "neigh::check", n, [=](std::size_t i, Real& s) {
-        s = std::max(s, (disp(i) + maxdisp) / (R * h[i]));
-      });
+      const loops::ListApproach ap{rl, rv, h, R, nullptr};
+      const Real q = parallel_reduce<Max<Real>>(ex_, "neigh::check", n,
+                                                [=](std::size_t i, Real& s) { s = std::max(s, ap.value(i)); });
       adapt_skin(q / Real(steps_on_list_));
     }
     return worst <= 0;
   }
 
+  // The reducer of the displacements' bounding box (lo[0, D), hi[0, D)) and the shortest rlist (lo[D]).
+  struct DisplacementBox {
+    struct value_type {
+      Real lo[D + 1], hi[D];
+    };
+    static value_type identity() {
+      value_type v;
+      for (int d = 0; d <= D; ++d) v.lo[d] = std::numeric_limits<Real>::max();
+      for (int d = 0; d < D; ++d) v.hi[d] = std::numeric_limits<Real>::lowest();
+      return v;
+    }
+    static void join(value_type& a, const value_type& b) {
+      for (int d = 0; d <= D; ++d) a.lo[d] = std::min(a.lo[d], b.lo[d]);
+      for (int d = 0; d < D; ++d) a.hi[d] = std::max(a.hi[d], b.hi[d]);
+    }
+  };
+
+  // The displacement box of each cell of the list's grid (loops::CellDisplacementBox) united over
+  // blocks of cells (loops::CellWindowUnion, one pass per dimension), and the slack body that
+  // unites the blocks within each particle's reach.
+  loops::RelativeListSlack<D> relative_slack(const loops::Displacement<D>& disp, Real maxdisp, Real rlmin) {
+    const CellGrid<D>& g = list_.grid();
+    const std::size_t nc = g.ncells();
+    for (auto& a : cell_box_) a.resize(nc);
+    loops::CellDisplacementBox<D> cb;
+    loops::RelativeListSlack<D> sl;
+    for (int d = 0; d < D; ++d) {
+      cb.x[d] = sl.x[d] = disp.x[d];
+      cb.xb[d] = sl.xb[d] = disp.xb[d];
+      sl.u[d] = disp.u[d];
+      cb.lo[d] = cell_box_[d].data();
+      cb.hi[d] = cell_box_[D + d].data();
+    }
+    cb.box = sl.box = box_;
+    cb.start = list_.cell_starts();
+    cb.parts = list_.cell_particles();
+    parallel_for(ex_, "neigh::check", nc, cb);
+    loops::window_widths(g, rlmin + 2 * maxdisp, sl.width);
+    int src = 0;  // the set (0: cell_box_[0, 2D), 1: [2D, 4D)) holding the boxes so far
+    for (int dim = 0; dim < D; ++dim) {
+      if (sl.width[dim] == 1) continue;
+      loops::CellWindowUnion<D> wu;
+      wu.grid = g;
+      wu.dim = dim;
+      wu.width = sl.width[dim];
+      for (int d = 0; d < D; ++d) {
+        wu.slo[d] = cell_box_[2 * D * src + d].data();
+        wu.shi[d] = cell_box_[2 * D * src + D + d].data();
+        wu.dlo[d] = cell_box_[2 * D * (1 - src) + d].data();
+        wu.dhi[d] = cell_box_[2 * D * (1 - src) + D + d].data();
+      }
+      parallel_for(ex_, "neigh::check", nc, wu);
+      src = 1 - src;
+    }
+    for (int d = 0; d < D; ++d) {
+      sl.lo[d] = cell_box_[2 * D * src + d].data();
+      sl.hi[d] = cell_box_[2 * D * src + D + d].data();
+    }
+    sl.grid = g;
+    sl.h = ps_.data(f_.h);
+    sl.rlist = ps_.data(f_.rlist);
+    sl.R = kernel_radius(p_.kernel);
+    sl.maxdisp = maxdisp;
+    sl.r = 2 * maxdisp;
+    sl.out = nullptr;
+    return sl;
+  }
+
   // The skin of the next list. The configured skin (neighbours.skin) buys steps without a
   // rebuild while pairs approach by less than skin R h in total; where the flow outruns it (pairs
-  // approach by more than half of it in one step: the Orszag-Tang slab moves 0.3 h a step) the
+  // approach by more than half of it in one step: on the Orszag-Tang slab 0.06-0.1 R h) the
   // list is rebuilt every step whatever the skin, and every loop would pay for the larger list for
   // nothing: the next list then takes skin_fast, just enough for h to grow within one density
   // iteration. Decided from positions only, so every backend and thread count (and a restart,
@@ -613,6 +697,11 @@ class HydroSolver final : public Solver {
       const Real* xd = x[d];
       parallel_for(ex_, "neigh::radius", n, [=](std::size_t i) { xb[i] = xd[i]; });
     }
+    {
+      Real* rv = ps_.data(f_.rvalid);
+      const Real* rl = ps_.data(f_.rlist);
+      parallel_for(ex_, "neigh::radius", n, [=](std::size_t i) { rv[i] = rl[i]; });
+    }
     npairs_ = list_.total();
     ++nrebuilds_;
     rebuild_next_ = false;
@@ -627,7 +716,7 @@ class HydroSolver final : public Solver {
         DensityFunctor<D, K> fn;
         for (int d = 0; d < D; ++d) fn.x[d] = ps_.data(f_.x, d);
         fn.m = ps_.data(f_.m);
-        fn.rlist = ps_.data(f_.rlist);
+        fn.rlist = ps_.data(f_.rvalid);
         fn.off = list_.offsets();
         fn.nbr = list_.indices();
         fn.box = box_;
@@ -1210,6 +1299,7 @@ class HydroSolver final : public Solver {
   aligned_vector<Real> density_pack_;  // (x, m) records of the AVX-512 density gather
   aligned_vector<Real> mhd_pack_;  // and of the MHD terms riding on it
   Real skin_ = Real(0.1);          // the skin of the next list build (adapt_skin)
+  std::vector<Real> cell_box_[4 * D];  // the relative list check's displacement boxes per cell (lo, hi; two sets)
   long long steps_on_list_ = 0;    // validity checks passed on the current list
   LocalIndex ngas_ = 0;        // two-fluid: particles [0, ngas_) are gas after each rebuild (0: no phases)
   bool rebuild_next_ = true;

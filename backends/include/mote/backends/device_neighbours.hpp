@@ -30,12 +30,18 @@ class NeighbourList {
   const std::uint64_t* offsets() const { return off_.data(); }  // device, n + 1
   const LocalIndex* indices() const { return idx_.data(); }     // device, total()
   const CellGrid<D>& grid() const { return grid_; }
+  // The build's binning, as mote::NeighbourList's: cell c of grid() held the particles
+  // cell_particles()[cell_starts()[c] .. cell_starts()[c + 1]) (device, ncells + 1 and n values).
+  const std::uint64_t* cell_starts() const { return start_.data(); }
+  const LocalIndex* cell_particles() const { return parts_.data(); }
 
  private:
   CellGrid<D> grid_;
   std::size_t n_ = 0, total_ = 0;
   Array<std::uint64_t> off_;
   Array<LocalIndex> idx_;
+  Array<std::uint64_t> start_;
+  Array<LocalIndex> parts_;
 };
 
 extern template class NeighbourList<1>;

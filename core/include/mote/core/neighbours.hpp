@@ -110,6 +110,10 @@ class NeighbourList {
   const LocalIndex* indices() const { return index_.data(); }
   std::size_t count(std::size_t i) const { return static_cast<std::size_t>(offset_[i + 1] - offset_[i]); }
   const CellGrid<D>& grid() const { return grid_; }
+  // The build's binning: cell c of grid() held the particles
+  // cell_particles()[cell_starts()[c] .. cell_starts()[c + 1]) (the relative list check reads it).
+  const LocalIndex* cell_starts() const { return cell_start_.data(); }
+  const LocalIndex* cell_particles() const { return cell_parts_.data(); }
   std::size_t bytes() const {
     return offset_.capacity() * sizeof(std::uint64_t) + index_.capacity() * sizeof(LocalIndex) +
            (cell_start_.capacity() + cell_parts_.capacity()) * sizeof(LocalIndex);

@@ -69,6 +69,9 @@ struct StreamCrossing {
 struct HydroFields {
   FieldRef x, v, a, h, m, rho, omega, u, dudt, alpha, divv, curlv, P, cs, vsig, vpred, upred, rlist,
       xbuild;
+  // the radius up to which the cached list of a particle is complete now: rlist at the build, less
+  // the bound on the displacements since (the list check); the density iteration keeps R h below it
+  FieldRef rvalid;
   // one-fluid dust: the evolved variable (eps or s = sqrt(eps rho)), its rate and predictor,
   // and the derived dust fraction and stopping time
   FieldRef dustevol, ddustevol, dustpred, eps, tstop;

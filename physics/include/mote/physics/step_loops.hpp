@@ -14,6 +14,7 @@
 #include <cfloat>
 
 #include "mote/core/box.hpp"
+#include "mote/core/neighbours.hpp"
 #include "mote/core/types.hpp"
 #include "mote/physics/dust/drag.hpp"
 #include "mote/physics/dust/params.hpp"
@@ -291,37 +292,261 @@ struct StepLimit {
   MOTE_INLINE void operator()(std::size_t i) const { out[i] = value(i); }
 };
 
-// Displacement since the list was built, |x - x_build| (minimum image), written to out.
+// Displacement since the list was built, |x - x_build - u| (minimum image; u a reference
+// displacement, zero unless set), written to out; with component >= 0, that component of
+// x - x_build alone.
 template <int D>
 struct Displacement {
   const Real* x[D];
   const Real* xb[D];
   Box<D> box;
   double* out;
+  Real u[D] = {};
+  int component = -1;
   MOTE_INLINE Real value(std::size_t i) const {
     Real r2 = 0;
     for (int d = 0; d < D; ++d) {
-      const Real dx = box.wrap_dx(d, x[d][i] - xb[d][i]);
+      const Real dx = box.wrap_dx(d, x[d][i] - xb[d][i]) - u[d];
       r2 += dx * dx;
     }
     return std::sqrt(r2);
   }
-  MOTE_INLINE void operator()(std::size_t i) const { out[i] = value(i); }
+  MOTE_INLINE void operator()(std::size_t i) const {
+    out[i] = component >= 0 ? double(box.wrap_dx(component, x[component][i] - xb[component][i])) : double(value(i));
+  }
 };
 
-// The cached list's slack per particle, R h + |dx| + max |dx| - rlist (> 0: rebuild), and how far
-// pairs have approached in units of R h, (|dx| + max |dx|) / (R h).
+// The relative form of the list check. With u any reference displacement (the centre of the
+// displacements' bounding box: a bulk translation drops out), |dx_a - dx_b| <= |dx_a - u| +
+// max_c |dx_c - u|, and a b within rlist_a of a now was within rlist_a + 2 max |dx - u| at the
+// build, so b was binned in a cell of the build's grid within that reach of a's build position in
+// every dimension. The displacements of all such b lie in the union U_a
+// of the displacement boxes of those cells, so |dx_a - dx_b| is also at most the distance from
+// dx_a to the farthest corner of U_a: a neighbourhood moving together (the Orszag-Tang vortex, a
+// shearing flow) keeps its list where |dx_a| + max_b |dx_b| spent the skin in one step. Every value
+// is a min or max (exact in any order), so every space gets the same bits.
+
+#ifdef MOTE_USE_FLOAT
+inline constexpr Real kRealBig = FLT_MAX;
+#else
+inline constexpr Real kRealBig = DBL_MAX;
+#endif
+
+// Per cell of the build's grid: the displacement box [lo, hi] of the particles binned there
+// (cell c holds parts[start[c] .. start[c + 1])); an empty cell gets the empty box (+big, -big).
+template <int D, class Start = LocalIndex>
+struct CellDisplacementBox {
+  const Real* x[D];
+  const Real* xb[D];
+  Box<D> box;
+  const Start* start;
+  const LocalIndex* parts;
+  Real* lo[D];
+  Real* hi[D];
+  MOTE_INLINE void operator()(std::size_t c) const {
+    Real l[D], u[D];
+    for (int d = 0; d < D; ++d) {
+      l[d] = kRealBig;
+      u[d] = -kRealBig;
+    }
+    for (Start k = start[c]; k < start[c + 1]; ++k) {
+      const LocalIndex i = parts[k];
+      for (int d = 0; d < D; ++d) {
+        const Real dx = box.wrap_dx(d, x[d][i] - xb[d][i]);
+        l[d] = min_of(l[d], dx);
+        u[d] = max_of(u[d], dx);
+      }
+    }
+    for (int d = 0; d < D; ++d) {
+      lo[d][c] = l[d];
+      hi[d][c] = u[d];
+    }
+  }
+};
+
+// One pass of the window union over the build's grid: dst(c) = the union of the boxes src over the
+// cells c, c + e_dim, ..., c + (width - 1) e_dim (wrapping in a periodic dimension; past the last
+// cell of an open one, nothing). One pass per dimension turns the boxes of the cells into those of
+// blocks of width[0] x width[1] x ... cells, and a particle then unites a few overlapping blocks
+// (min and max do not mind the overlap) instead of every cell within its reach.
 template <int D>
-struct ListSlack {
-  Displacement<D> disp;
+struct CellWindowUnion {
+  CellGrid<D> grid;
+  int dim, width;
+  const Real* slo[D];
+  const Real* shi[D];
+  Real* dlo[D];
+  Real* dhi[D];
+  MOTE_INLINE void operator()(std::size_t c) const {
+    std::size_t stride = 1;
+    for (int d = 0; d < dim; ++d) stride *= static_cast<std::size_t>(grid.ncell[d]);
+    const int n = grid.ncell[dim];
+    const int k = static_cast<int>((c / stride) % static_cast<std::size_t>(n));
+    const std::size_t base = c - static_cast<std::size_t>(k) * stride;
+    Real l[D], u[D];
+    for (int d = 0; d < D; ++d) {
+      l[d] = kRealBig;
+      u[d] = -kRealBig;
+    }
+    for (int o = 0; o < width; ++o) {
+      int kk = k + o;
+      if (kk >= n) {
+        if (!grid.periodic[dim]) break;
+        kk -= n;
+      }
+      const std::size_t cc = base + static_cast<std::size_t>(kk) * stride;
+      for (int d = 0; d < D; ++d) {
+        l[d] = min_of(l[d], slo[d][cc]);
+        u[d] = max_of(u[d], shi[d][cc]);
+      }
+    }
+    for (int d = 0; d < D; ++d) {
+      dlo[d][c] = l[d];
+      dhi[d][c] = u[d];
+    }
+  }
+};
+
+// The list's slack per particle with the relative bound, R h + bound - rlist (> 0: rebuild), where bound = min(|dx_a - u| + max |dx - u|, the farthest corner from dx_a of
+// the displacement boxes (lo, hi: CellDisplacementBox) of the build cells within reach
+// rlist_a + r of a's build position in every dimension; r = 2 max |dx - u|). The bound then holds
+// for every b within rlist_a of a now, so rlist_a - bound is a radius the list is complete to (the
+// density iteration's limit), not only the check's R h_a. The cell range is widened by 1e-9 of the
+// reach each way over the rounding of the binning; in a periodic dimension it wraps, and covers
+// the row where it spans it. lo, hi hold the boxes of blocks of width[d] cells from each cell
+// (CellWindowUnion; width 1: the cells' own): the range of count cells from c0 is covered by the
+// blocks from c0, c0 + width, ... and the last from c0 + count - width, so a width at most the
+// shortest count gives the same union as the cells one by one; a longer one, a larger union
+// (still a bound).
+template <int D>
+struct RelativeListSlack {
+  const Real* x[D];
+  const Real* xb[D];
+  Box<D> box;
+  CellGrid<D> grid;
+  const Real* lo[D];
+  const Real* hi[D];
   const Real* h;
   const Real* rlist;
-  Real R, maxdisp;
-  bool approach;  // false: the slack, true: the approach
+  Real u[D];  // the reference displacement; maxdisp = max |dx - u|
+  int width[D];        // the block width of lo, hi per dimension
+  Real R, maxdisp, r;  // r: the reach beyond rlist, 2 maxdisp
   double* out;
-  MOTE_INLINE void operator()(std::size_t i) const {
-    out[i] = approach ? double((disp.value(i) + maxdisp) / (R * h[i])) : double(R * h[i] + disp.value(i) + maxdisp - rlist[i]);
+  Real* valid = nullptr;  // where set, also rlist - bound (the radius the list is complete to now)
+  // not forced inline: the host calls it from several reductions
+  MOTE_HOST_DEVICE Real bound(std::size_t i) const {
+    Real dx[D], r2 = 0;
+    for (int d = 0; d < D; ++d) {
+      dx[d] = box.wrap_dx(d, x[d][i] - xb[d][i]);
+      r2 += (dx[d] - u[d]) * (dx[d] - u[d]);
+    }
+    int first[D], count[D];
+    const Real reach = (rlist[i] + r) * (1 + Real(1e-9));
+    for (int d = 0; d < D; ++d) {
+      const int n = grid.ncell[d];
+      int c0 = static_cast<int>(std::floor((xb[d][i] - reach - grid.lo[d]) / grid.cell[d]));
+      int c1 = static_cast<int>(std::floor((xb[d][i] + reach - grid.lo[d]) / grid.cell[d]));
+      if (!grid.periodic[d]) {
+        c0 = max_of(c0, 0);
+        c1 = min_of(c1, n - 1);
+      } else if (c1 - c0 + 1 >= n) {
+        c0 = 0;
+        c1 = n - 1;
+      } else {
+        const int span = c1 - c0;
+        c0 = ((c0 % n) + n) % n;
+        c1 = c0 + span;
+      }
+      first[d] = c0;
+      count[d] = c1 - c0 + 1;
+    }
+    Real l[D], u[D];
+    for (int d = 0; d < D; ++d) {
+      l[d] = kRealBig;
+      u[d] = -kRealBig;
+    }
+    int blocks[D];  // blocks per dimension: from first + j width, the last from first + count - width
+    for (int d = 0; d < D; ++d) blocks[d] = count[d] <= width[d] ? 1 : (count[d] + width[d] - 1) / width[d];
+    int o[3] = {0, 0, 0};
+    for (o[2] = 0; o[2] < (D > 2 ? blocks[D - 1] : 1); ++o[2])
+      for (o[1] = 0; o[1] < (D > 1 ? blocks[D > 1 ? 1 : 0] : 1); ++o[1])
+        for (o[0] = 0; o[0] < blocks[0]; ++o[0]) {
+          std::size_t c = 0;
+          for (int d = D - 1; d >= 0; --d) {
+            int cd = first[d] + (o[d] + 1 < blocks[d] ? o[d] * width[d] : max_of(count[d] - width[d], 0));
+            if (cd >= grid.ncell[d]) cd -= grid.ncell[d];
+            c = c * static_cast<std::size_t>(grid.ncell[d]) + static_cast<std::size_t>(cd);
+          }
+          for (int d = 0; d < D; ++d) {
+            l[d] = min_of(l[d], lo[d][c]);
+            u[d] = max_of(u[d], hi[d][c]);
+          }
+        }
+    Real f2 = 0;
+    for (int d = 0; d < D; ++d) {
+      const Real far = max_of(dx[d] - l[d], u[d] - dx[d]);
+      f2 += far * far;
+    }
+    return min_of(std::sqrt(r2) + maxdisp, std::sqrt(f2));
   }
+  // R h - v with v = rlist - bound, or where valid is set the larger of that and valid (the
+  // radius an earlier bound left there: both hold, so the larger does), stored back in valid
+  MOTE_HOST_DEVICE Real slack(std::size_t i) const {
+    Real v = rlist[i] - bound(i);
+    if (valid) {
+      v = max_of(v, valid[i]);
+      valid[i] = v;
+    }
+    return R * h[i] - v;
+  }
+  MOTE_INLINE void operator()(std::size_t i) const { out[i] = double(slack(i)); }
+};
+
+// The absolute form, tried first (nothing moved: nothing to unite): |dx_a - dx_b| <= |dx_a| +
+// max |dx|. Writes v = rlist - |dx_a| - max |dx| to valid and the slack R h - v to out.
+template <int D>
+struct AbsoluteListSlack {
+  Displacement<D> disp;  // u = 0
+  const Real* h;
+  const Real* rlist;
+  Real R, maxdisp;  // max |dx|
+  double* out;
+  Real* valid;
+  MOTE_INLINE Real slack(std::size_t i) const {
+    const Real v = rlist[i] - (disp.value(i) + maxdisp);
+    valid[i] = v;
+    return R * h[i] - v;
+  }
+  MOTE_INLINE void operator()(std::size_t i) const { out[i] = double(slack(i)); }
+};
+
+// The block widths of CellWindowUnion for reaches of at least rmin on grid g: every particle's
+// range then spans at least floor(2 rmin / cell) + 1 cells (fewer only where an open edge cuts it).
+template <int D>
+inline void window_widths(const CellGrid<D>& g, Real rmin, int width[D]) {
+  for (int d = 0; d < D; ++d) {
+    const Real w = std::floor(2 * rmin / g.cell[d]) + 1;
+    width[d] = w >= Real(g.ncell[d]) ? g.ncell[d] : max_of(static_cast<int>(w), 1);
+  }
+}
+
+// A field's value as a double (to reduce).
+struct Value {
+  const Real* a;
+  double* out;
+  MOTE_INLINE void operator()(std::size_t i) const { out[i] = double(a[i]); }
+};
+
+// How far pairs have approached since the build in units of R h, (rlist - valid) / (R h), from
+// the radius RelativeListSlack left in valid (the skin of the next list follows it).
+struct ListApproach {
+  const Real* rlist;
+  const Real* valid;
+  const Real* h;
+  Real R;
+  double* out;
+  MOTE_INLINE Real value(std::size_t i) const { return (rlist[i] - valid[i]) / (R * h[i]); }
+  MOTE_INLINE void operator()(std::size_t i) const { out[i] = value(i); }
 };
 
 // The density loop's status (0 converged, 1 list too short, 2 no convergence) as a double.
