@@ -94,6 +94,22 @@ TEST(DeviceStep, OrszagTangOneStepMatchesTheCpu) {
   expect_same_steps(problems::orszagtang_spec(), {"setup.nx=32"}, 1, 1e-12);
 }
 
+// The list check over several steps: at rest the absolute bound keeps the list; in a bulk flow
+// the relative one (cell boxes, blocks of cells) does, on the device as on the host. The device
+// builds a list of its own at the upload, so it counts one build more than the host.
+TEST(DeviceStep, ListCheckKeepsTheListInABulkFlow) {
+  MOTE_REQUIRE_DEVICE();
+  for (const char* vb : {"0", "1"}) {
+    SCOPED_TRACE(vb);
+    auto runs = expect_same_steps(
+        problems::box_spec(), {"setup.nx=10", "setup.vrandom=0.05", "run.tmax=10", std::string("setup.vbulk=") + vb}, 6, 1e-10);
+    std::printf("box, vbulk %s, 6 steps: %lld list builds on the host, %lld on the device\n", vb,
+                runs.first.solver->nrebuilds(), runs.second.solver->nrebuilds());
+    EXPECT_LT(runs.first.solver->nrebuilds(), 3);
+    EXPECT_LE(runs.second.solver->nrebuilds(), runs.first.solver->nrebuilds() + 1);
+  }
+}
+
 // Every kernel: the device loops are instantiated for each (physics/cuda/loops*.cu). Sod (1D)
 // with each; the Orszag-Tang vortex (2D MHD) and the dust diffusion blob (3D, terminal velocity,
 // its default kernel) with the quintic spline and a Wendland kernel.

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -123,6 +124,27 @@ TEST_P(BitReproducible, DustyBox3DMatchesSerialEveryMethod) {
     app::InMemoryRun r = app::run_in_memory(problems::box_spec(), ov, ex);
     expect_bit_identical(capture(*ref.solver), capture(*r.solver));
   }
+}
+
+// A bulk flow (Mach ~1 along the diagonal) over the random velocities: the relative list check
+// keeps the list as long as at rest (the absolute one rebuilt every step), and every space keeps
+// and rebuilds the same lists and gives the serial bits.
+TEST_P(BitReproducible, BulkFlowBox3DKeepsItsListOnEverySpace) {
+  auto run = [&](const ExecutionSpace& on, const char* vbulk) {
+    std::vector<std::string> ov = {"setup.nx=12", "run.nmax=8", "run.tmax=10", "setup.vrandom=0.05"};
+    ov.push_back(std::string("setup.vbulk=") + vbulk);
+    return app::run_in_memory(problems::box_spec(), ov, on);
+  };
+  app::InMemoryRun rest = run(ExecutionSpace::serial(), "0");
+  app::InMemoryRun ref = run(ExecutionSpace::serial(), "1");
+  app::InMemoryRun r = run(ex, "1");
+  ASSERT_EQ(ref.solver->nsteps(), 8);
+  std::printf("bulk-flow box, 8 steps: %lld list builds at rest, %lld in the flow\n", rest.solver->nrebuilds(),
+              ref.solver->nrebuilds());
+  EXPECT_LE(ref.solver->nrebuilds(), rest.solver->nrebuilds() + 1);
+  EXPECT_LT(ref.solver->nrebuilds(), 5) << "the bulk flow spent the skin";
+  EXPECT_EQ(r.solver->nrebuilds(), ref.solver->nrebuilds());
+  expect_bit_identical(capture(*ref.solver), capture(*r.solver));
 }
 
 TEST_P(BitReproducible, Sod1DMatchesSerial) {

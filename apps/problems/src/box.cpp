@@ -1,5 +1,6 @@
 // Uniform periodic 3D box (the benchmark's scene): a cubic lattice with small random velocities,
 // optionally dusty (one-fluid eps, or a second lattice of dust particles for two-fluid).
+#include <cmath>
 #include <cstdint>
 
 #include "mote/problems/problems.hpp"
@@ -18,6 +19,7 @@ app::AppSpec box_spec() {
     s.add_real("setup.dust_to_gas", 0.0, "", "dust-to-gas ratio (with a dust method): eps for one fluid, a dust lattice for two fluid",
                config::at_least(0.0));
     s.add_int("setup.seed", 1, "", "random seed");
+    s.add_real("setup.vbulk", 0.0, "code velocity", "a uniform velocity along (1, 1, 1)/sqrt(3) added to every particle (Galilean invariance; the list check)");
   };
   spec.configure = [](const config::Scene& sc) {
     SolverConfig c = app::solver_config_from_scene(sc, 3);
@@ -38,6 +40,7 @@ app::AppSpec box_spec() {
       for (std::size_t i = 0; i < ps.size(); ++i) ps.data(f.eps)[i] = static_cast<Real>(d2g / (1 + d2g));
     if (two && d2g > 0) app::add_dust_lattice(s, s.box_lo(), s.box_hi(), dx, d2g * dx * dx * dx, s.params().hfact * dx);
     const double amp = sc.get_real("setup.vrandom");
+    const double vb = sc.get_real("setup.vbulk") / std::sqrt(3.0);
     std::uint64_t state = static_cast<std::uint64_t>(sc.get_int("setup.seed")) * 0x9E3779B97F4A7C15ULL + 1;
     auto uniform = [&] {  // splitmix64: reproducible on every platform
       std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
@@ -47,7 +50,7 @@ app::AppSpec box_spec() {
       return (z >> 11) * (1.0 / 9007199254740992.0);
     };
     for (std::size_t i = 0; i < ps.size(); ++i) {
-      for (int d = 0; d < 3; ++d) ps.data(f.v, d)[i] = static_cast<Real>(amp * (2 * uniform() - 1));
+      for (int d = 0; d < 3; ++d) ps.data(f.v, d)[i] = static_cast<Real>(vb + amp * (2 * uniform() - 1));
       if (f.u.valid()) ps.data(f.u)[i] = ps.itype[i] == 1 ? 1 : 0;
     }
   };
