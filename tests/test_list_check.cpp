@@ -86,20 +86,17 @@ class ListCheckTest : public test::EverySpace {
     }
     const CellGrid<D>& g = list.grid();
     const std::size_t nc = g.ncells();
-    std::vector<Real> lo[2][D], hi[2][D];  // the cells' boxes, and those of the blocks
+    std::vector<Real> boxes[4 * D];  // the cells' boxes (lo, hi), then those of the blocks
+    for (auto& b : boxes) b.resize(nc);
     loops::CellDisplacementBox<D> cb;
     loops::RelativeListSlack<D> sl;
     for (int d = 0; d < D; ++d) {
-      for (int t = 0; t < 2; ++t) {
-        lo[t][d].resize(nc);
-        hi[t][d].resize(nc);
-      }
       cb.x[d] = sl.x[d] = xp[d];
       cb.xb[d] = sl.xb[d] = xbp[d];
-      cb.lo[d] = lo[0][d].data();
-      cb.hi[d] = hi[0][d].data();
-      sl.lo[d] = lo[0][d].data();
-      sl.hi[d] = hi[0][d].data();
+      cb.lo[d] = boxes[d].data();
+      cb.hi[d] = boxes[D + d].data();
+      sl.lo[d] = boxes[d].data();
+      sl.hi[d] = boxes[D + d].data();
       sl.width[d] = 1;
     }
     cb.box = sl.box = box;
@@ -119,34 +116,10 @@ class ListCheckTest : public test::EverySpace {
     // cuts a range short
     loops::RelativeListSlack<D> sw = sl;
     loops::window_widths(g, *std::min_element(rl.begin(), rl.end()) + 2 * maxdisp, sw.width);
-    {
-      std::vector<Real> tlo[D], thi[D];
-      for (int d = 0; d < D; ++d) {
-        tlo[d] = lo[0][d];
-        thi[d] = hi[0][d];
-      }
-      for (int dim = 0; dim < D; ++dim) {
-        loops::CellWindowUnion<D> wu;
-        wu.grid = g;
-        wu.dim = dim;
-        wu.width = sw.width[dim];
-        for (int d = 0; d < D; ++d) {
-          wu.slo[d] = tlo[d].data();
-          wu.shi[d] = thi[d].data();
-          wu.dlo[d] = lo[1][d].data();
-          wu.dhi[d] = hi[1][d].data();
-        }
-        parallel_for(ex, "test::blocks", nc, wu);
-        for (int d = 0; d < D; ++d) {
-          tlo[d] = lo[1][d];
-          thi[d] = hi[1][d];
-        }
-      }
-      for (int d = 0; d < D; ++d) {
-        sw.lo[d] = lo[1][d].data();
-        sw.hi[d] = hi[1][d].data();
-      }
-    }
+    // (the cells' boxes copied first: the passes overwrite both sets)
+    std::vector<Real> work[4 * D];
+    for (int k = 0; k < 4 * D; ++k) work[k] = boxes[k];
+    loops::unite_blocks(g, work, sw, [&](const loops::CellWindowUnion<D>& wu) { parallel_for(ex, "test::blocks", nc, wu); });
     bool all_periodic = true;
     for (int d = 0; d < D; ++d) all_periodic = all_periodic && box.periodic[d];
     int wmax = 1;

@@ -330,29 +330,10 @@ class DeviceSolver final : public Solver {
     cb.start = list_.cell_starts();
     cb.parts = list_.cell_particles();
     loops::window_widths(g, rlmin + 2 * maxdisp, sl.width);
-    int src = 0;  // the set of cell_box_ holding the boxes so far (the host's relative_slack)
     {
       ScopedTimer t(ex_.profiler(), "neigh::check");
       device::parallel_for(nc, cb);
-      for (int dim = 0; dim < D; ++dim) {
-        if (sl.width[dim] == 1) continue;
-        loops::CellWindowUnion<D> wu;
-        wu.grid = g;
-        wu.dim = dim;
-        wu.width = sl.width[dim];
-        for (int d = 0; d < D; ++d) {
-          wu.slo[d] = cell_box_[2 * D * src + d].data();
-          wu.shi[d] = cell_box_[2 * D * src + D + d].data();
-          wu.dlo[d] = cell_box_[2 * D * (1 - src) + d].data();
-          wu.dhi[d] = cell_box_[2 * D * (1 - src) + D + d].data();
-        }
-        device::parallel_for(nc, wu);
-        src = 1 - src;
-      }
-    }
-    for (int d = 0; d < D; ++d) {
-      sl.lo[d] = cell_box_[2 * D * src + d].data();
-      sl.hi[d] = cell_box_[2 * D * src + D + d].data();
+      loops::unite_blocks(g, cell_box_, sl, [&](const loops::CellWindowUnion<D>& wu) { device::parallel_for(nc, wu); });
     }
     sl.grid = g;
     sl.h = dp(F().h);

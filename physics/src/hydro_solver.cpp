@@ -622,26 +622,7 @@ class HydroSolver final : public Solver {
     cb.parts = list_.cell_particles();
     parallel_for(ex_, "neigh::check", nc, cb);
     loops::window_widths(g, rlmin + 2 * maxdisp, sl.width);
-    int src = 0;  // the set (0: cell_box_[0, 2D), 1: [2D, 4D)) holding the boxes so far
-    for (int dim = 0; dim < D; ++dim) {
-      if (sl.width[dim] == 1) continue;
-      loops::CellWindowUnion<D> wu;
-      wu.grid = g;
-      wu.dim = dim;
-      wu.width = sl.width[dim];
-      for (int d = 0; d < D; ++d) {
-        wu.slo[d] = cell_box_[2 * D * src + d].data();
-        wu.shi[d] = cell_box_[2 * D * src + D + d].data();
-        wu.dlo[d] = cell_box_[2 * D * (1 - src) + d].data();
-        wu.dhi[d] = cell_box_[2 * D * (1 - src) + D + d].data();
-      }
-      parallel_for(ex_, "neigh::check", nc, wu);
-      src = 1 - src;
-    }
-    for (int d = 0; d < D; ++d) {
-      sl.lo[d] = cell_box_[2 * D * src + d].data();
-      sl.hi[d] = cell_box_[2 * D * src + D + d].data();
-    }
+    loops::unite_blocks(g, cell_box_, sl, [&](const loops::CellWindowUnion<D>& wu) { parallel_for(ex_, "neigh::check", nc, wu); });
     sl.grid = g;
     sl.h = ps_.data(f_.h);
     sl.rlist = ps_.data(f_.rlist);

@@ -520,6 +520,34 @@ struct AbsoluteListSlack {
   MOTE_INLINE void operator()(std::size_t i) const { out[i] = double(slack(i)); }
 };
 
+// The passes of CellWindowUnion that turn the cells' boxes into the blocks' boxes for sl. box holds
+// two sets of 2 D arrays (set k: lo of each dimension at box[2 D k + d], hi at box[2 D k + D + d]),
+// the cells' boxes in set 0 on entry; launch(pass) runs one pass over the grid's cells (host or
+// device). Points sl.lo, sl.hi at the set that ends up holding the blocks' boxes.
+template <int D, class Boxes, class Launch>
+void unite_blocks(const CellGrid<D>& g, Boxes& box, RelativeListSlack<D>& sl, const Launch& launch) {
+  int src = 0;
+  for (int dim = 0; dim < D; ++dim) {
+    if (sl.width[dim] == 1) continue;
+    CellWindowUnion<D> wu;
+    wu.grid = g;
+    wu.dim = dim;
+    wu.width = sl.width[dim];
+    for (int d = 0; d < D; ++d) {
+      wu.slo[d] = box[2 * D * src + d].data();
+      wu.shi[d] = box[2 * D * src + D + d].data();
+      wu.dlo[d] = box[2 * D * (1 - src) + d].data();
+      wu.dhi[d] = box[2 * D * (1 - src) + D + d].data();
+    }
+    launch(wu);
+    src = 1 - src;
+  }
+  for (int d = 0; d < D; ++d) {
+    sl.lo[d] = box[2 * D * src + d].data();
+    sl.hi[d] = box[2 * D * src + D + d].data();
+  }
+}
+
 // The block widths of CellWindowUnion for reaches of at least rmin on grid g: every particle's
 // range then spans at least floor(2 rmin / cell) + 1 cells (fewer only where an open edge cuts it).
 template <int D>
