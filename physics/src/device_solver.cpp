@@ -151,6 +151,7 @@ class DeviceSolver final : public Solver {
   void force_rebuild() override {
     rebuild_next_ = true;
     skin_ = cfg_.hydro.skin;
+    fast_checks_ = 0;
     ngas_ = 0;  // until the rebuild orders the phases again
     if (implicit_drag() && on_device_) {
       // as the host: the first kick's drag operator needs the list, densities and sound speeds
@@ -211,6 +212,7 @@ class DeviceSolver final : public Solver {
       if (cfg_.mhd.sts && cfg_.mhd.parabolic()) sts_d_ = device::Array<Real>(4 * n);
     }
     skin_ = cfg_.hydro.skin;
+    fast_checks_ = 0;
     rebuild_next_ = true;
     on_device_ = true;
     host_current_ = true;
@@ -300,6 +302,7 @@ class DeviceSolver final : public Solver {
     const Real maxabs = Real(reduce("neigh::check", disp, true));
     const loops::AbsoluteListSlack<D> ab{disp, dp(F().h), dp(F().rlist), R, maxabs, scratch_.data(), dp(F().rvalid)};
     if (reduce("neigh::check", ab, true) <= 0) return true;
+    if (!probe_relative(skin_, cfg_.hydro.skin, fast_checks_)) return false;
 
     Real u[D];
     for (int d = 0; d < D; ++d) {  // the reference displacement: the centre of their bounding box
@@ -810,6 +813,7 @@ class DeviceSolver final : public Solver {
   LocalIndex ngas_ = 0;  // two-fluid: particles [0, ngas_) are gas after each rebuild (0: no phases)
   Real skin_ = Real(0.1);
   long long steps_on_list_ = 0;
+  long long fast_checks_ = 0;  // probe_relative
   bool rebuild_next_ = true;
   bool on_device_ = false;            // initialise() has uploaded the fields
   mutable bool host_current_ = true;  // the host particle set holds the device state

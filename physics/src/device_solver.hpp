@@ -16,6 +16,19 @@ inline Real next_skin(Real per_step, Real configured) {
   return 2 * per_step > configured ? (skin_fast < configured ? skin_fast : configured) : configured;
 }
 
+// Whether a failed absolute list check goes on to the relative one. On a list built at skin_fast
+// (the flow outran the configured skin: pairs closing in by more than half of it a step) the
+// relative check cannot keep the list, and its passes (reductions, the cells' boxes) cost about
+// 5 % of an Orszag-Tang step, so it runs on every skin_probe-th such check only: enough to see
+// the flow slow down and give the configured skin back. fast_checks counts those checks; the
+// solvers zero it where they reset the skin (force_rebuild, the upload), so every backend and a
+// restart probe on the same steps.
+inline constexpr long long skin_probe = 8;
+inline bool probe_relative(Real skin, Real configured, long long& fast_checks) {
+  if (!(skin < configured)) return true;
+  return ++fast_checks % skin_probe == 0;
+}
+
 // Accretion (external.accretion_radius): the new order of the particles, the survivors in their
 // order and then the accreted, whose mass and number are added to mass and count in index order;
 // the host and device solvers both take it, so every space removes the same particles with the

@@ -115,6 +115,7 @@ class HydroSolver final : public Solver {
   void force_rebuild() override {
     rebuild_next_ = true;
     skin_ = p_.skin;
+    fast_checks_ = 0;
     ngas_ = 0;  // until the rebuild orders the phases again
     if (drag_rate_.valid()) {
       copy_predictor(0);
@@ -555,6 +556,7 @@ class HydroSolver final : public Solver {
     const Real worst_abs = parallel_reduce<Max<Real>>(ex_, "neigh::check", n,
                                                       [=](std::size_t i, Real& s) { s = std::max(s, ab.slack(i)); });
     if (worst_abs <= 0) return true;
+    if (!probe_relative(skin_, p_.skin, fast_checks_)) return false;
 
     // the reference displacement, the centre of the displacements' bounding box, and the
     // shortest rlist, in one pass
@@ -1282,6 +1284,7 @@ class HydroSolver final : public Solver {
   Real skin_ = Real(0.1);          // the skin of the next list build (adapt_skin)
   std::vector<Real> cell_box_[4 * D];  // the relative list check's displacement boxes per cell (lo, hi; two sets)
   long long steps_on_list_ = 0;    // validity checks passed on the current list
+  long long fast_checks_ = 0;      // failed absolute checks on skin_fast lists (probe_relative)
   LocalIndex ngas_ = 0;        // two-fluid: particles [0, ngas_) are gas after each rebuild (0: no phases)
   bool rebuild_next_ = true;
 };
