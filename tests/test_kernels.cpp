@@ -257,6 +257,46 @@ TEST(Transpose8x4, MatchesSlotBySlotCopy) {  // the density's (x, m) records
     for (int l = 0; l < 8; ++l) EXPECT_EQ(lanes[l], r.rec[l][s]) << "slot " << s << " record " << l;
   }
 }
+#elif defined(MOTE_HAVE_TRANSPOSE4)
+// The AVX2 counterparts: four records out of order, `stride` doubles apart from `offset` into a
+// pool of distinct values, against slot-by-slot copies; exact (pure data movement).
+struct ScatteredRecords4 {
+  std::vector<Real> pool;
+  const Real* rec[4];
+  ScatteredRecords4(int stride, int offset) : pool(static_cast<std::size_t>(4 * stride + offset + 8)) {
+    for (std::size_t i = 0; i < pool.size(); ++i) pool[i] = Real(0.5) + Real(i) * Real(1.25);
+    const int order[4] = {2, 0, 3, 1};
+    for (int l = 0; l < 4; ++l) rec[l] = pool.data() + offset + stride * order[l];
+  }
+};
+
+TEST(Transpose4, MatchesSlotBySlotCopy) {  // every row count 1..16 of 16-slot records, rows past nrows untouched
+  const ScatteredRecords4 r(16, 1);
+  for (int nrows = 1; nrows <= 16; ++nrows) {
+    constexpr std::size_t ld = 12;
+    alignas(64) Real out[16 * ld];
+    for (Real& o : out) o = Real(-1);
+    transpose4_rows(r.rec, nrows, out, ld);
+    for (int j = 0; j < 16; ++j)
+      for (int l = 0; l < 4; ++l) {
+        const Real want = j < nrows ? r.rec[l][j] : Real(-1);
+        EXPECT_EQ(out[j * ld + l], want) << "nrows " << nrows << " slot " << j << " record " << l;
+      }
+  }
+}
+
+TEST(Transpose4x4, MatchesSlotBySlotCopy) {  // the density's (x, m) records, and a block at slot 4
+  const ScatteredRecords4 r(9, 3);
+  for (int s0 : {0, 4}) {
+    __m256d out[4];
+    transpose4x4(r.rec, s0, out);
+    for (int s = 0; s < 4; ++s) {
+      alignas(32) Real lanes[4];
+      _mm256_store_pd(lanes, out[s]);
+      for (int l = 0; l < 4; ++l) EXPECT_EQ(lanes[l], r.rec[l][s0 + s]) << "slot " << s0 + s << " record " << l;
+    }
+  }
+}
 #endif
 
 }  // namespace

@@ -712,8 +712,8 @@ class HydroSolver final : public Solver {
         fn.status = status.data();
         fn.type = types();
         fn.ngas = ngas_;
-#ifdef MOTE_HAVE_TRANSPOSE8
-        if (!fn.type) {  // (x, m) as one record per particle for the AVX-512 gather
+#if defined(MOTE_HAVE_TRANSPOSE8) || defined(MOTE_HAVE_TRANSPOSE4)
+        if (!fn.type) {  // (x, m) as one record per particle for the AVX-512 / AVX2 gather
           density_pack_.resize(4 * n);
           Real* xm = density_pack_.data();
           const Real* xs[D];
@@ -1279,7 +1279,7 @@ class HydroSolver final : public Solver {
   NeighbourList<D> list_;
   aligned_vector<Real> divv_new_;
   aligned_vector<Real> pack_;  // packed neighbour records of the SIMD force loop
-  aligned_vector<Real> density_pack_;  // (x, m) records of the AVX-512 density gather
+  aligned_vector<Real> density_pack_;  // (x, m) records of the AVX-512 / AVX2 density gather
   aligned_vector<Real> mhd_pack_;  // and of the MHD terms riding on it
   Real skin_ = Real(0.1);          // the skin of the next list build (adapt_skin)
   std::vector<Real> cell_box_[4 * D];  // the relative list check's displacement boxes per cell (lo, hi; two sets)

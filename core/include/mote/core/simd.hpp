@@ -84,6 +84,36 @@ MOTE_INLINE void transpose8x4(const Real* const rec[8], __m512d out[4]) {
   out[1] = _mm512_permutex2var_pd(t1, lo, t3);
   out[3] = _mm512_permutex2var_pd(t1, hi, t3);
 }
+#elif defined(__AVX__) && !defined(MOTE_USE_FLOAT)
+// The AVX(2) counterparts at 4 lanes: 4x4 blocks of records transposed in registers by two
+// unpacks and two lane swaps, where GCC otherwise copies slot by slot with one scalar load and
+// insert per value. Pure data movement, the same bits as the slot copies.
+#define MOTE_HAVE_TRANSPOSE4 1
+// The four slots s0 .. s0 + 3 of the four records rec[l] (any alignment; the slots must lie
+// within each record) as four registers: lane l of out[s] is rec[l][s0 + s].
+MOTE_INLINE void transpose4x4(const Real* const rec[4], int s0, __m256d out[4]) {
+  const __m256d r0 = _mm256_loadu_pd(rec[0] + s0), r1 = _mm256_loadu_pd(rec[1] + s0);
+  const __m256d r2 = _mm256_loadu_pd(rec[2] + s0), r3 = _mm256_loadu_pd(rec[3] + s0);
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1);  // r0[0] r1[0] r0[2] r1[2]
+  const __m256d t1 = _mm256_unpackhi_pd(r0, r1);  // r0[1] r1[1] r0[3] r1[3]
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3);  // r2[0] r3[0] r2[2] r3[2]
+  const __m256d t3 = _mm256_unpackhi_pd(r2, r3);  // r2[1] r3[1] r2[3] r3[3]
+  out[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+  out[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  out[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+  out[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+// Gathers 4 neighbour records into slot-major rows: out[j * ld + l] = rec[l][j] for the slots
+// j < nrows and the 4 records l; the records are read in blocks of 4 slots, so each must hold
+// nrows rounded up to 4 slots. out and ld keep every row 32-byte aligned.
+MOTE_INLINE void transpose4_rows(const Real* const rec[4], int nrows, Real* out, std::size_t ld) {
+  for (int j0 = 0; j0 < nrows; j0 += 4) {
+    __m256d t[4];
+    transpose4x4(rec, j0, t);
+    for (int s = 0; s < 4 && j0 + s < nrows; ++s) _mm256_store_pd(out + (j0 + s) * ld, t[s]);
+  }
+}
 #endif
 
 }  // namespace mote

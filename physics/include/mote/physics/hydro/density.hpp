@@ -33,7 +33,7 @@ struct DensityFunctor {
   const std::int8_t* type = nullptr;  // two-fluid: each phase sums over its own particles only
   LocalIndex ngas = 0;                 // two-fluid: gas ordered first (phase_range), 0: not ordered
   // optional copy of (x[0 .. D), m) as one 4-slot record per particle (xm + 4 b), read by the
-  // AVX-512 gather eight records at a time; null: the fields are gathered one by one
+  // AVX-512 gather eight records at a time (AVX2: four); null: the fields are gathered one by one
   const Real* xm = nullptr;
 
   // rho_a(h) = sum_b m_b W_ab(h) (self term included) and its h-derivative.
@@ -120,6 +120,42 @@ struct DensityFunctor {
         }
         _mm512_storeu_pd(rb + k, r2);
         _mm512_storeu_pd(mb + k, xb[D]);
+      }
+    }
+#elif defined(MOTE_HAVE_TRANSPOSE4)
+    // the same at four neighbours, from the packed records transposed in registers; the
+    // periodic wrap as blends of both shifted values, each chosen by a compare of the unshifted
+    // separation (at most one holds), as in Box::wrap_dx
+    if (!type && xm) {
+      static_assert(D + 1 <= 4, "x and m fill a 4-slot record");
+      __m256d xa[D], L[D], halfL[D], mhalfL[D];
+      for (int d = 0; d < D; ++d) {
+        xa[d] = _mm256_set1_pd(x[d][a]);
+        L[d] = _mm256_set1_pd(box.hi[d] - box.lo[d]);
+        halfL[d] = _mm256_set1_pd(Real(0.5) * (box.hi[d] - box.lo[d]));
+        mhalfL[d] = _mm256_set1_pd(Real(-0.5) * (box.hi[d] - box.lo[d]));
+      }
+      for (; k + 4 <= nk; k += 4) {
+        const Real* rec[4];
+        for (int l = 0; l < 4; ++l) rec[l] = xm + 4 * static_cast<std::size_t>(nbr[k0 + k + l]);
+        __m256d xb[4];
+        transpose4x4(rec, 0, xb);
+        __m256d r2 = _mm256_setzero_pd();
+        for (int d = 0; d < D; ++d) {
+          __m256d dx = _mm256_sub_pd(xa[d], xb[d]);
+          if (box.periodic[d]) {
+            const __m256d up = _mm256_cmp_pd(dx, halfL[d], _CMP_GT_OQ);
+            const __m256d dn = _mm256_cmp_pd(dx, mhalfL[d], _CMP_LT_OQ);
+            dx = _mm256_blendv_pd(_mm256_blendv_pd(dx, _mm256_add_pd(dx, L[d]), dn), _mm256_sub_pd(dx, L[d]), up);
+          }
+#if defined(__FMA__)
+          r2 = d == 0 ? _mm256_mul_pd(dx, dx) : _mm256_fmadd_pd(dx, dx, r2);
+#else
+          r2 = d == 0 ? _mm256_mul_pd(dx, dx) : _mm256_add_pd(r2, _mm256_mul_pd(dx, dx));
+#endif
+        }
+        _mm256_storeu_pd(rb + k, r2);
+        _mm256_storeu_pd(mb + k, xb[D]);
       }
     }
 #endif

@@ -320,6 +320,14 @@ struct HydroForceFunctor {
         }
         if constexpr (X::active) xt.gather8(k1, nbr + k0 + k1);
       }
+#elif defined(MOTE_HAVE_TRANSPOSE4)
+      static_assert((nbuf + 3) / 4 * 4 <= stride, "the 4-slot blocks stay within a record");
+      for (; k1 + 4 <= nk; k1 += 4) {  // four records at a time, transposed in registers
+        const Real* rb[4];
+        for (int l = 0; l < 4; ++l) rb[l] = rec + static_cast<std::size_t>(nbr[k0 + k1 + l]) * stride;
+        transpose4_rows(rb, nbuf, &buf[0][k1], chunk);
+        if constexpr (X::active) xt.gather4(k1, nbr + k0 + k1);
+      }
 #endif
       for (int k = k1; k < nk; ++k) {
         const Real* rb = rec + static_cast<std::size_t>(nbr[k0 + k]) * stride;

@@ -397,6 +397,13 @@ struct MhdPairLanes {
     for (int l = 0; l < 8; ++l) rb[l] = f.rec + static_cast<std::size_t>(b[l]) * F::stride;
     transpose8_rows(rb, F::nslots, &buf[0][k], chunk);
   }
+#elif defined(MOTE_HAVE_TRANSPOSE4)
+  MOTE_INLINE void gather4(int k, const LocalIndex* b) {  // neighbours b[0..4) into lanes k .. k + 3
+    static_assert(F::nslots % 4 == 0 && F::nslots <= F::stride, "whole 4-slot blocks per record");
+    const Real* rb[4];
+    for (int l = 0; l < 4; ++l) rb[l] = f.rec + static_cast<std::size_t>(b[l]) * F::stride;
+    transpose4_rows(rb, F::nslots, &buf[0][k], chunk);
+  }
 #endif
   MOTE_INLINE void pad(int k) {
     for (int j = 0; j < F::nslots; ++j) buf[j][k] = Real(1);
