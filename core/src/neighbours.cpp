@@ -238,6 +238,92 @@ struct Compress8 {
   const std::uint8_t* operator[](unsigned mask) const { return t[mask]; }
 };
 const Compress8 compress8;
+
+#if !defined(__AVX512F__) && !defined(MOTE_USE_FLOAT)
+// The AVX2 counterpart of compact_span below, four candidates at a time: the same operations in
+// the same order as the scalar compaction loop in the cell gather (separate multiplies and adds,
+// max as its compare-and-select), the kept lanes packed to the front by one lane permutation per
+// row and stored whole (the rows have W >= 4 slots of room past the last candidate), the tail of
+// fewer than four by the scalar loop itself. Everything by value, as compact_span.
+struct Compress4 {  // for a 4-bit mask: 32-bit lane indices that pack its doubles / its words
+  alignas(32) std::int32_t pd[16][8];
+  alignas(32) std::int32_t w[16][8];
+  Compress4() {
+    for (unsigned mask = 0; mask < 16; ++mask) {
+      int k = 0;
+      for (int l = 0; l < 8; ++l) pd[mask][l] = w[mask][l] = 0;
+      for (int l = 0; l < 4; ++l)
+        if (mask & (1u << l)) {
+          pd[mask][2 * k] = 2 * l;
+          pd[mask][2 * k + 1] = 2 * l + 1;
+          w[mask][k++] = l;
+        }
+    }
+  }
+};
+const Compress4 compress4;
+
+template <int D>
+inline std::size_t compact_span4(const Real* const* xs_in, const Real* rs, const LocalIndex* cparts, LocalIndex m0,
+                                 LocalIndex m1, const Real* shift, const Real* blo, const Real* bhi,
+                                 const bool* whole_in, bool own, Real cut2, Real* const* bx_in, Real* brad2,
+                                 LocalIndex* bj, std::size_t nb) {
+  static_assert(sizeof(LocalIndex) == 4, "32-bit particle indices");
+  const Real* xs[D];
+  Real* bx[D];
+  Real sh[D], lo[D], hi[D];
+  __m256d vshift[D], vlo[D], vhi[D];
+  bool whole[D];
+  for (int d = 0; d < D; ++d) {
+    xs[d] = xs_in[d];
+    bx[d] = bx_in[d];
+    sh[d] = shift[d];
+    lo[d] = blo[d];
+    hi[d] = bhi[d];
+    vshift[d] = _mm256_set1_pd(shift[d]);
+    vlo[d] = _mm256_set1_pd(blo[d]);
+    vhi[d] = _mm256_set1_pd(bhi[d]);
+    whole[d] = whole_in[d];
+  }
+  const __m256d zero = _mm256_setzero_pd(), vcut = _mm256_set1_pd(cut2);
+  LocalIndex m = m0;
+  for (; m + 4 <= m1; m += 4) {
+    __m256d t2 = zero, q[D];
+    for (int d = 0; d < D; ++d) {
+      q[d] = _mm256_add_pd(_mm256_loadu_pd(xs[d] + m), vshift[d]);
+      const __m256d gap = _mm256_max_pd(_mm256_sub_pd(vlo[d], q[d]), _mm256_sub_pd(q[d], vhi[d]));
+      const __m256d t = whole[d] ? zero : _mm256_max_pd(gap, zero);
+      t2 = _mm256_add_pd(t2, _mm256_mul_pd(t, t));
+    }
+    const unsigned keep = own ? 0xfu : static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(t2, vcut, _CMP_LT_OQ)));
+    const __m256i ppd = _mm256_load_si256(reinterpret_cast<const __m256i*>(compress4.pd[keep]));
+    for (int d = 0; d < D; ++d)
+      _mm256_storeu_pd(bx[d] + nb, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(q[d]), ppd)));
+    const __m256d r = _mm256_loadu_pd(rs + m);
+    _mm256_storeu_pd(brad2 + nb, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(_mm256_mul_pd(r, r)), ppd)));
+    const __m256i j = _mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cparts + m)));
+    const __m256i pw = _mm256_load_si256(reinterpret_cast<const __m256i*>(compress4.w[keep]));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(bj + nb), _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(j, pw)));
+    nb += static_cast<std::size_t>(__builtin_popcount(keep));
+  }
+  for (; m < m1; ++m) {  // the scalar loop of the cell gather
+    Real q[D], t2 = 0;
+    for (int d = 0; d < D; ++d) {
+      q[d] = xs[d][m] + sh[d];
+      const Real lo_gap = lo[d] - q[d], hi_gap = q[d] - hi[d];
+      Real t = lo_gap > hi_gap ? lo_gap : hi_gap;
+      t = (t > 0 && !whole[d]) ? t : Real(0);
+      t2 += t * t;
+    }
+    for (int d = 0; d < D; ++d) bx[d][nb] = q[d];
+    brad2[nb] = rs[m] * rs[m];
+    bj[nb] = cparts[m];
+    nb += (own || t2 < cut2) ? 1 : 0;
+  }
+  return nb;
+}
+#define MOTE_HAVE_COMPACT_SPAN4 1
+#endif
 #endif
 
 }  // namespace
@@ -511,6 +597,18 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
         }
         nb = compact_span<D>(xsp, rs.data(), cparts, sp.begin, sp.end, sp.shift, blo, bhi, whole, own, cut2, bxp,
                              brad2.data(), bj, nb);
+        continue;
+      }
+#elif defined(MOTE_HAVE_COMPACT_SPAN4)
+      {  // four at a time (AVX2); the same operations as the loop below
+        const Real* xsp[D];
+        Real* bxp[D];
+        for (int d = 0; d < D; ++d) {
+          xsp[d] = xs[d].data();
+          bxp[d] = bx[d].data();
+        }
+        nb = compact_span4<D>(xsp, rs.data(), cparts, sp.begin, sp.end, sp.shift, blo, bhi, whole, own, cut2, bxp,
+                              brad2.data(), bj, nb);
         continue;
       }
 #endif
