@@ -5,12 +5,33 @@
 # tests/test_device.cpp and tests/test_device_step.cpp, the whole step with backend cuda against
 # the CPU). It checks the device step's logic, not CUDA: bench/gpu_check.sh does that on a GPU.
 #
-#   bash scripts/device_emulation.sh        env: MOTE_EMU_BUILD_DIR (build-emu), MOTE_JOBS
+#
+# The CPU pair loops and the list build have AVX-512, AVX2 and plain forms, and the main build
+# (-march=native) tests only the one its machine has. So on a machine with AVX-512 this build
+# targets x86-64-v3 (AVX2 and FMA, no AVX-512) instead, and runs the unit tests (label "unit":
+# lists against brute force, loops against their scalar forms, the record transposes) besides the
+# device tests: between them the two builds test both SIMD forms. MOTE_EMU_MARCH overrides the
+# choice (e.g. x86-64 for the plain loops; "native" for the main build's).
+#
+#   bash scripts/device_emulation.sh        env: MOTE_EMU_BUILD_DIR (build-emu), MOTE_JOBS, MOTE_EMU_MARCH
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${MOTE_EMU_BUILD_DIR:-$ROOT/build-emu}"
 JOBS="${MOTE_JOBS:-$(nproc 2>/dev/null || echo 2)}"
+MARCH="${MOTE_EMU_MARCH:-}"
+if [ -z "$MARCH" ]; then
+  if [ "$(uname -m)" = x86_64 ] && grep -qw avx512f /proc/cpuinfo 2>/dev/null; then MARCH=x86-64-v3; else MARCH=native; fi
+fi
+ISA=(-DMOTE_NATIVE=ON -DCMAKE_CXX_FLAGS=)
+TARGETS=(test_device test_device_step)
+LABELS=device
+if [ "$MARCH" != native ]; then
+  ISA=(-DMOTE_NATIVE=OFF "-DCMAKE_CXX_FLAGS=-march=$MARCH")
+  TARGETS+=(mote_unit_tests)
+  LABELS="device|unit"
+fi
+echo "device emulation build: -march=$MARCH, tests labelled $LABELS"
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DMOTE_ENABLE_CUDA=OFF -DMOTE_ENABLE_CUDA_CHECK=OFF \
-      -DMOTE_DEVICE_EMULATION=ON > /dev/null
-cmake --build "$BUILD" -j"$JOBS" --target test_device test_device_step
-ctest --test-dir "$BUILD" --output-on-failure -j"$JOBS" -L device
+      -DMOTE_DEVICE_EMULATION=ON "${ISA[@]}" > /dev/null
+cmake --build "$BUILD" -j"$JOBS" --target "${TARGETS[@]}"
+ctest --test-dir "$BUILD" --output-on-failure -j"$JOBS" -L "$LABELS"
