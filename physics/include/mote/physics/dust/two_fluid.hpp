@@ -135,7 +135,12 @@ struct TwoFluidDragFunctor {
                               Real& tmin) const {
     using Rec = HydroForceFunctor<D, K, DustTerms::None>;
     constexpr int S = Rec::stride, chunk = 32;
-    alignas(64) Real bx[D][chunk], bv[D][chunk], bm[chunk], bhinv[chunk], brho[chunk], bcs[chunk];
+    // the neighbours' records in slot-major rows (only the slots read below are filled; the raw
+    // mass row holds m_b for the other phase, 0 for the own phase and padding)
+    alignas(64) Real buf[S][chunk];
+    Real* const bhinv = buf[Rec::shinv];
+    Real* const brho = buf[Rec::srho];
+    Real* const bcs = buf[Rec::scs];
     const Real* ra = rec + a * S;
     const Real hinv_a = ra[Rec::shinv], rho_a = ra[Rec::srho], cs_a = ra[Rec::scs];
     const Real rad2 = K::radius * K::radius;
@@ -150,15 +155,26 @@ struct TwoFluidDragFunctor {
     }
     for (std::uint64_t k0 = kb; k0 < ke; k0 += chunk) {
       const int nk = static_cast<int>(ke - k0 < chunk ? ke - k0 : chunk);
-      for (int k = 0; k < nk; ++k) {
+      int k1 = 0;
+#if defined(MOTE_HAVE_TRANSPOSE4)
+      static_assert((Rec::smraw + 1 + 3) / 4 * 4 <= S, "the 4-slot blocks stay within a record");
+      for (; k1 + 4 <= nk; k1 += 4) {  // four records at a time, transposed in registers
+        const Real* rb[4];
+        for (int l = 0; l < 4; ++l) rb[l] = rec + static_cast<std::size_t>(nbr[k0 + k1 + l]) * S;
+        transpose4_rows(rb, Rec::smraw + 1, &buf[0][k1], chunk);
+        for (int l = 0; l < 4; ++l)  // drag couples the phases only
+          if ((type[nbr[k0 + k1 + l]] == 1) == gas_a) buf[Rec::smraw][k1 + l] = Real(0);
+      }
+#endif
+      for (int k = k1; k < nk; ++k) {
         const LocalIndex b = nbr[k0 + k];
         const Real* rb = rec + static_cast<std::size_t>(b) * S;
         for (int d = 0; d < D; ++d) {
-          bx[d][k] = rb[Rec::sx + d];
-          bv[d][k] = rb[Rec::sv + d];
+          buf[Rec::sx + d][k] = rb[Rec::sx + d];
+          buf[Rec::sv + d][k] = rb[Rec::sv + d];
         }
         // drag couples the phases only (the range already is the other phase when ordered)
-        bm[k] = (type[b] == 1) != gas_a ? rb[Rec::smraw] : Real(0);
+        buf[Rec::smraw][k] = (type[b] == 1) != gas_a ? rb[Rec::smraw] : Real(0);
         bhinv[k] = rb[Rec::shinv];
         brho[k] = rb[Rec::srho];
         bcs[k] = rb[Rec::scs];
@@ -166,28 +182,28 @@ struct TwoFluidDragFunctor {
       const int npad = (nk + simd_width - 1) / simd_width * simd_width;
       for (int k = nk; k < npad; ++k) {
         for (int d = 0; d < D; ++d) {
-          bx[d][k] = ra[Rec::sx + d];
-          bv[d][k] = 0;
+          buf[Rec::sx + d][k] = ra[Rec::sx + d];
+          buf[Rec::sv + d][k] = 0;
         }
-        bm[k] = 0;
+        buf[Rec::smraw][k] = 0;
         bhinv[k] = brho[k] = bcs[k] = Real(1);
       }
       for (int k = 0; k < npad; k += simd_width) {
         RealV dx[D], r2(Real(0)), vdotr(Real(0)), dv2(Real(0));
         for (int d = 0; d < D; ++d) {
-          dx[d] = xa[d] - load_aligned(bx[d] + k);
+          dx[d] = xa[d] - load_aligned(buf[Rec::sx + d] + k);
           if (box.periodic[d]) {
             stdx::where(dx[d] > halfL[d], dx[d]) -= Lv[d];
             stdx::where(dx[d] < -halfL[d], dx[d]) += Lv[d];
           }
           r2 += dx[d] * dx[d];
-          const RealV dvd = va[d] - load_aligned(bv[d] + k);
+          const RealV dvd = va[d] - load_aligned(buf[Rec::sv + d] + k);
           vdotr += dvd * dx[d];
           dv2 += dvd * dvd;
         }
         const RealV hb = load_aligned(bhinv + k), rhob = load_aligned(brho + k), csb = load_aligned(bcs + k);
         const RealV hinv = gas_a ? RealV(hinv_a) : hb;  // the pair's gas particle sets the kernel
-        RealV mb = load_aligned(bm + k);
+        RealV mb = load_aligned(buf[Rec::smraw] + k);
         const auto in = (r2 > Real(0)) && (r2 * (hinv * hinv) < rad2) && (mb > Real(0));
         stdx::where(!in, mb) = Real(0);
         stdx::where(!in, r2) = Real(1);

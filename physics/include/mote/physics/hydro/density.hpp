@@ -125,8 +125,9 @@ struct DensityFunctor {
 #elif defined(MOTE_HAVE_TRANSPOSE4)
     // the same at four neighbours, from the packed records transposed in registers; the
     // periodic wrap as blends of both shifted values, each chosen by a compare of the unshifted
-    // separation (at most one holds), as in Box::wrap_dx
-    if (!type && xm) {
+    // separation (at most one holds), as in Box::wrap_dx. Two-fluid too where the phases are
+    // ordered (ngas > 0): the range then holds a's own phase only, whose m_b the record has
+    if ((!type || ngas > 0) && xm) {
       static_assert(D + 1 <= 4, "x and m fill a 4-slot record");
       __m256d xa[D], L[D], halfL[D], mhalfL[D];
       for (int d = 0; d < D; ++d) {
