@@ -217,18 +217,31 @@ TEST(KernelChoice, NamesParseAndVisit) {
 }
 
 
-#if defined(MOTE_HAVE_TRANSPOSE8)
-// Eight records out of order, `stride` doubles apart from `offset` into a pool of distinct values
+#if defined(MOTE_HAVE_TRANSPOSE8) || defined(MOTE_HAVE_TRANSPOSE4)
+// N records out of order, `stride` doubles apart from `offset` into a pool of distinct values
 // (so unaligned, and no slot equals another).
-struct ScatteredRecords {
+template <int N>
+struct ScatteredRecordsN {
   std::vector<Real> pool;
-  const Real* rec[8];
-  ScatteredRecords(int stride, int offset) : pool(static_cast<std::size_t>(8 * stride + offset + 8)) {
+  const Real* rec[N];
+  ScatteredRecordsN(int stride, int offset) : pool(static_cast<std::size_t>(N * stride + offset + 8)) {
     for (std::size_t i = 0; i < pool.size(); ++i) pool[i] = Real(0.5) + Real(i) * Real(1.25);
-    const int order[8] = {3, 0, 7, 1, 6, 2, 5, 4};
-    for (int l = 0; l < 8; ++l) rec[l] = pool.data() + offset + stride * order[l];
+    for (int l = 0; l < N; ++l) rec[l] = pool.data() + offset + stride * ((3 * l + 1) % N);  // 3 is prime to N
+  }
+  // rows 0 .. nrows of out (row j at out + j * ld) hold slot j of the N records; rows nrows ..
+  // maxrows are untouched (still -1)
+  void expect_rows(const Real* out, std::size_t ld, int nrows, int maxrows) const {
+    for (int j = 0; j < maxrows; ++j)
+      for (int l = 0; l < N; ++l) {
+        const Real want = j < nrows ? rec[l][j] : Real(-1);
+        EXPECT_EQ(out[j * ld + l], want) << "nrows " << nrows << " slot " << j << " record " << l;
+      }
   }
 };
+#endif
+
+#if defined(MOTE_HAVE_TRANSPOSE8)
+using ScatteredRecords = ScatteredRecordsN<8>;
 
 // The record transposes of the AVX-512 pair loops against slot-by-slot copies: every slot count
 // 1..8, records at unaligned addresses, rows of a padded buffer; exact (pure data movement).
@@ -239,11 +252,7 @@ TEST(Transpose8, MatchesSlotBySlotCopy) {
     alignas(64) Real out[8 * ld];
     for (Real& o : out) o = Real(-1);
     transpose8_rows(r.rec, nrows, out, ld);
-    for (int j = 0; j < 8; ++j)
-      for (int l = 0; l < 8; ++l) {
-        const Real want = j < nrows ? r.rec[l][j] : Real(-1);  // rows past nrows untouched
-        EXPECT_EQ(out[j * ld + l], want) << "nrows " << nrows << " slot " << j << " record " << l;
-      }
+    r.expect_rows(out, ld, nrows, 8);
   }
 }
 
@@ -258,17 +267,8 @@ TEST(Transpose8x4, MatchesSlotBySlotCopy) {  // the density's (x, m) records
   }
 }
 #elif defined(MOTE_HAVE_TRANSPOSE4)
-// The AVX2 counterparts: four records out of order, `stride` doubles apart from `offset` into a
-// pool of distinct values, against slot-by-slot copies; exact (pure data movement).
-struct ScatteredRecords4 {
-  std::vector<Real> pool;
-  const Real* rec[4];
-  ScatteredRecords4(int stride, int offset) : pool(static_cast<std::size_t>(4 * stride + offset + 8)) {
-    for (std::size_t i = 0; i < pool.size(); ++i) pool[i] = Real(0.5) + Real(i) * Real(1.25);
-    const int order[4] = {2, 0, 3, 1};
-    for (int l = 0; l < 4; ++l) rec[l] = pool.data() + offset + stride * order[l];
-  }
-};
+// The AVX2 counterparts, four records against slot-by-slot copies; exact (pure data movement).
+using ScatteredRecords4 = ScatteredRecordsN<4>;
 
 TEST(Transpose4, MatchesSlotBySlotCopy) {  // every row count 1..16 of 16-slot records, rows past nrows untouched
   const ScatteredRecords4 r(16, 1);
@@ -277,11 +277,7 @@ TEST(Transpose4, MatchesSlotBySlotCopy) {  // every row count 1..16 of 16-slot r
     alignas(64) Real out[16 * ld];
     for (Real& o : out) o = Real(-1);
     transpose4_rows(r.rec, nrows, out, ld);
-    for (int j = 0; j < 16; ++j)
-      for (int l = 0; l < 4; ++l) {
-        const Real want = j < nrows ? r.rec[l][j] : Real(-1);
-        EXPECT_EQ(out[j * ld + l], want) << "nrows " << nrows << " slot " << j << " record " << l;
-      }
+    r.expect_rows(out, ld, nrows, 16);
   }
 }
 

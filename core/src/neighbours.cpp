@@ -173,14 +173,39 @@ inline unsigned scan_blocks(const Real* xi_in, const Real* const* bx_in, const R
   return cnt;
 }
 
-#if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(MOTE_USE_FLOAT)
 // One span of candidate cells [m0, m1) of the cell-ordered arrays, shifted by its periodic image:
 // the candidates closer than sqrt(cut2) to the box [blo, bhi] (every one where `own`, no cut in a
-// `whole` dimension) are compacted eight at a time in registers into bx, brad2 (squared radii)
-// and bj (particle indices) from slot nb, stored whole (the rows have W slots of room past the
-// last candidate). Returns the new nb. A function of its own taking everything by value: the
-// intrinsic stores may alias anything, so pointers reached through references or thread-locals
-// were reloaded after every store.
+// `whole` dimension) are written to bx, brad2 (squared radii) and bj (particle indices) from slot
+// nb, branch-free (every candidate is written, and the slot advances only past the kept ones).
+// Returns the new nb. The plain form; compact_span and compact_span4 below do the same
+// operations in the same order in SIMD registers.
+template <int D>
+inline std::size_t compact_span_scalar(const Real* const* xs, const Real* rs, const LocalIndex* cparts, LocalIndex m0,
+                                       LocalIndex m1, const Real* shift, const Real* blo, const Real* bhi,
+                                       const bool* whole, bool own, Real cut2, Real* const* bx, Real* brad2,
+                                       LocalIndex* bj, std::size_t nb) {
+  for (LocalIndex m = m0; m < m1; ++m) {
+    Real q[D], t2 = 0;
+    for (int d = 0; d < D; ++d) {
+      q[d] = xs[d][m] + shift[d];
+      const Real lo_gap = blo[d] - q[d], hi_gap = q[d] - bhi[d];
+      Real t = lo_gap > hi_gap ? lo_gap : hi_gap;
+      t = (t > 0 && !whole[d]) ? t : Real(0);
+      t2 += t * t;
+    }
+    for (int d = 0; d < D; ++d) bx[d][nb] = q[d];
+    brad2[nb] = rs[m] * rs[m];
+    bj[nb] = cparts[m];
+    nb += (own || t2 < cut2) ? 1 : 0;
+  }
+  return nb;
+}
+
+#if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(MOTE_USE_FLOAT)
+// compact_span_scalar eight candidates at a time, compacted in registers and stored whole (the
+// rows have W slots of room past the last candidate). A function of its own taking everything by
+// value: the intrinsic stores may alias anything, so pointers reached through references or
+// thread-locals were reloaded after every store.
 template <int D>
 inline std::size_t compact_span(const Real* const* xs_in, const Real* rs, const LocalIndex* cparts, LocalIndex m0,
                                 LocalIndex m1, const Real* shift, const Real* blo, const Real* bhi,
@@ -240,11 +265,10 @@ struct Compress8 {
 const Compress8 compress8;
 
 #if !defined(__AVX512F__) && !defined(MOTE_USE_FLOAT)
-// The AVX2 counterpart of compact_span below, four candidates at a time: the same operations in
-// the same order as the scalar compaction loop in the cell gather (separate multiplies and adds,
-// max as its compare-and-select), the kept lanes packed to the front by one lane permutation per
-// row and stored whole (the rows have W >= 4 slots of room past the last candidate), the tail of
-// fewer than four by the scalar loop itself. Everything by value, as compact_span.
+// compact_span_scalar four candidates at a time on AVX2 (separate multiplies and adds, max as its
+// compare-and-select), the kept lanes packed to the front by one lane permutation per row and
+// stored whole (the rows have W >= 4 slots of room past the last candidate), the tail of fewer
+// than four by compact_span_scalar itself. Everything by value, as compact_span.
 struct Compress4 {  // for a 4-bit mask: 32-bit lane indices that pack its doubles / its words
   alignas(32) std::int32_t pd[16][8];
   alignas(32) std::int32_t w[16][8];
@@ -306,21 +330,7 @@ inline std::size_t compact_span4(const Real* const* xs_in, const Real* rs, const
     _mm_storeu_si128(reinterpret_cast<__m128i*>(bj + nb), _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(j, pw)));
     nb += static_cast<std::size_t>(__builtin_popcount(keep));
   }
-  for (; m < m1; ++m) {  // the scalar loop of the cell gather
-    Real q[D], t2 = 0;
-    for (int d = 0; d < D; ++d) {
-      q[d] = xs[d][m] + sh[d];
-      const Real lo_gap = lo[d] - q[d], hi_gap = q[d] - hi[d];
-      Real t = lo_gap > hi_gap ? lo_gap : hi_gap;
-      t = (t > 0 && !whole[d]) ? t : Real(0);
-      t2 += t * t;
-    }
-    for (int d = 0; d < D; ++d) bx[d][nb] = q[d];
-    brad2[nb] = rs[m] * rs[m];
-    bj[nb] = cparts[m];
-    nb += (own || t2 < cut2) ? 1 : 0;
-  }
-  return nb;
+  return compact_span_scalar<D>(xs, rs, cparts, m, m1, sh, lo, hi, whole, own, cut2, bx, brad2, bj, nb);
 }
 #define MOTE_HAVE_COMPACT_SPAN4 1
 #endif
@@ -586,46 +596,22 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     for (const Span& sp : spans) {
       const bool own = sp.begin == cb;
       if (own) self_base = nb;
+      const Real* xsp[D];
+      Real* bxp[D];
+      for (int d = 0; d < D; ++d) {
+        xsp[d] = xs[d].data();
+        bxp[d] = bx[d].data();
+      }
 #if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(MOTE_USE_FLOAT)
-      // eight candidates at a time, compacted in registers; the same operations as the loop below
-      {
-        const Real* xsp[D];
-        Real* bxp[D];
-        for (int d = 0; d < D; ++d) {
-          xsp[d] = xs[d].data();
-          bxp[d] = bx[d].data();
-        }
-        nb = compact_span<D>(xsp, rs.data(), cparts, sp.begin, sp.end, sp.shift, blo, bhi, whole, own, cut2, bxp,
-                             brad2.data(), bj, nb);
-        continue;
-      }
+      nb = compact_span<D>(xsp, rs.data(), cparts, sp.begin, sp.end, sp.shift, blo, bhi, whole, own, cut2, bxp,
+                           brad2.data(), bj, nb);
 #elif defined(MOTE_HAVE_COMPACT_SPAN4)
-      {  // four at a time (AVX2); the same operations as the loop below
-        const Real* xsp[D];
-        Real* bxp[D];
-        for (int d = 0; d < D; ++d) {
-          xsp[d] = xs[d].data();
-          bxp[d] = bx[d].data();
-        }
-        nb = compact_span4<D>(xsp, rs.data(), cparts, sp.begin, sp.end, sp.shift, blo, bhi, whole, own, cut2, bxp,
-                              brad2.data(), bj, nb);
-        continue;
-      }
+      nb = compact_span4<D>(xsp, rs.data(), cparts, sp.begin, sp.end, sp.shift, blo, bhi, whole, own, cut2, bxp,
+                            brad2.data(), bj, nb);
+#else
+      nb = compact_span_scalar<D>(xsp, rs.data(), cparts, sp.begin, sp.end, sp.shift, blo, bhi, whole, own, cut2,
+                                  bxp, brad2.data(), bj, nb);
 #endif
-      for (LocalIndex m = sp.begin; m < sp.end; ++m) {  // branch-free compaction
-        Real q[D], t2 = 0;
-        for (int d = 0; d < D; ++d) {
-          q[d] = xs[d][m] + sp.shift[d];
-          const Real lo_gap = blo[d] - q[d], hi_gap = q[d] - bhi[d];
-          Real t = lo_gap > hi_gap ? lo_gap : hi_gap;
-          t = (t > 0 && !whole[d]) ? t : Real(0);
-          t2 += t * t;
-        }
-        for (int d = 0; d < D; ++d) bx[d][nb] = q[d];
-        brad2[nb] = rs[m] * rs[m];
-        bj[nb] = cparts[m];
-        nb += (own || t2 < cut2) ? 1 : 0;
-      }
     }
     const std::size_t nbp = (nb + W - 1) / W * W;
     for (std::size_t m = nb; m < nbp; ++m) {  // padding: never inside anyone's radius
