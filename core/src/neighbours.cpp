@@ -265,10 +265,6 @@ struct Compress8 {
 const Compress8 compress8;
 
 #if !defined(__AVX512F__) && !defined(MOTE_USE_FLOAT)
-// compact_span_scalar four candidates at a time on AVX2 (separate multiplies and adds, max as its
-// compare-and-select), the kept lanes packed to the front by one lane permutation per row and
-// stored whole (the rows have W >= 4 slots of room past the last candidate), the tail of fewer
-// than four by compact_span_scalar itself. Everything by value, as compact_span.
 struct Compress4 {  // for a 4-bit mask: 32-bit lane indices that pack its doubles / its words
   alignas(32) std::int32_t pd[16][8];
   alignas(32) std::int32_t w[16][8];
@@ -287,6 +283,10 @@ struct Compress4 {  // for a 4-bit mask: 32-bit lane indices that pack its doubl
 };
 const Compress4 compress4;
 
+// compact_span_scalar four candidates at a time on AVX2 (separate multiplies and adds, max as its
+// compare-and-select), the kept lanes packed to the front by one lane permutation per row and
+// stored whole (the rows have W >= 4 slots of room past the last candidate), the tail of fewer
+// than four by compact_span_scalar itself. Everything by value, as compact_span.
 template <int D>
 inline std::size_t compact_span4(const Real* const* xs_in, const Real* rs, const LocalIndex* cparts, LocalIndex m0,
                                  LocalIndex m1, const Real* shift, const Real* blo, const Real* bhi,
@@ -295,15 +295,11 @@ inline std::size_t compact_span4(const Real* const* xs_in, const Real* rs, const
   static_assert(sizeof(LocalIndex) == 4, "32-bit particle indices");
   const Real* xs[D];
   Real* bx[D];
-  Real sh[D], lo[D], hi[D];
   __m256d vshift[D], vlo[D], vhi[D];
   bool whole[D];
   for (int d = 0; d < D; ++d) {
     xs[d] = xs_in[d];
     bx[d] = bx_in[d];
-    sh[d] = shift[d];
-    lo[d] = blo[d];
-    hi[d] = bhi[d];
     vshift[d] = _mm256_set1_pd(shift[d]);
     vlo[d] = _mm256_set1_pd(blo[d]);
     vhi[d] = _mm256_set1_pd(bhi[d]);
@@ -330,7 +326,7 @@ inline std::size_t compact_span4(const Real* const* xs_in, const Real* rs, const
     _mm_storeu_si128(reinterpret_cast<__m128i*>(bj + nb), _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(j, pw)));
     nb += static_cast<std::size_t>(__builtin_popcount(keep));
   }
-  return compact_span_scalar<D>(xs, rs, cparts, m, m1, sh, lo, hi, whole, own, cut2, bx, brad2, bj, nb);
+  return compact_span_scalar<D>(xs, rs, cparts, m, m1, shift, blo, bhi, whole, own, cut2, bx, brad2, bj, nb);
 }
 #define MOTE_HAVE_COMPACT_SPAN4 1
 #endif

@@ -713,12 +713,7 @@ class HydroSolver final : public Solver {
         fn.type = types();
         fn.ngas = ngas_;
 #if defined(MOTE_HAVE_TRANSPOSE8) || defined(MOTE_HAVE_TRANSPOSE4)
-#if defined(MOTE_HAVE_TRANSPOSE4)
-        const bool pack = !fn.type || fn.ngas > 0;  // AVX2: also two-fluid with the phases ordered
-#else
-        const bool pack = !fn.type;
-#endif
-        if (pack) {  // (x, m) as one record per particle for the AVX-512 / AVX2 gather
+        if (fn.reads_xm(fn.type, fn.ngas)) {  // (x, m) as one record per particle for the SIMD gather
           density_pack_.resize(4 * n);
           Real* xm = density_pack_.data();
           const Real* xs[D];

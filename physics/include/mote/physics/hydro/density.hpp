@@ -35,6 +35,18 @@ struct DensityFunctor {
   // optional copy of (x[0 .. D), m) as one 4-slot record per particle (xm + 4 b), read by the
   // AVX-512 gather eight records at a time (AVX2: four); null: the fields are gathered one by one
   const Real* xm = nullptr;
+  // Whether the gather reads xm for these phases: the AVX-512 one for single-phase scenes, the
+  // AVX2 one also for two-fluid where the phases are ordered (ngas > 0: each range then holds a's
+  // own phase only, whose m_b the record has); no build without either.
+  static bool reads_xm([[maybe_unused]] const std::int8_t* ty, [[maybe_unused]] LocalIndex ng) {
+#if defined(MOTE_HAVE_TRANSPOSE8)
+    return !ty;
+#elif defined(MOTE_HAVE_TRANSPOSE4)
+    return !ty || ng > 0;
+#else
+    return false;
+#endif
+  }
 
   // rho_a(h) = sum_b m_b W_ab(h) (self term included) and its h-derivative.
   MOTE_INLINE void sums(std::size_t a, Real ha, Real& rsum, Real& dsum) const {
@@ -123,11 +135,10 @@ struct DensityFunctor {
       }
     }
 #elif defined(MOTE_HAVE_TRANSPOSE4)
-    // the same at four neighbours, from the packed records transposed in registers; the
-    // periodic wrap as blends of both shifted values, each chosen by a compare of the unshifted
-    // separation (at most one holds), as in Box::wrap_dx. Two-fluid too where the phases are
-    // ordered (ngas > 0): the range then holds a's own phase only, whose m_b the record has
-    if ((!type || ngas > 0) && xm) {
+    // the same at four neighbours, from the packed records transposed in registers (two-fluid
+    // too: reads_xm); the periodic wrap as blends of both shifted values, each chosen by a
+    // compare of the unshifted separation (at most one holds), as in Box::wrap_dx
+    if (xm && reads_xm(type, ngas)) {
       static_assert(D + 1 <= 4, "x and m fill a 4-slot record");
       __m256d xa[D], L[D], halfL[D], mhalfL[D];
       for (int d = 0; d < D; ++d) {
