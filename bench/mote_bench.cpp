@@ -398,13 +398,19 @@ Result run_config(const Config& c, const Options& o) {
     Profiler& prof = *ex.profiler();
 
     std::vector<double> step_s, dens_s, force_s, build_s, build_frac, neigh_frac;
+    // list entries of the timed steps' lists (the forced rebuild below starts again from the
+    // configured skin, so the list left at the end need not be the one the timed steps used)
+    double pairs_timed = 0;
     std::map<std::string, std::vector<double>> phases, build_phases;
     for (int rep = 0; rep < o.repeats; ++rep) {
       // Natural steps: the list is rebuilt only when the skin is used up.
       prof.clear();
       const long long rb0 = s->nrebuilds();
       const auto t0 = std::chrono::steady_clock::now();
-      for (int k = 0; k < o.steps; ++k) s->step();
+      for (int k = 0; k < o.steps; ++k) {
+        s->step();
+        pairs_timed += double(s->neighbour_pairs());
+      }
       const double wall = seconds_since(t0);
       r.rebuilds += s->nrebuilds() - rb0;
       step_s.push_back(wall / o.steps);
@@ -448,7 +454,7 @@ Result run_config(const Config& c, const Options& o) {
       while (v.size() < std::size_t(o.repeats)) v.push_back(0);
       r.build_phase_seconds[label] = median(v);
     }
-    const double pairs = double(s->neighbour_pairs());
+    const double pairs = pairs_timed / double(std::max(1, o.steps * o.repeats));
     r.pairs_per_particle = pairs / N;
     r.pairs_density_per_s = td > 0 ? pairs / td : 0;
     r.pairs_force_per_s = tf > 0 ? pairs / tf : 0;
