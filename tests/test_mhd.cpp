@@ -294,6 +294,29 @@ TEST_P(MhdTest, CleaningConservesOrDissipatesEnergy) {
 }
 
 // Every space gives the serial bits (Orszag-Tang, 10 steps, with resistivity switch and cleaning).
+// The 3D slab outruns any useful skin (neighbourhoods close in by 0.06-0.1 R h a step), so after
+// its first check the list takes the fast skin (next_skin): the lists then hold the pairs within
+// 1.01 R max(h_a, h_b) instead of 1.1 R max(h_a, h_b), about (1.01/1.1)^3 = 0.77 of the entries,
+// and the fast skin still leaves room for h to grow within each step: no step needs a second
+// build from its density iteration, so there is at most one build per step.
+TEST_P(MhdTest, OrszagTangSlabTakesTheFastSkinAndBuildsOncePerStep) {
+  const std::vector<std::string> ov = {"setup.nx=16", "setup.nz=8"};
+  std::vector<std::string> first = ov, run = ov;
+  first.push_back("run.nmax=0");
+  run.push_back("run.nmax=12");
+  auto start = app::run_in_memory(problems::orszagtang_spec(), first, ex);
+  auto slab = app::run_in_memory(problems::orszagtang_spec(), run, ex);
+  const double n = double(slab.solver->particles().size());
+  const double entries0 = double(start.solver->neighbour_pairs()) / n;
+  const double entries = double(slab.solver->neighbour_pairs()) / n;
+  std::printf("orszag-tang slab 16x16x8, 12 steps: %lld list builds; %.1f list entries per particle at the "
+              "configured skin, %.1f at the fast one (ratio %.3f)\n",
+              slab.solver->nrebuilds(), entries0, entries, entries / entries0);
+  ASSERT_EQ(slab.solver->nsteps(), 12);
+  EXPECT_LE(slab.solver->nrebuilds(), slab.solver->nsteps() + 1);  // + the initial build
+  EXPECT_NEAR(entries / entries0, std::pow(1.01 / 1.1, 3), 0.05);
+}
+
 TEST_P(MhdTest, BitIdenticalToSerial) {
   const std::vector<std::string> ov = {"setup.nx=24", "run.nmax=10"};
   auto ref = app::run_in_memory(problems::orszagtang_spec(), ov, ExecutionSpace::serial());

@@ -11,7 +11,7 @@ namespace mote {
 // The skin of the next neighbour list, shared by the host and device solvers: the configured skin,
 // or skin_fast where pairs approach by more than half of it per step (the list is then rebuilt
 // every step whatever the skin; hydro_solver.cpp, adapt_skin, says why).
-inline constexpr Real skin_fast = Real(0.03);
+inline constexpr Real skin_fast = Real(0.01);
 inline Real next_skin(Real per_step, Real configured) {
   return 2 * per_step > configured ? (skin_fast < configured ? skin_fast : configured) : configured;
 }
