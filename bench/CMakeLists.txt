@@ -40,6 +40,16 @@ if(MOTE_BUILD_TESTS)
                "import json,sys; d=json.load(open(sys.argv[1])); r=d['results']; assert r and all(x['updates_per_s']>0 for x in r), r; print(len(r), 'results')"
                ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json)
     set_tests_properties(bench_smoke_json PROPERTIES LABELS "bench" FIXTURES_REQUIRED bench_smoke_json)
+    # bench/interleave.sh, two rounds of one build against itself on a tiny box: it runs, reads
+    # the records and prints the summary and the target count.
+    find_program(MOTE_BASH bash)
+    if(MOTE_BASH)
+      add_test(NAME bench_interleave
+               COMMAND ${MOTE_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/interleave.sh -r 2 -t 1 $<TARGET_FILE:mote-bench>
+                       $<TARGET_FILE:mote-bench> -- --n 2000 --threads 1 --backend serial --steps 1 --repeats 1 --no-stream)
+      set_tests_properties(bench_interleave PROPERTIES LABELS "bench" TIMEOUT 120
+                           PASS_REGULAR_EXPRESSION "at or above 1.000e\\+00: A in 2 of 2, B in 2 of 2")
+    endif()
   endif()
 endif()
 
