@@ -12,11 +12,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "harness.hpp"
 #include "mote/app/app.hpp"
 #include "mote/io/io.hpp"
 #include "mote/problems/problems.hpp"
@@ -467,6 +469,36 @@ TEST(NonFinite, CheckFiniteNamesFieldParticleAndTime) {
     EXPECT_HAS(m, "t = " + t.str());
   }
 }
+
+// With several bad values, the one named is the first in field order (fields as registered,
+// components in order) and, within that component, the lowest particle index, on every space:
+// the check runs over blocks of particles, and this box (1,728 particles) spans several.
+class NonFiniteEverySpace : public test::EverySpace {};
+TEST_P(NonFiniteEverySpace, CheckFiniteNamesTheFirstFieldAndLowestIndex) {
+  const app::AppSpec spec = problems::box_spec();
+  const config::Schema schema = app::make_schema(spec);
+  const config::Scene scene = config::Scene::load(schema, "", {"setup.nx=12"});
+  auto solver = make_solver(spec.configure(scene), ex);
+  spec.setup(*solver, scene);
+  solver->initialise();
+  ParticleSet& ps = solver->particles();
+  ASSERT_GT(ps.size(), 1500u);
+  const HydroFields& f = solver->fields();
+  ASSERT_TRUE(f.u.valid());
+  ps.data(f.u)[3] = std::nan("");                               // a later field
+  ps.data(f.v, 1)[1500] = std::numeric_limits<Real>::infinity();
+  ps.data(f.v, 1)[700] = std::nan("");                          // the lowest index of vxyz[1]
+  ps.data(f.v, 2)[10] = std::nan("");                           // a later component
+  try {
+    solver->check_finite();
+    FAIL() << "no NonFiniteError";
+  } catch (const NonFiniteError& e) {
+    const std::string m = e.what();
+    EXPECT_HAS(m, "field 'vxyz' (component 1)");
+    EXPECT_HAS(m, "particle " + std::to_string(ps.id[700]) + " ");
+  }
+}
+MOTE_INSTANTIATE_EVERY_SPACE(NonFiniteEverySpace);
 
 // In memory: a NaN velocity set between steps is reported by the next step as a NonFiniteError
 // naming the particle (the drift has carried it into 'xyz' by the time the neighbour rebuild,

@@ -415,26 +415,56 @@ class HydroSolver final : public Solver {
     return dg;
   }
 
+  // One pass over every written component, a block of particles at a time (each block reads its
+  // components one after the other, so every read streams): the first non-finite value in field
+  // order and, within its field and component, the lowest index is the one named, as a scan of
+  // field after field would find it.
   void check_finite() const override {
     const std::size_t n = ps_.size();
+    struct Comp {
+      const Real* a;
+      int field, comp;
+    };
+    std::vector<Comp> comps;
     for (std::size_t k = 0; k < ps_.nfields(); ++k) {
       const FieldRef f = ps_.handle(static_cast<int>(k));
       const FieldInfo& info = ps_.info(f);
       if (!info.output && !info.restart) continue;
-      for (int c = 0; c < f.ncomp; ++c) {
-        const Real* a = ps_.data(f, c);
-        const std::size_t bad = parallel_reduce<Min<std::size_t>>(
-            ex_, "step::check_finite", n,
-            [=](std::size_t i, std::size_t& s) { if (!std::isfinite(a[i]) && i < s) s = i; });
-        if (bad < n) {
-          std::ostringstream os;
-          os.precision(10);
-          os << "non-finite value " << a[bad] << " in field '" << info.name << "' (component " << c
-             << ") of particle " << ps_.id[bad] << " at t = " << time_ << " (step " << nsteps_ << ")";
-          throw NonFiniteError(os.str());
-        }
-      }
+      for (int c = 0; c < f.ncomp; ++c) comps.push_back({ps_.data(f, c), static_cast<int>(k), c});
     }
+    if (n == 0 || comps.empty()) return;
+    constexpr std::size_t blk = 256;
+    const std::size_t nb = (n + blk - 1) / blk, nc = comps.size();
+    const Comp* cp = comps.data();
+    // (component, particle) of the first bad value of each block, as c * n + i; n * nc: none
+    std::vector<std::size_t> first(nb);
+    std::size_t* fp = first.data();
+    parallel_for(ex_, "step::check_finite", nb, [=](std::size_t b) {
+      const std::size_t i0 = b * blk, i1 = std::min(n, i0 + blk);
+      std::size_t found = n * nc;
+      for (std::size_t c = 0; c < nc && found == n * nc; ++c) {
+        const Real* a = cp[c].a;
+        // |x| <= max is false for infinities and NaN alone; as a branch-free sum it vectorises
+        int ok = 1;
+        for (std::size_t i = i0; i < i1; ++i) ok &= std::fabs(a[i]) <= std::numeric_limits<Real>::max();
+        if (ok) continue;
+        for (std::size_t i = i0; i < i1; ++i)
+          if (!std::isfinite(a[i])) {
+            found = c * n + i;
+            break;
+          }
+      }
+      fp[b] = found;
+    });
+    const std::size_t bad = *std::min_element(first.begin(), first.end());
+    if (bad == n * nc) return;
+    const Comp& c = comps[bad / n];
+    const std::size_t i = bad % n;
+    std::ostringstream os;
+    os.precision(10);
+    os << "non-finite value " << c.a[i] << " in field '" << ps_.info(ps_.handle(c.field)).name << "' (component "
+       << c.comp << ") of particle " << ps_.id[i] << " at t = " << time_ << " (step " << nsteps_ << ")";
+    throw NonFiniteError(os.str());
   }
 
  private:
