@@ -17,7 +17,7 @@ set -euo pipefail
 
 rounds=3
 target=""
-usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0" >&2; exit 2; }  # the header above
 while getopts "r:t:h" opt; do
   case $opt in
     r) rounds=$OPTARG ;;

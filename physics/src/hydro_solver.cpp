@@ -439,17 +439,18 @@ class HydroSolver final : public Solver {
     // (component, particle) of the first bad value of each block, as c * n + i; n * nc: none
     std::vector<std::size_t> first(nb);
     std::size_t* fp = first.data();
+    // |x| <= max is false for infinities and NaN alone; summed branch-free over a block it vectorises
+    const auto finite = [](Real x) { return std::fabs(x) <= std::numeric_limits<Real>::max(); };
     parallel_for(ex_, "step::check_finite", nb, [=](std::size_t b) {
       const std::size_t i0 = b * blk, i1 = std::min(n, i0 + blk);
       std::size_t found = n * nc;
       for (std::size_t c = 0; c < nc && found == n * nc; ++c) {
         const Real* a = cp[c].a;
-        // |x| <= max is false for infinities and NaN alone; as a branch-free sum it vectorises
         int ok = 1;
-        for (std::size_t i = i0; i < i1; ++i) ok &= std::fabs(a[i]) <= std::numeric_limits<Real>::max();
+        for (std::size_t i = i0; i < i1; ++i) ok &= finite(a[i]);
         if (ok) continue;
         for (std::size_t i = i0; i < i1; ++i)
-          if (!std::isfinite(a[i])) {
+          if (!finite(a[i])) {
             found = c * n + i;
             break;
           }

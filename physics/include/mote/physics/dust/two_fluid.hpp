@@ -65,6 +65,10 @@ struct TwoFluidDragFunctor {
     return dust.drag == DragLaw::ConstantTs || dust.drag == DragLaw::ConstantK || dust.drag == DragLaw::Epstein;
   }
 
+  // Drag couples the two phases only: whether b is of the other phase than a (gas_a: a is gas).
+  // Where the phases are ordered a's range already is the other phase; the test stays for the rest.
+  MOTE_INLINE bool other_phase(LocalIndex b, bool gas_a) const { return (type[b] == 1) != gas_a; }
+
   MOTE_INLINE void operator()(std::size_t a) const {
     const bool gas_a = type[a] == 1;
     Real fa[D];
@@ -89,7 +93,7 @@ struct TwoFluidDragFunctor {
     phase_range(off, nbr, a, ngas, !gas_a, kb, ke);  // the other phase's part of the list
     for (std::uint64_t k = kb; k < ke; ++k) {
       const LocalIndex b = nbr[k];
-      if ((type[b] == 1) == gas_a) continue;  // drag couples the two phases only
+      if (!other_phase(b, gas_a)) continue;
       const LocalIndex g = gas_a ? static_cast<LocalIndex>(a) : b;  // the pair's gas particle
       Real dx[D], r2 = 0;
       for (int d = 0; d < D; ++d) {
@@ -162,8 +166,8 @@ struct TwoFluidDragFunctor {
         const Real* rb[4];
         for (int l = 0; l < 4; ++l) rb[l] = rec + static_cast<std::size_t>(nbr[k0 + k1 + l]) * S;
         transpose4_rows(rb, Rec::smraw + 1, &buf[0][k1], chunk);
-        for (int l = 0; l < 4; ++l)  // drag couples the phases only
-          if ((type[nbr[k0 + k1 + l]] == 1) == gas_a) buf[Rec::smraw][k1 + l] = Real(0);
+        for (int l = 0; l < 4; ++l)
+          if (!other_phase(nbr[k0 + k1 + l], gas_a)) buf[Rec::smraw][k1 + l] = Real(0);
       }
 #endif
       for (int k = k1; k < nk; ++k) {
@@ -173,8 +177,7 @@ struct TwoFluidDragFunctor {
           buf[Rec::sx + d][k] = rb[Rec::sx + d];
           buf[Rec::sv + d][k] = rb[Rec::sv + d];
         }
-        // drag couples the phases only (the range already is the other phase when ordered)
-        buf[Rec::smraw][k] = (type[b] == 1) != gas_a ? rb[Rec::smraw] : Real(0);
+        buf[Rec::smraw][k] = other_phase(b, gas_a) ? rb[Rec::smraw] : Real(0);
         bhinv[k] = rb[Rec::shinv];
         brho[k] = rb[Rec::srho];
         bcs[k] = rb[Rec::scs];
