@@ -12,18 +12,23 @@
 #      two-fluid), the dust diffusion blob, Orszag-Tang, the non-ideal Alfven wave, the dusty disc
 #      with accretion);
 #   3. runs mote-bench --backend cuda (the whole step on the device, 3D hydro box, M4, double) at
-#      1e6 and 1.6e7 particles, and the dusty box at 1e6 with the full one fluid, with
-#      terminal-velocity dust and with two-fluid dust; then mote-gpu-bench (the list,
-#      density and force loops alone, and the device list checked against the host's);
+#      1e6 and 1.6e7 particles, with the force loop from the field arrays (the default) and from
+#      packed neighbour records (MOTE_DEVICE_FORCE_RECORDS=1), and the dusty box at 1e6 with the
+#      full one fluid, with terminal-velocity dust (both force paths) and with two-fluid dust;
+#      then mote-gpu-bench (the list, density and force loops alone, and the device list checked
+#      against the host's);
 # and writes the results under OUT (default: gpu_check/): device_tests.log, bench.json,
-# bench_dust.json, bench_tva.json, bench_two_fluid.json, gpu_bench.json, nvidia-smi.txt, and
-# timings.txt (the seconds each part took; the whole check has 8 minutes). With MOTE_GPU_BUNDLE=FILE
+# bench_records.json, bench_dust.json, bench_tva.json, bench_tva_records.json,
+# bench_two_fluid.json, gpu_bench.json, nvidia-smi.txt, and
+# timings.txt (the seconds each part took; the whole check has 8 minutes); then, where the machine
+# has them, ncu.txt (Nsight Compute on the first step at 1e6) and memcheck.txt (compute-sanitizer on
+# test_device), each under a timeout (MOTE_GPU_EXTRAS=0 skips them). With MOTE_GPU_BUNDLE=FILE
 # it also packs OUT into the one archive FILE after every part, so that a check stopped part-way
 # still hands back what it finished, through a channel that takes few files (the device tool's
 # $OUT takes 8).
 #
 #   bash bench/gpu_check.sh [OUT]      env: MOTE_GPU_PACK (gpu_pack/mote-gpu-pack.tar.gz),
-#                                      MOTE_GPU_BUNDLE, MOTE_CUDA_ARCH (90),
+#                                      MOTE_GPU_BUNDLE, MOTE_GPU_EXTRAS (1), MOTE_CUDA_ARCH (90),
 #                                      MOTE_GPU_SIZES (1000000,16000000)
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -103,6 +108,11 @@ echo "== mote-bench --backend cuda --n $SIZES (whole step)"
 "$BENCH" --backend cuda --n "$SIZES" --steps 5 --repeats 3 --no-stream \
   --json "$OUT/bench.json" 2>&1 | tee "$OUT/bench.txt" || rc=$?
 part bench_hydro
+# the same with the force loop from packed neighbour records (the A/B of MOTE_DEVICE_FORCE_RECORDS)
+echo "== the same, MOTE_DEVICE_FORCE_RECORDS=1 (the force loop from packed records)"
+MOTE_DEVICE_FORCE_RECORDS=1 "$BENCH" --backend cuda --n "$SIZES" --steps 5 --repeats 3 --no-stream \
+  --json "$OUT/bench_records.json" 2>&1 | tee "$OUT/bench_records.txt" || rc=$?
+part bench_records
 # the dusty box at 1e6 gas particles, dust-to-gas 0.01, with one dust method: dust_bench NAME WHAT ARGS
 dust_bench() {
   local name="$1" what="$2"
@@ -115,9 +125,39 @@ dust_bench() {
 dust_bench dust "one-fluid dust" --set dust.method=one_fluid
 dust_bench tva "terminal-velocity dust" --set dust.method=tva --set dust.ts=1e-4
 dust_bench two_fluid "two-fluid dust, a dust lattice beside the gas" --set dust.method=two_fluid
+export MOTE_DEVICE_FORCE_RECORDS=1
+dust_bench tva_records "terminal-velocity dust, the force loop from packed records" --set dust.method=tva --set dust.ts=1e-4
+unset MOTE_DEVICE_FORCE_RECORDS
 echo "== mote-gpu-bench --n $SIZES (loops alone)"
 "$GPU_BENCH" --n "$SIZES" --json "$OUT/gpu_bench.json" 2>&1 | tee "$OUT/gpu_bench.txt" || rc=$?
 part gpu_bench
+# After the results, where the machine has them and MOTE_GPU_EXTRAS is not 0, two diagnostics,
+# each stopped by a timeout so that the results above are never lost to them:
+#  - Nsight Compute on the first step of the 1e6 box (the list passes and pair loops, one launch
+#    each; clocks as the card has them): occupancy, registers, the memory workload with the L1
+#    sectors per request of the global loads (the gathers' cost), and the warps' stall reasons;
+#  - compute-sanitizer's memcheck on test_device (patterns, list, loops at small sizes).
+if [ "${MOTE_GPU_EXTRAS:-1}" != 0 ]; then
+  NCU="$(command -v ncu || ls /opt/nvidia/nsight-compute/*/ncu 2> /dev/null | tail -1 || true)"
+  if [ -n "$NCU" ]; then
+    echo "== ncu ($NCU): the first step's list passes and pair loops at 1e6"
+    timeout 180 "$NCU" --clock-control none --target-processes all --kernel-name-base demangled \
+      -k 'regex:count_pass|fill_pass|DensityFunctor|VelocityDerivsFunctor|HydroForceFunctor' --launch-count 8 \
+      --section SpeedOfLight --section Occupancy --section LaunchStats --section MemoryWorkloadAnalysis \
+      --section MemoryWorkloadAnalysis_Tables --section SchedulerStats --section WarpStateStats \
+      "$BENCH" --backend cuda --n 1000000 --steps 1 --repeats 1 --no-stream --json "$OUT/ncu_bench.json" \
+      > "$OUT/ncu.txt" 2>&1 || echo "ncu: status $? (the log: ncu.txt)"
+    part ncu
+  fi
+  SAN="$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2> /dev/null || true)"
+  if [ -n "$SAN" ]; then
+    echo "== compute-sanitizer memcheck: test_device"
+    timeout 120 "$SAN" --tool memcheck --error-exitcode 9 "$TEST_DEVICE" > "$OUT/memcheck.txt" 2>&1 \
+      || { s=$?; echo "memcheck: status $s (the log: memcheck.txt)"; [ "$s" = 9 ] && rc=9; }
+    tail -3 "$OUT/memcheck.txt"
+    part memcheck
+  fi
+fi
 echo "total $SECONDS s" >> "$OUT/timings.txt"
 bundle
 cat "$OUT/timings.txt"

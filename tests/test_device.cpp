@@ -194,32 +194,92 @@ void cpu_density(Box3& s) {
   }
 }
 
-TEST(DeviceLoops, HydroForceMatchesTheCpu) {
-  MOTE_REQUIRE_DEVICE();
+using ForceM4 = HydroForceFunctor<3, M4Kernel, DustTerms::None>;
+
+// The hydro force functor on the CPU arrays of s, writing into out (a, du/dt, v_sig, div v).
+struct ForceOut {
+  std::vector<Real> a[3], dudt, vsig, divv;
+  explicit ForceOut(std::size_t n) {
+    for (auto& c : a) c.assign(n, 0);
+    dudt.assign(n, 0), vsig.assign(n, 0), divv.assign(n, 0);
+  }
+};
+ForceM4 cpu_force(Box3& s, ForceOut& o, const Real* alpha) {
+  ForceM4 f;
+  for (int d = 0; d < 3; ++d) f.x[d] = s.x[d].data(), f.v[d] = s.v[d].data(), f.acc[d] = o.a[d].data();
+  f.m = s.m.data(), f.h = s.h.data(), f.rho = s.rho.data(), f.omega = s.omega.data(), f.P = s.P.data();
+  f.cs = s.cs.data(), f.u = s.u.data(), f.alpha = alpha, f.alpha_const = 1, f.beta = 2, f.alpha_u = 1;
+  f.off = s.list.offsets(), f.nbr = s.list.indices(), f.box = s.box;
+  f.dudt = o.dudt.data(), f.vsigmax = o.vsig.data(), f.divv_out = o.divv.data();
+  return f;
+}
+
+// The record path one pair at a time (the device's form of it) against the array path, both on
+// the CPU: the same sums to rounding (the support tests on 1/h, 2/(rho_a + rho_b)), with a
+// constant and a per-particle viscosity parameter. Runs in every build.
+TEST(HydroForceRecords, ScalarRecordPathMatchesTheArrayPath) {
   Box3 s;
   cpu_density(s);
-  using F = HydroForceFunctor<3, M4Kernel, DustTerms::None>;
-  F f;
-  std::vector<Real> a[3], dudt(s.n), vsig(s.n), divv(s.n);
-  for (int d = 0; d < 3; ++d) f.x[d] = s.x[d].data(), f.v[d] = s.v[d].data(), a[d].assign(s.n, 0), f.acc[d] = a[d].data();
-  f.m = s.m.data(), f.h = s.h.data(), f.rho = s.rho.data(), f.omega = s.omega.data(), f.P = s.P.data();
-  f.cs = s.cs.data(), f.u = s.u.data(), f.alpha = nullptr, f.alpha_const = 1, f.beta = 2, f.alpha_u = 1;
-  f.off = s.list.offsets(), f.nbr = s.list.indices(), f.box = s.box;
-  f.dudt = dudt.data(), f.vsigmax = vsig.data(), f.divv_out = divv.data();
+  std::mt19937_64 rng(11);
+  std::vector<Real> alpha(s.n);
+  for (auto& x : alpha) x = test::uniform(rng, 0.1, 1);
+  for (const Real* al : {static_cast<const Real*>(nullptr), static_cast<const Real*>(alpha.data())}) {
+    ForceOut ref(s.n), got(s.n);
+    ForceM4 f = cpu_force(s, ref, al);
+    parallel_for(ExecutionSpace::serial(), "force", s.n, f);  // rec unset: the array path
+    ForceM4 g = cpu_force(s, got, al);
+    std::vector<Real> rec(s.n * ForceM4::stride);
+    for (std::size_t a = 0; a < s.n; ++a) g.pack(a, rec.data());
+    g.rec = rec.data();
+    parallel_for(ExecutionSpace::serial(), "force", s.n, ForceFromRecords<ForceM4>{g});
+    for (int d = 0; d < 3; ++d) expect_close(got.a[d], ref.a[d], 1e-12, "a");
+    expect_close(got.dudt, ref.dudt, 1e-12, "du/dt");
+    expect_close(got.vsig, ref.vsig, 1e-12, "v_sig");
+    expect_close(got.divv, ref.divv, 1e-12, "div v");
+    double amax = 0;
+    for (std::size_t i = 0; i < s.n; ++i) amax = std::max(amax, double(std::fabs(ref.a[0][i])));
+    EXPECT_GT(amax, 0) << "the force is not trivially zero";
+  }
+}
+
+// One evaluation of the hydro force on the device against the CPU's array path: from the field
+// arrays (records = false) or from neighbour records the device packs (PackRecords, the form
+// MOTE_DEVICE_FORCE_RECORDS=1 runs).
+void device_force_matches_the_cpu(bool records) {
+  Box3 s;
+  cpu_density(s);
+  ForceOut ref(s.n);
+  ForceM4 f = cpu_force(s, ref, nullptr);
   Mirror mr;
-  F g = f;
+  ForceM4 g = f;
   for (int d = 0; d < 3; ++d) g.x[d] = mr.of(s.x[d]), g.v[d] = mr.of(s.v[d]), g.acc[d] = mr.blank(s.n);
   g.m = mr.of(s.m), g.h = mr.of(s.h), g.rho = mr.of(s.rho), g.omega = mr.of(s.omega), g.P = mr.of(s.P);
   g.cs = mr.of(s.cs), g.u = mr.of(s.u), g.dudt = mr.blank(s.n), g.vsigmax = mr.blank(s.n), g.divv_out = mr.blank(s.n);
   mr.list(s.list, g);
   g.rec = nullptr;  // the device reads the arrays
+  if (records) {
+    Real* rec = mr.blank(s.n * ForceM4::stride);
+    device::parallel_for(s.n, PackRecords<ForceM4>{g, rec});
+    g.rec = rec;
+  }
   parallel_for(ExecutionSpace::serial(), "force", s.n, f);  // rec unset: the scalar loop on the CPU too
-  device::parallel_for(s.n, g);
+  if (records) device::parallel_for(s.n, ForceFromRecords<ForceM4>{g});
+  else device::parallel_for(s.n, g);
   auto back = [&](const Real* p) { return host_copy(p, s.n); };
-  for (int d = 0; d < 3; ++d) expect_close(back(g.acc[d]), a[d], 1e-12, "a");
-  expect_close(back(g.dudt), dudt, 1e-12, "du/dt");
-  expect_close(back(g.vsigmax), vsig, 1e-12, "v_sig");
-  expect_close(back(g.divv_out), divv, 1e-12, "div v");
+  for (int d = 0; d < 3; ++d) expect_close(back(g.acc[d]), ref.a[d], 1e-12, "a");
+  expect_close(back(g.dudt), ref.dudt, 1e-12, "du/dt");
+  expect_close(back(g.vsigmax), ref.vsig, 1e-12, "v_sig");
+  expect_close(back(g.divv_out), ref.divv, 1e-12, "div v");
+}
+
+TEST(DeviceLoops, HydroForceMatchesTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  device_force_matches_the_cpu(false);
+}
+
+TEST(DeviceLoops, HydroForceFromRecordsMatchesTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  device_force_matches_the_cpu(true);
 }
 
 TEST(DeviceLoops, MhdForceMatchesTheCpu) {

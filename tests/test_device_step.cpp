@@ -10,6 +10,8 @@
 // no GPU is usable.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -59,24 +61,72 @@ double max_difference(Solver& cpu, Solver& gpu, std::string& worst) {
   return diff;
 }
 
-// Returns both runs, for checks of their own.
+// An environment variable set for a scope, and put back as it was after it.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* key, const char* value) : key_(key) {
+    if (const char* old = std::getenv(key)) old_ = old, had_ = true;
+    setenv(key, value, 1);
+  }
+  ~ScopedEnv() {
+    if (had_) setenv(key_, old_.c_str(), 1);
+    else unsetenv(key_);
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* key_;
+  std::string old_;
+  bool had_ = false;
+};
+
+// The device run against the CPU's: step count, time, dt, evaluations, every field, the energy.
+void expect_same_run(const app::AppSpec& spec, Solver& cpu, Solver& gpu, int steps, double tol, const char* form) {
+  EXPECT_EQ(cpu.nsteps(), steps);
+  EXPECT_EQ(gpu.nsteps(), steps) << form;
+  EXPECT_NEAR(gpu.time(), cpu.time(), tol * cpu.time()) << form;
+  EXPECT_NEAR(gpu.dt(), cpu.dt(), tol * cpu.dt()) << form;
+  EXPECT_EQ(gpu.nderivs(), cpu.nderivs()) << form;
+  EXPECT_EQ(gpu.sts_substeps(), cpu.sts_substeps()) << form;
+  std::string worst;
+  const double d = max_difference(cpu, gpu, worst);
+  std::printf("%s, %d step(s), %s: largest difference %.3g (%s)\n", spec.name.c_str(), steps, form, d, worst.c_str());
+  EXPECT_LE(d, tol) << form << ": " << worst;
+  const Diagnostics dc = cpu.diagnostics(), dg = gpu.diagnostics();
+  EXPECT_NEAR(dg.etot, dc.etot, tol * std::fabs(dc.etot)) << form;
+}
+
+// The CPU run, then the device run twice: the force loop from the field arrays (the default) and
+// from packed neighbour records (MOTE_DEVICE_FORCE_RECORDS=1), each against the CPU. Returns the
+// CPU run and the default device run, for checks of their own.
 auto expect_same_steps(const app::AppSpec& spec, std::vector<std::string> overrides, int steps, double tol) {
   overrides.push_back("run.nmax=" + std::to_string(steps));
   auto cpu = app::run_in_memory(spec, overrides, ExecutionSpace::serial());
-  auto gpu = app::run_in_memory(spec, overrides, ExecutionSpace::create(Backend::Cuda, 1));
-  EXPECT_EQ(cpu.solver->nsteps(), steps);
-  EXPECT_EQ(gpu.solver->nsteps(), steps);
-  EXPECT_NEAR(gpu.solver->time(), cpu.solver->time(), tol * cpu.solver->time());
-  EXPECT_NEAR(gpu.solver->dt(), cpu.solver->dt(), tol * cpu.solver->dt());
-  EXPECT_EQ(gpu.solver->nderivs(), cpu.solver->nderivs());
-  EXPECT_EQ(gpu.solver->sts_substeps(), cpu.solver->sts_substeps());
-  std::string worst;
-  const double d = max_difference(*cpu.solver, *gpu.solver, worst);
-  std::printf("%s, %d step(s): largest difference %.3g (%s)\n", spec.name.c_str(), steps, d, worst.c_str());
-  EXPECT_LE(d, tol) << worst;
-  const Diagnostics dc = cpu.solver->diagnostics(), dg = gpu.solver->diagnostics();
-  EXPECT_NEAR(dg.etot, dc.etot, tol * std::fabs(dc.etot));
+  auto gpu = [&] {
+    ScopedEnv arrays("MOTE_DEVICE_FORCE_RECORDS", "0");
+    return app::run_in_memory(spec, overrides, ExecutionSpace::create(Backend::Cuda, 1));
+  }();
+  expect_same_run(spec, *cpu.solver, *gpu.solver, steps, tol, "force from the arrays");
+  {
+    ScopedEnv records("MOTE_DEVICE_FORCE_RECORDS", "1");
+    auto rec = app::run_in_memory(spec, overrides, ExecutionSpace::create(Backend::Cuda, 1));
+    expect_same_run(spec, *cpu.solver, *rec.solver, steps, tol, "force from records");
+  }
   return std::make_pair(std::move(cpu), std::move(gpu));
+}
+
+// MOTE_DEVICE_FORCE_RECORDS takes 0 or 1; anything else is refused with the variable's name.
+TEST(DeviceStep, ForceRecordsVariableIsChecked) {
+  MOTE_REQUIRE_DEVICE();
+  ScopedEnv bad("MOTE_DEVICE_FORCE_RECORDS", "yes");
+  try {
+    app::run_in_memory(problems::sod_spec(), {"setup.nx=50", "run.nmax=1"}, ExecutionSpace::create(Backend::Cuda, 1));
+    ADD_FAILURE() << "MOTE_DEVICE_FORCE_RECORDS=yes was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("MOTE_DEVICE_FORCE_RECORDS: expected 0 or 1, got 'yes'"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(DeviceStep, SodOneStepMatchesTheCpu) {

@@ -25,6 +25,14 @@
   MOTE_DEVICE_LOOP(HydroForceFunctor<D, K, DustTerms::HeavyFluid>) \
   MOTE_DEVICE_LOOP(HydroForceFunctor<D, K, DustTerms::DiffuseEps>) \
   MOTE_DEVICE_LOOP(HydroForceFunctor<D, K, DustTerms::DiffuseSqrt>) \
+  MOTE_DEVICE_LOOP(PackRecords<HydroForceFunctor<D, K, DustTerms::None>>) \
+  MOTE_DEVICE_LOOP(ForceFromRecords<HydroForceFunctor<D, K, DustTerms::None>>) \
+  MOTE_DEVICE_LOOP(PackRecords<HydroForceFunctor<D, K, DustTerms::HeavyFluid>>) \
+  MOTE_DEVICE_LOOP(ForceFromRecords<HydroForceFunctor<D, K, DustTerms::HeavyFluid>>) \
+  MOTE_DEVICE_LOOP(PackRecords<HydroForceFunctor<D, K, DustTerms::DiffuseEps>>) \
+  MOTE_DEVICE_LOOP(ForceFromRecords<HydroForceFunctor<D, K, DustTerms::DiffuseEps>>) \
+  MOTE_DEVICE_LOOP(PackRecords<HydroForceFunctor<D, K, DustTerms::DiffuseSqrt>>) \
+  MOTE_DEVICE_LOOP(ForceFromRecords<HydroForceFunctor<D, K, DustTerms::DiffuseSqrt>>) \
   MOTE_DEVICE_LOOP(MhdForceFunctor<D, K>)                   \
   MOTE_DEVICE_LOOP(CurlBFunctor<D, K>)                      \
   MOTE_DEVICE_LOOP(NonIdealFunctor<D, K>)                   \

@@ -18,6 +18,7 @@
 // accretion.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -42,6 +43,15 @@ namespace mote {
 
 namespace {
 
+// MOTE_DEVICE_FORCE_RECORDS: unset, "0" or "1" (DeviceSolver::force_records_).
+bool force_records_from_env() {
+  const char* v = std::getenv("MOTE_DEVICE_FORCE_RECORDS");
+  if (!v || !*v || std::string(v) == "0") return false;
+  if (std::string(v) == "1") return true;
+  throw std::invalid_argument(std::string("environment variable MOTE_DEVICE_FORCE_RECORDS: expected 0 or 1, got '") +
+                              v + "'");
+}
+
 template <int D>
 class DeviceSolver final : public Solver {
  public:
@@ -57,6 +67,7 @@ class DeviceSolver final : public Solver {
     if (cfg.dust.two_fluid())
       sigma_drag_ = visit_kernel(cfg.hydro.kernel, [](auto kern) { return Real(double_hump_norm<decltype(kern)>(D)); });
     drag_rate_ = host_->particles().find("dragrate");  // registered by the host solver (implicit drag)
+    force_records_ = force_records_from_env();
   }
 
   int dim() const override { return D; }
@@ -556,7 +567,18 @@ class DeviceSolver final : public Solver {
           fn.ddv[d] = dp(F().ddeltav, d);
         }
     }
-    launch(Dust == DustTerms::None ? "hydro::force" : "hydro+dust::force", fn);
+    const char* label = Dust == DustTerms::None ? "hydro::force" : "hydro+dust::force";
+    if constexpr (Dust != DustTerms::Full) {
+      if (force_records_) {  // the record path (MOTE_DEVICE_FORCE_RECORDS=1), packed afresh each evaluation
+        const std::size_t need = n() * fn.stride;
+        if (force_rec_.size() < need) force_rec_ = device::Array<Real>(need);
+        launch("hydro::pack", PackRecords<decltype(fn)>{fn, force_rec_.data()});
+        fn.rec = force_rec_.data();
+        launch(label, ForceFromRecords<decltype(fn)>{fn});
+        return;
+      }
+    }
+    launch(label, fn);
   }
 
   void mhd_loop() {
@@ -806,6 +828,11 @@ class DeviceSolver final : public Solver {
   device::Array<Real> cell_box_[4 * D];    // the list check's displacement boxes per cell (lo, hi; two sets)
   device::Array<std::uint8_t> status_;
   device::Array<Real> divv_new_, alpha_new_, rfac_, hinv_;
+  // The hydro force loop of every form but the full one fluid from packed neighbour records
+  // (HydroForceFunctor::record_pairs) rather than from the field arrays: MOTE_DEVICE_FORCE_RECORDS
+  // = 1 or 0 (the default), so that a GPU check can time both in one run.
+  bool force_records_ = false;
+  device::Array<Real> force_rec_;
   device::Array<Real> sts_d_;  // super-time-stepping: the substep's dB (3 n) and du/dt (n)
   Real ch_ = 0;
   Real sigma_drag_ = 0;  // two-fluid: the double-hump normalisation

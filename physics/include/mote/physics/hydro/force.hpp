@@ -84,7 +84,9 @@ struct HydroForceFunctor {
   }
 
   // The whole evaluation of particle a; xt's terms are summed in the same SIMD pair loop.
-  template <class X>
+  // FromRecords: the pairs from the records one at a time (record_pairs; ForceFromRecords), a
+  // kernel of its own on the device, so the array path's kernel keeps its registers.
+  template <class X, bool FromRecords = false>
   MOTE_INLINE void run(std::size_t a, [[maybe_unused]] X& xt) const {
     const Real ha = h[a], hainv = 1 / ha;
     const Real pa = P[a] / (omega[a] * rho[a] * rho[a]);
@@ -111,6 +113,10 @@ struct HydroForceFunctor {
     const bool active = !type || type[a] == 1;
     std::uint64_t kbeg, kend;  // two-fluid: only the gas part of the list
     phase_range(off, nbr, a, type ? ngas : 0, true, kbeg, kend);
+    if constexpr (FromRecords) {
+      static_assert(!full, "the full one fluid has no record path");
+      if (active) record_pairs(a, fa, du_p, du_diss, vsig_a, dd, du_dust);
+    } else
 #if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
     if (!full && rec) {
       if (active) simd_pairs(a, fa, du_p, du_diss, vsig_a, dd, du_dust, xt);
@@ -249,6 +255,81 @@ struct HydroForceFunctor {
   static constexpr int smraw = diffuse ? 17 : 14;    // the mass itself (two-fluid drag reads it)
   static_assert(nslots - (diffuse ? 0 : 3) <= smraw && smraw < stride, "record layout");
   const Real* rec = nullptr;  // n * stride, or null: the array path
+
+  // The record path one pair at a time (ForceFromRecords; the device's form of it, one thread
+  // per particle, and no riding terms: the device runs the MHD terms in their own loop): the SIMD path's arithmetic (the support tests on 1/h,
+  // the records' P/(Omega rho^2), 2/(rho_a + rho_b)) on one neighbour record after another, so a
+  // neighbour costs one contiguous record (16 doubles, 20 with diffusion) instead of a dozen
+  // scattered array reads, and no per-pair divisions for 1/h_b or P_b/(Omega_b rho_b^2).
+  MOTE_INLINE void record_pairs(std::size_t a, Real* fa, Real& du_p, Real& du_diss, Real& vsig_a, Real& dd,
+                                Real& du_dust) const {
+    const Real* ra = rec + a * stride;
+    const Real hainv = ra[shinv];
+    const Real rad2 = Kern::radius * Kern::radius;
+    const Real pa = ra[spr], ca = ra[scs], Pa = ra[sP], rhoa = ra[srho], ua = ra[su], alpha_a = ra[salpha];
+    const bool cond = u && alpha_u > 0;
+    [[maybe_unused]] Real Da = 0, Dsa = 0;
+    if constexpr (diffuse) {
+      Da = eps[a] * tstop[a];
+      Dsa = tstop[a] / rho[a];
+    }
+    Real xa[D], va[D];
+    for (int d = 0; d < D; ++d) {
+      xa[d] = ra[sx + d];
+      va[d] = ra[sv + d];
+    }
+    std::uint64_t kbeg, kend;
+    phase_range(off, nbr, a, type ? ngas : 0, true, kbeg, kend);
+    for (std::uint64_t k = kbeg; k < kend; ++k) {
+      const Real* rb = rec + static_cast<std::size_t>(nbr[k]) * stride;
+      Real dx[D], r2 = 0, vdotr = 0;
+      for (int d = 0; d < D; ++d) {
+        dx[d] = box.wrap_dx(d, xa[d] - rb[sx + d]);
+        r2 += dx[d] * dx[d];
+        vdotr += (va[d] - rb[sv + d]) * dx[d];
+      }
+      const Real hbinv = rb[shinv];
+      // in either support (the list is built with a skin), not the particle itself, and gas (the
+      // records of dust particles carry m = 0)
+      const Real mb = rb[sm];
+      if (!(r2 > 0) || !(r2 * (hainv * hainv) < rad2 || r2 * (hbinv * hbinv) < rad2) || !(mb > 0)) continue;
+      const Real r = std::sqrt(r2);
+      const Real rinv = 1 / r;
+      const Real rhob = rb[srho], Pb = rb[sP];
+      const Real Fa = Kern::gradv(r, hainv);
+      const Real Fb = Kern::gradvh(r, hbinv);
+      vdotr *= rinv;
+      Real fr = -mb * (pa * Fa + rb[spr] * Fb);
+      du_p += mb * vdotr * Fa;
+      const Real cb = rb[scs];
+      const Real vs_dt = Real(0.5) * (ca + cb + beta * std::fabs(vdotr));
+      vsig_a = vs_dt > vsig_a ? vs_dt : vsig_a;
+      const Real Fbar = Real(0.5) * (Fa + Fb);
+      const Real rhobar_inv = Real(2) / (rhoa + rhob);
+      if (vdotr < 0) {
+        const Real alpha_ab = Real(0.5) * (alpha_a + rb[salpha]);
+        const Real visc = mb * alpha_ab * hydro::signal_speed(ca, cb, beta, vdotr) * vdotr * Fbar * rhobar_inv;
+        fr += visc;
+        du_diss -= Real(0.5) * visc * vdotr;
+      }
+      if (cond) {
+        const Real vsigu = std::sqrt(std::fabs(Pa - Pb) * rhobar_inv);
+        du_diss += mb * alpha_u * vsigu * (ua - rb[su]) * Fbar * rhobar_inv;
+      }
+      fr *= rinv;
+      for (int d = 0; d < D; ++d) fa[d] += fr * dx[d];
+      if constexpr (diffuse) {
+        const Real grad2 = (Pa - Pb) * (Real(-2) * Fbar * rinv) * mb / rhob;
+        const Real deps_ab = Real(0.5) * (Da + rb[sD]) * grad2 / rhoa;
+        if (u) du_dust += (ua - rb[su]) * deps_ab;
+        if constexpr (Dust == DustTerms::DiffuseEps) {
+          dd += deps_ab;
+        } else {
+          dd += Real(0.25) * (rb[ss] * Dsa + rb[sDs]) * grad2;
+        }
+      }
+    }
+  }
 
   // Fills the record of particle a (x, v and the per-particle factors of the pair terms).
   MOTE_INLINE void pack(std::size_t a, Real* out) const {
@@ -412,6 +493,27 @@ struct HydroForceFunctor {
     }
   }
 #endif
+};
+
+// The force loop's neighbour records as a loop of their own, one particle per call: the device
+// packs them so (the CPU packs them in the host solver's own loop).
+template <class F>
+struct PackRecords {
+  F fn;
+  Real* out;
+  MOTE_INLINE void operator()(std::size_t a) const { fn.pack(a, out); }
+};
+
+// The hydro force of every form but the full one fluid from fn.rec, the records PackRecords
+// filled, one pair at a time (HydroForceFunctor::record_pairs): the device's record path
+// (MOTE_DEVICE_FORCE_RECORDS=1); on the CPU the tests compare it with the array path.
+template <class F>
+struct ForceFromRecords {
+  F fn;
+  MOTE_INLINE void operator()(std::size_t a) const {
+    NoPairExtra none;
+    fn.template run<NoPairExtra, true>(a, none);
+  }
 };
 
 }  // namespace mote
