@@ -256,23 +256,34 @@ struct HydroForceFunctor {
   static_assert(nslots - (diffuse ? 0 : 3) <= smraw && smraw < stride, "record layout");
   const Real* rec = nullptr;  // n * stride, or null: the array path
 
+  // Particle a's own factors in the record paths' pair terms (record_pairs, simd_pairs): from
+  // its record, and the diffusion coefficients eps t_s and t_s/rho.
+  struct SelfFactors {
+    Real hainv, pa, ca, Pa, rhoa, ua, alpha_a;
+    Real Da = 0, Dsa = 0;
+  };
+  MOTE_INLINE SelfFactors self_factors(std::size_t a) const {
+    const Real* ra = rec + a * stride;
+    SelfFactors f{ra[shinv], ra[spr], ra[scs], ra[sP], ra[srho], ra[su], ra[salpha]};
+    if constexpr (diffuse) {
+      f.Da = eps[a] * tstop[a];
+      f.Dsa = tstop[a] / rho[a];
+    }
+    return f;
+  }
+
   // The record path one pair at a time (ForceFromRecords; the device's form of it, one thread
-  // per particle, and no riding terms: the device runs the MHD terms in their own loop): the SIMD path's arithmetic (the support tests on 1/h,
-  // the records' P/(Omega rho^2), 2/(rho_a + rho_b)) on one neighbour record after another, so a
-  // neighbour costs one contiguous record (16 doubles, 20 with diffusion) instead of a dozen
-  // scattered array reads, and no per-pair divisions for 1/h_b or P_b/(Omega_b rho_b^2).
+  // per particle, and no riding terms: the device runs the MHD terms in their own loop): the SIMD
+  // path's arithmetic (the support tests on 1/h, the records' P/(Omega rho^2), 2/(rho_a + rho_b))
+  // on one neighbour record after another, so a neighbour costs one contiguous record (16
+  // doubles, 20 with diffusion) instead of a dozen scattered array reads, and no per-pair
+  // divisions for 1/h_b or P_b/(Omega_b rho_b^2).
   MOTE_INLINE void record_pairs(std::size_t a, Real* fa, Real& du_p, Real& du_diss, Real& vsig_a, Real& dd,
                                 Real& du_dust) const {
     const Real* ra = rec + a * stride;
-    const Real hainv = ra[shinv];
+    const auto [hainv, pa, ca, Pa, rhoa, ua, alpha_a, Da, Dsa] = self_factors(a);
     const Real rad2 = Kern::radius * Kern::radius;
-    const Real pa = ra[spr], ca = ra[scs], Pa = ra[sP], rhoa = ra[srho], ua = ra[su], alpha_a = ra[salpha];
     const bool cond = u && alpha_u > 0;
-    [[maybe_unused]] Real Da = 0, Dsa = 0;
-    if constexpr (diffuse) {
-      Da = eps[a] * tstop[a];
-      Dsa = tstop[a] / rho[a];
-    }
     Real xa[D], va[D];
     for (int d = 0; d < D; ++d) {
       xa[d] = ra[sx + d];
@@ -367,15 +378,9 @@ struct HydroForceFunctor {
     constexpr int nbuf = diffuse ? nslots : nslots - 3;
     alignas(64) Real buf[nbuf][chunk];
     const Real* ra = rec + a * stride;
-    const Real hainv = ra[shinv];
+    const auto [hainv, pa, ca, Pa, rhoa, ua, alpha_a, Da, Dsa] = self_factors(a);
     const Real rad2 = Kern::radius * Kern::radius;
-    const Real pa = ra[spr], ca = ra[scs], Pa = ra[sP], rhoa = ra[srho], ua = ra[su], alpha_a = ra[salpha];
     const bool cond = u && alpha_u > 0;
-    [[maybe_unused]] Real Da = 0, Dsa = 0;
-    if constexpr (diffuse) {
-      Da = eps[a] * tstop[a];
-      Dsa = tstop[a] / rho[a];
-    }
     RealV vfa[D], vdup(Real(0)), vdiss(Real(0)), vvsig(ca), vdd(Real(0)), vdudust(Real(0));
     for (int d = 0; d < D; ++d) vfa[d] = RealV(Real(0));
     RealV xa[D], va[D], Lv[D], halfL[D];
