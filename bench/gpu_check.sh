@@ -118,7 +118,7 @@ dust_bench() {
   local name="$1" what="$2"
   shift 2
   echo "== mote-bench --backend cuda, $what (whole step)"
-  MOTE_PROFILE=1 "$BENCH" --backend cuda --n 1000000 --steps 5 --repeats 3 --no-stream \
+  "$BENCH" --backend cuda --n 1000000 --steps 5 --repeats 3 --no-stream \
     --set setup.dust_to_gas=0.01 "$@" --json "$OUT/bench_$name.json" 2>&1 | tee "$OUT/bench_$name.txt" || rc=$?
   part "bench_$name"
 }

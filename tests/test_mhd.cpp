@@ -293,7 +293,6 @@ TEST_P(MhdTest, CleaningConservesOrDissipatesEnergy) {
   EXPECT_LT(lost, -0.5 * moved);
 }
 
-// Every space gives the serial bits (Orszag-Tang, 10 steps, with resistivity switch and cleaning).
 // The 3D slab outruns any useful skin (neighbourhoods close in by 0.06-0.1 R h a step), so after
 // its first check the list takes the fast skin (next_skin): the lists then hold the pairs within
 // 1.01 R max(h_a, h_b) instead of 1.1 R max(h_a, h_b), about (1.01/1.1)^3 = 0.77 of the entries,
@@ -317,6 +316,7 @@ TEST_P(MhdTest, OrszagTangSlabTakesTheFastSkinAndBuildsOncePerStep) {
   EXPECT_NEAR(entries / entries0, std::pow(1.01 / 1.1, 3), 0.05);
 }
 
+// Every space gives the serial bits (Orszag-Tang, 10 steps, with resistivity switch and cleaning).
 TEST_P(MhdTest, BitIdenticalToSerial) {
   const std::vector<std::string> ov = {"setup.nx=24", "run.nmax=10"};
   auto ref = app::run_in_memory(problems::orszagtang_spec(), ov, ExecutionSpace::serial());
