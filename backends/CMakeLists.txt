@@ -48,7 +48,7 @@ set(_mote_device_sources cuda/runtime.cu cuda/patterns.cu cuda/neighbours.cu cud
     ${CMAKE_SOURCE_DIR}/physics/cuda/loops_1d_wendland.cu ${CMAKE_SOURCE_DIR}/physics/cuda/loops_2d_wendland.cu
     ${CMAKE_SOURCE_DIR}/physics/cuda/loops_3d_wendland.cu)
 if(MOTE_ENABLE_CUDA)
-  add_library(mote_device STATIC ${_mote_device_sources} src/device_fields.cpp)
+  add_library(mote_device STATIC ${_mote_device_sources} src/device_fields.cpp src/device_neighbours.cpp)
   target_link_libraries(mote_device PUBLIC CUDA::cudart)
   target_compile_options(mote_device PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-Wall,-Wextra>)
 elseif(MOTE_ENABLE_HIP)
@@ -83,16 +83,19 @@ elseif(MOTE_ENABLE_HIP)
     list(APPEND _hip_objs ${_obj})
   endforeach()
   set_source_files_properties(${_hip_objs} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
-  add_library(mote_device STATIC ${_hip_objs} src/device_fields.cpp)
+  add_library(mote_device STATIC ${_hip_objs} src/device_fields.cpp src/device_neighbours.cpp)
   target_link_libraries(mote_device PUBLIC ${MOTE_HIP_RUNTIME} PRIVATE $<BUILD_INTERFACE:mote_flags>)
 elseif(MOTE_DEVICE_EMULATION)
-  add_library(mote_device STATIC src/device_host.cpp src/device_fields.cpp)
+  add_library(mote_device STATIC src/device_host.cpp src/device_fields.cpp src/device_neighbours.cpp)
   target_link_libraries(mote_device PUBLIC mote_core PRIVATE $<BUILD_INTERFACE:mote_flags>)
 else()
   add_library(mote_device STATIC src/device_stub.cpp)
   target_link_libraries(mote_device PRIVATE $<BUILD_INTERFACE:mote_flags>)
 endif()
 add_library(mote::device ALIAS mote_device)
+# the list's pair tests round as the host build's (core/src/neighbours.cpp); this matters where the
+# bodies run on the host (the emulation), and costs nothing where they are kernels
+set_source_files_properties(src/device_neighbours.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(mote_device PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>

@@ -133,8 +133,8 @@ echo "== mote-gpu-bench --n $SIZES (loops alone)"
 part gpu_bench
 # After the results, where the machine has them and MOTE_GPU_EXTRAS is not 0, two diagnostics,
 # each stopped by a timeout so that the results above are never lost to them:
-#  - Nsight Compute on the first step of the 1e6 box (the list passes and pair loops, one launch
-#    each; clocks as the card has them): occupancy, registers, the memory workload with the L1
+#  - Nsight Compute on the first step of the 1e6 box (the list's count and fill passes and its
+#    segmented sort, and the pair loops, one launch each; clocks as the card has them): occupancy, registers, the memory workload with the L1
 #    sectors per request of the global loads (the gathers' cost), and the warps' stall reasons;
 #  - compute-sanitizer's memcheck on test_device (patterns, list, loops at small sizes).
 if [ "${MOTE_GPU_EXTRAS:-1}" != 0 ]; then
@@ -142,7 +142,7 @@ if [ "${MOTE_GPU_EXTRAS:-1}" != 0 ]; then
   if [ -n "$NCU" ]; then
     echo "== ncu ($NCU): the first step's list passes and pair loops at 1e6"
     timeout 180 "$NCU" --clock-control none --target-processes all --kernel-name-base demangled \
-      -k 'regex:count_pass|fill_pass|DensityFunctor|VelocityDerivsFunctor|HydroForceFunctor' --launch-count 8 \
+      -k 'regex:list_passes::Count|list_passes::Fill|SegmentedSort|DensityFunctor|VelocityDerivsFunctor|HydroForceFunctor' --launch-count 12 \
       --section SpeedOfLight --section Occupancy --section LaunchStats --section MemoryWorkloadAnalysis \
       --section MemoryWorkloadAnalysis_Tables --section SchedulerStats --section WarpStateStats \
       "$BENCH" --backend cuda --n 1000000 --steps 1 --repeats 1 --no-stream --json "$OUT/ncu_bench.json" \

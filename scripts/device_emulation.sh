@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The device tests without a GPU: builds Mote with the device API emulated on the host
-# (MOTE_DEVICE_EMULATION: device arrays in host memory, device loops serial, the patterns, list and
-# reordering the host's) in build-emu/, and runs the device test programs there (label "device":
+# (MOTE_DEVICE_EMULATION: device arrays in host memory, device loops serial, the patterns and the
+# reordering the host's, the neighbour list the device's own build over them) in build-emu/, and runs the device test programs there (label "device":
 # tests/test_device.cpp and tests/test_device_step.cpp, the whole step with backend cuda against
 # the CPU). It checks the device step's logic, not CUDA: bench/gpu_check.sh does that on a GPU.
 #

@@ -1,6 +1,7 @@
-// Device patterns beyond parallel_for (device.hpp): radix sort of (key, value) pairs and the
-// exclusive scan through CUB (rocPRIM under HIP; gpu_runtime.hpp), and reductions in a fixed tree
+// Device patterns beyond parallel_for (device.hpp): radix sort of (key, value) pairs, the
+// segmented sort of the neighbour lists and the exclusive scan through CUB (rocPRIM under HIP; gpu_runtime.hpp), and reductions in a fixed tree
 // of fixed size, so a sum comes out with the same bits on every run and every device.
+#include <climits>
 #include <stdexcept>
 #include <string>
 
@@ -84,6 +85,23 @@ void exclusive_scan(const std::uint32_t* in, std::uint64_t* out, std::size_t n) 
   Array<unsigned char> scratch(tmp);
   check(gpulib::exclusive_sum(scratch.data(), tmp, wide.data(), out, static_cast<int>(n + 1)), "scan");
   detail::check_launch("scan");
+}
+
+void sort_segments(const std::uint32_t* in, std::uint32_t* out, std::size_t nseg, const std::uint64_t* off) {
+  std::uint64_t total = 0;
+  to_host(&total, off + nseg, sizeof(total));
+  if (total == 0) return;
+#if defined(__HIPCC__)
+  if (total > UINT_MAX || nseg > UINT_MAX)
+    throw std::runtime_error("device: segmented sort: " + std::to_string(total) + " entries in " + std::to_string(nseg) +
+                             " lists exceed rocPRIM's 32-bit counts");
+#endif
+  const auto ni = static_cast<std::int64_t>(total), ns = static_cast<std::int64_t>(nseg);
+  std::size_t bytes = 0;
+  check(gpulib::segmented_sort_keys(nullptr, bytes, in, out, ni, ns, off, off + 1), "segmented sort (size)");
+  Array<unsigned char> scratch(bytes);
+  check(gpulib::segmented_sort_keys(scratch.data(), bytes, in, out, ni, ns, off, off + 1), "segmented sort");
+  detail::check_launch("segmented sort");
 }
 
 double reduce_sum(const double* v, std::size_t n) { return reduce<Op::Sum>(v, n); }

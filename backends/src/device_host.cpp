@@ -1,9 +1,11 @@
 // The device API emulated on the host (CMake option MOTE_DEVICE_EMULATION, with the CUDA backend
 // off): "device" memory is host memory, device::parallel_for a serial loop (device_for.hpp), and
-// the patterns, the neighbour list and the Morton reordering the host's own (the CUDA versions
-// are tested against those on a GPU, tests/test_device.cpp). What it checks where no GPU is: the
-// device step's logic (physics/src/device_solver.cpp) — which loop runs on which arrays, in which
-// order, and when the fields travel — with the same tests a GPU runs. It measures nothing.
+// the patterns (sort, scan, reductions) and the Morton reordering the host's own (the CUDA versions
+// are tested against those on a GPU, tests/test_device.cpp). The device neighbour list is the
+// device's own algorithm (backends/src/device_neighbours.cpp) over these patterns, so it is tested
+// against the host's list here too. What it checks where no GPU is: the device step's logic
+// (physics/src/device_solver.cpp) — which loop runs on which arrays, in which order, and when the
+// fields travel — with the same tests a GPU runs. It measures nothing.
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
@@ -53,6 +55,10 @@ void exclusive_scan(const std::uint32_t* in, std::uint64_t* out, std::size_t n) 
   }
   out[n] = s;
 }
+void sort_segments(const std::uint32_t* in, std::uint32_t* out, std::size_t nseg, const std::uint64_t* off) {
+  std::copy(in, in + off[nseg], out);
+  for (std::size_t s = 0; s < nseg; ++s) std::sort(out + off[s], out + off[s + 1]);
+}
 double reduce_sum(const double* v, std::size_t n) {
   double s = 0;
   for (std::size_t i = 0; i < n; ++i) s += v[i];
@@ -68,28 +74,6 @@ double reduce_min(const double* v, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) s = v[i] < s ? v[i] : s;
   return s;
 }
-
-template <int D>
-CellGrid<D> NeighbourList<D>::make_grid(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box) {
-  return mote::NeighbourList<D>::make_grid(ExecutionSpace::serial(), x, rad, n, box);
-}
-template <int D>
-void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box) {
-  mote::NeighbourList<D> host;
-  host.build(ExecutionSpace::serial(), x, rad, n, box);
-  n_ = n;
-  total_ = host.total();
-  grid_ = host.grid();
-  off_ = Array<std::uint64_t>(host.offsets(), n + 1);
-  idx_ = Array<LocalIndex>(host.indices(), total_);
-  const std::size_t nc = grid_.ncells();
-  const std::vector<std::uint64_t> start(host.cell_starts(), host.cell_starts() + nc + 1);
-  start_ = Array<std::uint64_t>(start);
-  parts_ = Array<LocalIndex>(host.cell_particles(), n);
-}
-template class NeighbourList<1>;
-template class NeighbourList<2>;
-template class NeighbourList<3>;
 
 namespace {
 template <class T>

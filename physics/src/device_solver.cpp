@@ -380,10 +380,7 @@ class DeviceSolver final : public Solver {
       dev_.permute(order.data());
     }
     for (int d = 0; d < D; ++d) x[d] = dp(F().x, d);
-    {
-      ScopedTimer t(ex_.profiler(), "neigh::build");
-      list_.build(x, dp(F().rlist), n(), box_);
-    }
+    list_.build(x, dp(F().rlist), n(), box_, ex_.profiler());  // timed part by part
     for (int d = 0; d < D; ++d) launch("neigh::radius", loops::Copy{dp(F().xbuild, d), dp(F().x, d)});
     launch("neigh::radius", loops::Copy{dp(F().rvalid), dp(F().rlist)});
     npairs_ = list_.total();

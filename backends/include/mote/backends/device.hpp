@@ -65,6 +65,9 @@ class Array {
 void sort_pairs(std::uint64_t* keys, std::uint32_t* values, std::size_t n);
 // out[i] = sum_{k<i} in[k], out[n] = the total (out holds n + 1)
 void exclusive_scan(const std::uint32_t* in, std::uint64_t* out, std::size_t n);
+// each list of a CSR layout sorted: out[off[s] .. off[s + 1]) holds in's entries of segment s in
+// ascending order, for s < nseg (in and out hold off[nseg] values; the neighbour lists' last step)
+void sort_segments(const std::uint32_t* in, std::uint32_t* out, std::size_t nseg, const std::uint64_t* off);
 // sum, max and min of n values, reduced in a fixed tree (the same bits on every run)
 double reduce_sum(const double* v, std::size_t n);
 double reduce_max(const double* v, std::size_t n);

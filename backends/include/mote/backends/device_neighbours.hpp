@@ -4,6 +4,7 @@
 // host's rule (NeighbourList::grid_for); particles binned by a stable radix sort of their cell
 // index; the largest radius of each cell; a count pass, an exclusive scan and a fill pass, one
 // thread per particle over the cells within the largest radius; a segmented sort of each list.
+// The loop bodies are in device_list_passes.hpp, the build in backends/src/device_neighbours.cpp.
 // Each pair is tested exactly as the host build tests it — from i's side against rad_i with the
 // periodic shift (or minimum image) i's cell would use, and from j's side against rad_j — so the
 // rounding, and therefore the list, is the same.
@@ -14,6 +15,7 @@
 #include "mote/backends/device.hpp"
 #include "mote/core/box.hpp"
 #include "mote/core/neighbours.hpp"
+#include "mote/core/profiler.hpp"
 
 namespace mote::device {
 
@@ -23,8 +25,10 @@ class NeighbourList {
   // The cell grid the build uses (the host's rule, NeighbourList::grid_for, on device
   // reductions); also the grid of the Morton ordering of a rebuild (device_fields.hpp).
   static CellGrid<D> make_grid(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box);
-  // x[d], rad: device pointers to n values.
-  void build(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box);
+  // x[d], rad: device pointers to n values. With a profiler, the build's parts are timed under
+  // neigh::grid, neigh::bin, neigh::count, neigh::scan, neigh::fill and neigh::sort_lists (every
+  // part ends in a synchronisation, so the host's clock times the device's work).
+  void build(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box, Profiler* prof = nullptr);
   std::size_t size() const { return n_; }
   std::size_t total() const { return total_; }
   const std::uint64_t* offsets() const { return off_.data(); }  // device, n + 1

@@ -1,7 +1,7 @@
 // The thin mapping between the CUDA and HIP runtimes: Mote's device code calls gpu* names, which
 // are the cuda* functions under nvcc and the hip* ones under hipcc, so one source serves both.
 // The three library primitives the device code needs (radix sort of key/value pairs, segmented
-// radix sort of keys, exclusive sum) are wrapped below with one signature: CUB from the CUDA
+// sort of keys, exclusive sum) are wrapped below with one signature: CUB from the CUDA
 // toolkit's CCCL under nvcc, rocPRIM under hipcc (Debian packages librocprim-dev; hipCUB, CUB's
 // HIP twin, is not packaged). Each follows the two-call protocol of both libraries: with tmp null
 // it only sets bytes, the scratch size.
@@ -32,7 +32,7 @@ using gpuDeviceProp = hipDeviceProp_t;
 #include <cuda_runtime.h>
 #include <cub/device/device_radix_sort.cuh>
 #include <cub/device/device_scan.cuh>
-#include <cub/device/device_segmented_radix_sort.cuh>
+#include <cub/device/device_segmented_sort.cuh>
 using gpuError_t = cudaError_t;
 using gpuStream_t = cudaStream_t;
 #define gpuSuccess cudaSuccess
@@ -83,15 +83,19 @@ inline gpuError_t exclusive_sum(void* tmp, std::size_t& bytes, const T* in, T* o
 #endif
 }
 
-// Sorts the keys of each segment s, [begin[s], end[s]), from in to out.
+// Sorts the keys of each segment s, [begin[s], end[s]), from in to out. Under nvcc CUB's
+// DeviceSegmentedSort, which sorts the small and medium segments of a neighbour list (tens of
+// entries) a warp or less each; DeviceSegmentedRadixSort, used before, gives every segment a block
+// and is meant for segments of tens of thousands (CUB's documentation of the two). Under hipcc
+// rocPRIM's segmented radix sort, which has its own small-segment path; its counts are 32-bit.
 template <class K, class Off>
-inline gpuError_t segmented_sort_keys(void* tmp, std::size_t& bytes, const K* in, K* out, int nitems, int nseg,
-                                      const Off* begin, const Off* end) {
+inline gpuError_t segmented_sort_keys(void* tmp, std::size_t& bytes, const K* in, K* out, std::int64_t nitems,
+                                      std::int64_t nseg, const Off* begin, const Off* end) {
 #if defined(__HIPCC__)
   return rocprim::segmented_radix_sort_keys(tmp, bytes, in, out, static_cast<unsigned>(nitems),
                                             static_cast<unsigned>(nseg), begin, end);
 #else
-  return cub::DeviceSegmentedRadixSort::SortKeys(tmp, bytes, in, out, nitems, nseg, begin, end);
+  return cub::DeviceSegmentedSort::SortKeys(tmp, bytes, in, out, nitems, nseg, begin, end);
 #endif
 }
 

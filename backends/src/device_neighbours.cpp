@@ -1,0 +1,109 @@
+// The device neighbour list (device_neighbours.hpp): the grid, the binning, the count, scan and
+// fill passes and the sort of each list, as device patterns and loop bodies
+// (device_list_passes.hpp). One source for the GPU builds, whose bodies run as kernels
+// (backends/cuda/neighbours.cu instantiates them), and for the host emulation, whose loops are
+// serial: the emulated device tests run this logic against the host's list. Compiled with
+// -ffp-contract=off (backends/CMakeLists.txt), so the emulated pair tests round as the host's do.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "mote/backends/device_for.hpp"
+#include "mote/backends/device_list_passes.hpp"
+#include "mote/backends/device_neighbours.hpp"
+
+namespace mote::device {
+
+template <int D>
+CellGrid<D> NeighbourList<D>::make_grid(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box) {
+  // device reductions (max and min are exact in any order), then the rule shared with the host
+  Array<Real> tmp(n);
+  const Real rmax = reduce_max(rad, n);
+  parallel_for(n, list_passes::Negate{rad, tmp.data()});
+  const Real rmin = -reduce_max(tmp.data(), n);
+  Real lo[D], hi[D];
+  for (int d = 0; d < D; ++d) {
+    lo[d] = box.lo[d];
+    hi[d] = box.hi[d];
+    if (box.periodic[d]) continue;
+    hi[d] = reduce_max(x[d], n);
+    parallel_for(n, list_passes::Negate{x[d], tmp.data()});
+    lo[d] = -reduce_max(tmp.data(), n);
+  }
+  return mote::NeighbourList<D>::grid_for(rmax, rmin, lo, hi, n, box);
+}
+
+template <int D>
+void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box, Profiler* prof) {
+  static_assert(sizeof(Real) == sizeof(double), "the device list is written for double precision");
+  n_ = n;
+  // 1. the grid (make_grid) and the span of every particle's search
+  list_passes::Geometry<D> geo;
+  {
+    ScopedTimer t(prof, "neigh::grid");
+    grid_ = make_grid(x, rad, n, box);
+    const Real rmax = reduce_max(rad, n);
+    geo.g = grid_;
+    geo.box = box;
+    for (int d = 0; d < D; ++d) {
+      geo.reach[d] = static_cast<int>(std::ceil(rmax / grid_.cell[d]));
+      geo.all[d] = 2 * geo.reach[d] + 1 >= grid_.ncell[d];
+    }
+  }
+  const std::size_t nc = grid_.ncells();
+
+  // 2. binning: a stable sort by cell keeps each cell's particles in index order, as on the host
+  Array<std::uint64_t> start(nc + 1);
+  Array<std::uint32_t> parts(n);
+  Array<Real> rc(nc);
+  {
+    ScopedTimer t(prof, "neigh::bin");
+    Array<std::uint64_t> key(n);
+    Array<std::uint32_t> count(nc);
+    parallel_for(nc, list_passes::Zero{count.data()});
+    list_passes::Bin<D> bin{grid_, {}, key.data(), parts.data(), count.data()};
+    for (int d = 0; d < D; ++d) bin.x[d] = x[d];
+    parallel_for(n, bin);
+    sort_pairs(key.data(), parts.data(), n);
+    exclusive_scan(count.data(), start.data(), nc);
+    parallel_for(nc, list_passes::CellRadius{start.data(), parts.data(), rad, rc.data()});
+  }
+
+  // 3. count, scan, fill
+  list_passes::Pairs<D> pa{geo, {}, rad, rc.data(), start.data(), parts.data()};
+  for (int d = 0; d < D; ++d) pa.x[d] = x[d];
+  off_ = Array<std::uint64_t>(n + 1);
+  {
+    Array<std::uint32_t> per(n);
+    {
+      ScopedTimer t(prof, "neigh::count");
+      parallel_for(n, list_passes::Count<D>{pa, per.data()});
+    }
+    ScopedTimer t(prof, "neigh::scan");
+    exclusive_scan(per.data(), off_.data(), n);
+    std::uint64_t total = 0;
+    to_host(&total, off_.data() + n, sizeof(total));
+    total_ = static_cast<std::size_t>(total);
+  }
+  Array<LocalIndex> raw(total_);
+  {
+    ScopedTimer t(prof, "neigh::fill");
+    parallel_for(n, list_passes::Fill<D>{pa, off_.data(), raw.data()});
+  }
+
+  // 4. each list sorted by index
+  {
+    ScopedTimer t(prof, "neigh::sort_lists");
+    idx_ = Array<LocalIndex>(total_);
+    sort_segments(raw.data(), idx_.data(), n, off_.data());
+  }
+  start_ = std::move(start);  // kept for the relative list check
+  parts_ = std::move(parts);
+}
+
+template class NeighbourList<1>;
+template class NeighbourList<2>;
+template class NeighbourList<3>;
+
+}  // namespace mote::device
