@@ -53,8 +53,9 @@ if(MOTE_BUILD_TESTS)
   endif()
 endif()
 
-# mote-gpu-bench: the device loops' rates (bench/gpu_check.sh runs it on a GPU machine).
-if(MOTE_ENABLE_CUDA OR MOTE_ENABLE_HIP)
+# mote-gpu-bench: the device loops' rates (bench/gpu_check.sh runs it on a GPU machine; in the
+# emulation build it checks its own logic, and measures nothing).
+if(MOTE_ENABLE_CUDA OR MOTE_ENABLE_HIP OR MOTE_DEVICE_EMULATION)
   add_executable(mote-gpu-bench mote_gpu_bench.cpp)
   target_link_libraries(mote-gpu-bench PRIVATE mote::core mote::device mote_flags)
   target_include_directories(mote-gpu-bench PRIVATE ${PROJECT_SOURCE_DIR}/physics/include)

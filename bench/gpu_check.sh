@@ -15,8 +15,9 @@
 #      1e6 and 1.6e7 particles, with the force loop from the field arrays (the default) and from
 #      packed neighbour records (MOTE_DEVICE_FORCE_RECORDS=1), and the dusty box at 1e6 with the
 #      full one fluid, with terminal-velocity dust (both force paths) and with two-fluid dust;
-#      then mote-gpu-bench (the list, density and force loops alone, and the device list checked
-#      against the host's);
+#      then mote-gpu-bench (the list, density and force loops alone; the device list built with the
+#      fill writing the lists sorted and with the segmented sort after it, and checked against
+#      the host's);
 # and writes the results under OUT (default: gpu_check/): device_tests.log, bench.json,
 # bench_records.json, bench_dust.json, bench_tva.json, bench_tva_records.json,
 # bench_two_fluid.json, gpu_bench.json, nvidia-smi.txt, and

@@ -333,9 +333,14 @@ TEST(DeviceLoops, MhdForceMatchesTheCpu) {
 // The device list against the host's, entry for entry: positions and radii of a jittered lattice
 // (radii spread over 0.6-1.8x, so pairs reached only by the larger radius occur and the grid rule
 // takes cells of the smallest radius), periodic and open boxes, 1-3D, and a 1D box so small that
-// the search spans it (minimum image).
+// the search spans it (minimum image). The particles come in the lattice's order (in 2D and 3D a
+// cell's particles are not consecutive, so the fill's lists need the sort) or, with morton, in
+// Morton order on the list's grid, as the solver orders them at every rebuild: there the fill
+// writes each list sorted wherever a particle's candidates span at most 27 cells, and
+// expect_in_fill says whether the whole list must have come out so. Each build is repeated with
+// set_sort_always, which must give the same list through the sort.
 template <int D>
-void same_list(int np, bool periodic, double spread, std::uint64_t seed) {
+void same_list(int np, bool periodic, double spread, std::uint64_t seed, bool morton = false, int expect_in_fill = -1) {
   Box<D> box;
   for (int d = 0; d < D; ++d) box.lo[d] = 0, box.hi[d] = 1, box.periodic[d] = periodic;
   const auto lat = test::lattice<D>(np, box);
@@ -352,6 +357,17 @@ void same_list(int np, bool periodic, double spread, std::uint64_t seed) {
   }
   const Real* xp[D];
   for (int d = 0; d < D; ++d) xp[d] = x[d].data();
+  if (morton) {
+    const CellGrid<D> grid = NeighbourList<D>::make_grid(ExecutionSpace::serial(), xp, rad.data(), n, box);
+    const std::vector<LocalIndex> order = NeighbourList<D>::morton_order(ExecutionSpace::serial(), xp, n, grid, nullptr);
+    auto permute = [&](std::vector<Real>& v) {
+      std::vector<Real> w(n);
+      for (std::size_t i = 0; i < n; ++i) w[i] = v[order[i]];
+      v = std::move(w);
+    };
+    for (int d = 0; d < D; ++d) permute(x[d]), xp[d] = x[d].data();
+    permute(rad);
+  }
   NeighbourList<D> host;
   host.build(ExecutionSpace::serial(), xp, rad.data(), n, box);
   std::vector<device::Array<Real>> dx;
@@ -359,25 +375,46 @@ void same_list(int np, bool periodic, double spread, std::uint64_t seed) {
   for (int d = 0; d < D; ++d) dxp[d] = dx.emplace_back(x[d]).data();
   device::Array<Real> drad(rad);
   device::NeighbourList<D> dev;
-  dev.build(dxp, drad.data(), n, box);
-  ASSERT_EQ(dev.total(), host.total()) << D << "D, periodic " << periodic;
-  std::vector<std::uint64_t> off(n + 1);
-  std::vector<LocalIndex> idx(dev.total());
-  device::to_host(off.data(), dev.offsets(), off.size() * sizeof(std::uint64_t));
-  device::to_host(idx.data(), dev.indices(), idx.size() * sizeof(LocalIndex));
-  EXPECT_TRUE(std::equal(off.begin(), off.end(), host.offsets()));
-  EXPECT_TRUE(std::equal(idx.begin(), idx.end(), host.indices()));
-  std::cout << D << "D periodic " << periodic << ": " << n << " particles, " << host.total() << " entries, same list\n";
+  for (const bool sort_always : {false, true}) {
+    dev.set_sort_always(sort_always);
+    dev.build(dxp, drad.data(), n, box);
+    ASSERT_EQ(dev.total(), host.total()) << D << "D, periodic " << periodic;
+    std::vector<std::uint64_t> off(n + 1);
+    std::vector<LocalIndex> idx(dev.total());
+    device::to_host(off.data(), dev.offsets(), off.size() * sizeof(std::uint64_t));
+    device::to_host(idx.data(), dev.indices(), idx.size() * sizeof(LocalIndex));
+    EXPECT_TRUE(std::equal(off.begin(), off.end(), host.offsets())) << D << "D, sort_always " << sort_always;
+    EXPECT_TRUE(std::equal(idx.begin(), idx.end(), host.indices())) << D << "D, sort_always " << sort_always;
+    if (sort_always) {
+      EXPECT_FALSE(dev.sorted_in_fill());
+    } else if (expect_in_fill >= 0) {
+      EXPECT_EQ(dev.sorted_in_fill(), expect_in_fill == 1) << D << "D, morton " << morton;
+    }
+    std::cout << D << "D periodic " << periodic << (morton ? ", Morton order" : ", lattice order") << ": " << n
+              << " particles, " << host.total() << " entries, same list"
+              << (sort_always ? " (sorted after the fill)" : dev.sorted_in_fill() ? " (sorted by the fill)" : " (the fill's lists sorted after it)")
+              << "\n";
+  }
 }
 
 TEST(DeviceNeighbours, SameListAsTheHost) {
   MOTE_REQUIRE_DEVICE();
-  same_list<3>(16, true, 0.1, 1);
+  same_list<3>(16, true, 0.1, 1, false, 0);
   same_list<3>(14, true, 0.6, 2);
   same_list<3>(12, false, 0.4, 3);
   same_list<2>(40, true, 0.5, 4);
   same_list<1>(300, false, 0.5, 5);
   same_list<1>(8, true, 0.3, 6);  // the search spans the box: minimum image
+}
+
+// In the solver's order the fill writes the lists sorted (radii within 2x of each other: cells of
+// the largest radius, 27 candidate cells in 3D, 9 in 2D), and the list is still the host's.
+TEST(DeviceNeighbours, MortonOrderedListsComeOutOfTheFillSorted) {
+  MOTE_REQUIRE_DEVICE();
+  same_list<3>(16, true, 0.1, 1, true, 1);
+  same_list<3>(12, false, 0.2, 3, true, 1);
+  same_list<2>(40, true, 0.2, 4, true, 1);
+  same_list<3>(14, true, 0.6, 2, true);  // radii over 0.4-1.6x: smaller cells, more candidates
 }
 
 // Fields resident on the device: upload, the Morton reordering (gas before dust) and the

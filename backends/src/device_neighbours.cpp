@@ -1,5 +1,6 @@
 // The device neighbour list (device_neighbours.hpp): the grid, the binning, the count, scan and
-// fill passes and the sort of each list, as device patterns and loop bodies
+// fill passes and, where the fill did not write them in order, the sort of each list, as device
+// patterns and loop bodies
 // (device_list_passes.hpp). One source for the GPU builds, whose bodies run as kernels
 // (backends/cuda/neighbours.cu instantiates them), and for the host emulation, whose loops are
 // serial: the emulated device tests run this logic against the host's list. Compiled with
@@ -87,13 +88,19 @@ void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_
     total_ = static_cast<std::size_t>(total);
   }
   Array<LocalIndex> raw(total_);
+  bool sorted = false;
   {
     ScopedTimer t(prof, "neigh::fill");
-    parallel_for(n, list_passes::Fill<D>{pa, off_.data(), raw.data()});
+    Array<Real> unsorted(n);
+    parallel_for(n, list_passes::Fill<D>{pa, off_.data(), raw.data(), unsorted.data()});
+    sorted = !sort_always_ && reduce_max(unsorted.data(), n) <= 0;
   }
 
-  // 4. each list sorted by index
-  {
+  // 4. each list sorted by index, where the fill did not write them so
+  sorted_in_fill_ = sorted;
+  if (sorted) {
+    idx_ = std::move(raw);
+  } else {
     ScopedTimer t(prof, "neigh::sort_lists");
     idx_ = Array<LocalIndex>(total_);
     sort_segments(raw.data(), idx_.data(), n, off_.data());

@@ -134,14 +134,45 @@ struct Pairs {
     return r2;
   }
 
-  // take(j) for every j of i's list, in cell order (the list is sorted afterwards).
+  // Candidate cell cj (linear index lin) of particle i: take(j) for every j of i's list in it, in
+  // the cell's order (index order: the binning is stable).
   template <class Take>
+  MOTE_INLINE void cell(std::size_t i, const int* ci, Real rci, Real r2i, const int* cj, std::size_t lin,
+                        Take& take) const {
+    Real si[3] = {0, 0, 0}, sj[3] = {0, 0, 0};
+    bool wi[3] = {false, false, false}, wj[3] = {false, false, false};  // host_view may stop early
+    const bool from_i = host_view<D>(geo, ci, cj, rci, si, wi);
+    const bool from_j = host_view<D>(geo, cj, ci, rc[lin], sj, wj);
+    if (!from_i && !from_j) return;
+    for (std::uint64_t k = start[lin]; k < start[lin + 1]; ++k) {
+      const std::uint32_t j = parts[k];
+      if (j == i) continue;
+      // G_i: i's gather finds j inside rad_i
+      bool in = from_i && host_r2(i, j, si, wi) < r2i;
+      if (!in && from_j) {
+        // E_i: j's gather finds i inside rad_j but at or beyond rad_i
+        const Real r2 = host_r2(j, i, sj, wj);
+        in = r2 < mul_rn(rad[j], rad[j]) && r2 >= r2i;
+      }
+      if (in) take(j);
+    }
+  }
+
+  // The most candidate cells visited in the order of their first particles (Ordered below).
+  static constexpr int max_ordered = 27;
+
+  // take(j) for every j of i's list. The candidate cells are visited in the grid's order or, with
+  // Ordered and at most max_ordered of them, in the order of their first particles' indices: where
+  // the particles are ordered by cell (the solver's Morton order on this grid: each cell a run of
+  // consecutive indices), that writes the list already sorted.
+  template <bool Ordered, class Take>
   MOTE_INLINE void scan(std::size_t i, Take&& take) const {
     int ci[3] = {0, 0, 0}, lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
     for (int d = 0; d < D; ++d) ci[d] = geo.g.coord(d, x[d][i]);
     std::size_t lin_i = 0;
     for (int d = D - 1; d >= 0; --d) lin_i = lin_i * geo.g.ncell[d] + ci[d];
     const Real rci = rc[lin_i], r2i = mul_rn(rad[i], rad[i]);
+    int span = 1;
     for (int d = 0; d < D; ++d) {
       if (geo.all[d]) {
         lo[d] = 0;
@@ -154,38 +185,54 @@ struct Pairs {
           hi[d] = hi[d] > geo.g.ncell[d] - 1 ? geo.g.ncell[d] - 1 : hi[d];
         }
       }
+      span *= hi[d] - lo[d] + 1;
     }
-    int o[3] = {0, 0, 0};
-    for (o[2] = lo[2]; o[2] <= hi[2]; ++o[2])
-      for (o[1] = lo[1]; o[1] <= hi[1]; ++o[1])
-        for (o[0] = lo[0]; o[0] <= hi[0]; ++o[0]) {
-          int cj[3] = {0, 0, 0};
-          std::size_t lin = 0;
-          for (int d = D - 1; d >= 0; --d) {
-            int c = o[d];
-            if (c < 0) c += geo.g.ncell[d];
-            else if (c >= geo.g.ncell[d]) c -= geo.g.ncell[d];
-            cj[d] = c;
-            lin = lin * geo.g.ncell[d] + c;
-          }
-          Real si[3] = {0, 0, 0}, sj[3] = {0, 0, 0};
-          bool wi[3] = {false, false, false}, wj[3] = {false, false, false};  // host_view may stop early
-          const bool from_i = host_view<D>(geo, ci, cj, rci, si, wi);
-          const bool from_j = host_view<D>(geo, cj, ci, rc[lin], sj, wj);
-          if (!from_i && !from_j) continue;
-          for (std::uint64_t k = start[lin]; k < start[lin + 1]; ++k) {
-            const std::uint32_t j = parts[k];
-            if (j == i) continue;
-            // G_i: i's gather finds j inside rad_i
-            bool in = from_i && host_r2(i, j, si, wi) < r2i;
-            if (!in && from_j) {
-              // E_i: j's gather finds i inside rad_j but at or beyond rad_i
-              const Real r2 = host_r2(j, i, sj, wj);
-              in = r2 < mul_rn(rad[j], rad[j]) && r2 >= r2i;
+    // the candidate cells in the grid's order (each once: a span that would wrap onto itself is
+    // the whole dimension, `all`): visit(cj, lin)
+    auto each_cell = [&](auto&& visit) {
+      int o[3] = {0, 0, 0};
+      for (o[2] = lo[2]; o[2] <= hi[2]; ++o[2])
+        for (o[1] = lo[1]; o[1] <= hi[1]; ++o[1])
+          for (o[0] = lo[0]; o[0] <= hi[0]; ++o[0]) {
+            int cj[3] = {0, 0, 0};
+            std::size_t lin = 0;
+            for (int d = D - 1; d >= 0; --d) {
+              int c = o[d];
+              if (c < 0) c += geo.g.ncell[d];
+              else if (c >= geo.g.ncell[d]) c -= geo.g.ncell[d];
+              cj[d] = c;
+              lin = lin * geo.g.ncell[d] + c;
             }
-            if (in) take(j);
+            visit(cj, lin);
           }
+    };
+    if constexpr (Ordered) {
+      if (span <= max_ordered) {
+        // the non-empty cells by their first particle's index (insertion as they come), then visited
+        std::uint32_t first[max_ordered];
+        std::size_t cells[max_ordered];
+        int m = 0;
+        each_cell([&](const int*, std::size_t lin) {
+          if (start[lin] == start[lin + 1]) return;
+          const std::uint32_t f = parts[start[lin]];
+          int k = m++;
+          for (; k > 0 && first[k - 1] > f; --k) first[k] = first[k - 1], cells[k] = cells[k - 1];
+          first[k] = f;
+          cells[k] = lin;
+        });
+        for (int k = 0; k < m; ++k) {
+          int cj[3] = {0, 0, 0};
+          std::size_t rest = cells[k];
+          for (int d = 0; d < D; ++d) {
+            cj[d] = static_cast<int>(rest % geo.g.ncell[d]);
+            rest /= geo.g.ncell[d];
+          }
+          cell(i, ci, rci, r2i, cj, cells[k], take);
         }
+        return;
+      }
+    }
+    each_cell([&](const int* cj, std::size_t lin) { cell(i, ci, rci, r2i, cj, lin, take); });
   }
 };
 
@@ -195,19 +242,29 @@ struct Count {
   std::uint32_t* count;
   MOTE_INLINE void operator()(std::size_t i) const {
     std::uint32_t c = 0;
-    p.scan(i, [&](std::uint32_t) { ++c; });
+    p.template scan<false>(i, [&](std::uint32_t) { ++c; });
     count[i] = c;
   }
 };
 
+// Writes i's list at off[i] and flags it (unsorted[i] = 1) where it came out of index order.
 template <int D>
 struct Fill {
   Pairs<D> p;
   const std::uint64_t* off;
   LocalIndex* idx;
+  Real* unsorted;
   MOTE_INLINE void operator()(std::size_t i) const {
-    std::uint64_t w = off[i];
-    p.scan(i, [&](std::uint32_t j) { idx[w++] = j; });
+    const std::uint64_t w0 = off[i];
+    std::uint64_t w = w0;
+    std::uint32_t prev = 0;
+    bool down = false;
+    p.template scan<true>(i, [&](std::uint32_t j) {
+      down = down || (w > w0 && j < prev);
+      prev = j;
+      idx[w++] = j;
+    });
+    unsorted[i] = down ? Real(1) : Real(0);
   }
 };
 

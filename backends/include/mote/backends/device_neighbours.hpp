@@ -3,7 +3,10 @@
 // positions and radii in device memory. Steps: the cell grid from device reductions and the
 // host's rule (NeighbourList::grid_for); particles binned by a stable radix sort of their cell
 // index; the largest radius of each cell; a count pass, an exclusive scan and a fill pass, one
-// thread per particle over the cells within the largest radius; a segmented sort of each list.
+// thread per particle over the cells within the largest radius; each list sorted by index. The
+// fill visits a particle's candidate cells in the order of their first particles, so where the
+// particles are ordered by cell on this grid (the solver's Morton order at every rebuild) the
+// lists come out sorted and no sort runs; otherwise (or with set_sort_always) a segmented sort.
 // The loop bodies are in device_list_passes.hpp, the build in backends/src/device_neighbours.cpp.
 // Each pair is tested exactly as the host build tests it — from i's side against rad_i with the
 // periodic shift (or minimum image) i's cell would use, and from j's side against rad_j — so the
@@ -26,9 +29,13 @@ class NeighbourList {
   // reductions); also the grid of the Morton ordering of a rebuild (device_fields.hpp).
   static CellGrid<D> make_grid(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box);
   // x[d], rad: device pointers to n values. With a profiler, the build's parts are timed under
-  // neigh::grid, neigh::bin, neigh::count, neigh::scan, neigh::fill and neigh::sort_lists (every
-  // part ends in a synchronisation, so the host's clock times the device's work).
+  // neigh::grid, neigh::bin, neigh::count, neigh::scan, neigh::fill and neigh::sort_lists (where a
+  // sort runs; every part ends in a synchronisation, so the host's clock times the device's work).
   void build(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box, Profiler* prof = nullptr);
+  // Sort the lists after the fill even where it wrote them in order (the benchmark's comparison).
+  void set_sort_always(bool on) { sort_always_ = on; }
+  // The last build's lists came out of the fill in index order, so no sort ran.
+  bool sorted_in_fill() const { return sorted_in_fill_; }
   std::size_t size() const { return n_; }
   std::size_t total() const { return total_; }
   const std::uint64_t* offsets() const { return off_.data(); }  // device, n + 1
@@ -42,6 +49,7 @@ class NeighbourList {
  private:
   CellGrid<D> grid_;
   std::size_t n_ = 0, total_ = 0;
+  bool sort_always_ = false, sorted_in_fill_ = false;
   Array<std::uint64_t> off_;
   Array<LocalIndex> idx_;
   Array<std::uint64_t> start_;
