@@ -209,7 +209,7 @@ struct Pairs {
     if constexpr (Ordered) {
       if (span <= max_ordered) {
         // the non-empty cells by their first particle's index (insertion as they come), then visited
-        std::uint32_t first[max_ordered];
+        std::uint32_t first[max_ordered] = {};  // set before read; nvcc's front end cannot tell
         std::size_t cells[max_ordered];
         int m = 0;
         each_cell([&](const int*, std::size_t lin) {
