@@ -1,10 +1,11 @@
-// mote-gpu-bench: the device loops' rates. A jittered periodic 3D lattice (M4, hfact 1.2,
-// double) in Morton order, as the solver keeps it; the neighbour list built on the device (timed
-// as the solver builds it, the fill writing the lists sorted, and with the segmented sort after
-// the fill) and on the host with OpenMP, to check that it is the same list; then the density (h iteration) and hydro force loops on the device over
-// resident arrays; rates as particles per second (median of the repeats), one update = list +
-// density + force. These are the loops alone; the whole step on the device is `mote-bench --backend cuda`
-// (docs/ARCHITECTURE.md, "Device backend"). Writes JSON.
+// mote-gpu-bench: the device loops' rates. A jittered periodic 3D lattice (M4, hfact 1.2, double)
+// in Morton order, as the solver keeps it; the neighbour list built on the device (timed as the
+// solver builds it, the fill writing the lists sorted, and with the segmented sort after the fill)
+// and on the host with OpenMP, to check that it is the same list; then the density (h iteration)
+// and hydro force loops on the device over resident arrays; rates as particles per second (median
+// of the repeats), one update = list + density + force. These are the loops alone; the whole step
+// on the device is `mote-bench --backend cuda` (docs/ARCHITECTURE.md, "Device backend"). Writes
+// JSON.
 //
 //   mote-gpu-bench [--n N[,M...]] [--repeats R] [--json FILE]
 #include <algorithm>

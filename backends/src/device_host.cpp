@@ -14,8 +14,8 @@
 
 #include "mote/backends/device.hpp"
 #include "mote/backends/device_fields.hpp"
-#include "mote/backends/device_neighbours.hpp"
 #include "mote/core/execution_space.hpp"
+#include "mote/core/neighbours.hpp"
 
 namespace mote::device {
 

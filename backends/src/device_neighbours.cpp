@@ -1,14 +1,10 @@
 // The device neighbour list (device_neighbours.hpp): the grid, the binning, the count, scan and
 // fill passes and, where the fill did not write them in order, the sort of each list, as device
-// patterns and loop bodies
-// (device_list_passes.hpp). One source for the GPU builds, whose bodies run as kernels
-// (backends/cuda/neighbours.cu instantiates them), and for the host emulation, whose loops are
-// serial: the emulated device tests run this logic against the host's list. Compiled with
+// patterns and loop bodies (device_list_passes.hpp). One source for the GPU builds, whose bodies
+// run as kernels (backends/cuda/neighbours.cu instantiates them), and for the host emulation, whose
+// loops are serial: the emulated device tests run this logic against the host's list. Compiled with
 // -ffp-contract=off (backends/CMakeLists.txt), so the emulated pair tests round as the host's do.
-#include <algorithm>
 #include <cmath>
-#include <stdexcept>
-#include <string>
 
 #include "mote/backends/device_for.hpp"
 #include "mote/backends/device_list_passes.hpp"
