@@ -142,7 +142,10 @@ struct Pairs {
     Real si[3] = {0, 0, 0}, sj[3] = {0, 0, 0};
     bool wi[3] = {false, false, false}, wj[3] = {false, false, false};  // host_view may stop early
     const bool from_i = host_view<D>(geo, ci, cj, rci, si, wi);
-    const bool from_j = host_view<D>(geo, cj, ci, rc[lin], sj, wj);
+    // E_i below needs rad_j^2 > rad_i^2 (it asks r^2 < rad_j^2 and r^2 >= rad_i^2 of one r^2), so
+    // a cell whose largest radius squared is at most rad_i^2 gives no E_i pair: skipping its test
+    // leaves the list as it was
+    const bool from_j = mul_rn(rc[lin], rc[lin]) > r2i && host_view<D>(geo, cj, ci, rc[lin], sj, wj);
     if (!from_i && !from_j) return;
     for (std::uint64_t k = start[lin]; k < start[lin + 1]; ++k) {
       const std::uint32_t j = parts[k];
@@ -150,9 +153,12 @@ struct Pairs {
       // G_i: i's gather finds j inside rad_i
       bool in = from_i && host_r2(i, j, si, wi) < r2i;
       if (!in && from_j) {
-        // E_i: j's gather finds i inside rad_j but at or beyond rad_i
-        const Real r2 = host_r2(j, i, sj, wj);
-        in = r2 < mul_rn(rad[j], rad[j]) && r2 >= r2i;
+        // E_i: j's gather finds i inside rad_j but at or beyond rad_i (none where rad_j^2 <= rad_i^2)
+        const Real r2j = mul_rn(rad[j], rad[j]);
+        if (r2j > r2i) {
+          const Real r2 = host_r2(j, i, sj, wj);
+          in = r2 < r2j && r2 >= r2i;
+        }
       }
       if (in) take(j);
     }
