@@ -43,6 +43,7 @@ void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_
     const Real rmax = reduce_max(rad, n);
     geo.g = grid_;
     geo.box = box;
+    geo.cells32 = grid_.ncells() <= (std::size_t(1) << 32);
     for (int d = 0; d < D; ++d) {
       geo.reach[d] = static_cast<int>(std::ceil(rmax / grid_.cell[d]));
       geo.all[d] = 2 * geo.reach[d] + 1 >= grid_.ncell[d];

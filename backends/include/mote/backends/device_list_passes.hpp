@@ -45,6 +45,7 @@ struct Geometry {
   Box<D> box;
   int reach[D];  // cells each way a particle's candidates span (from the largest radius)
   bool all[D];   // that span covers the whole dimension
+  bool cells32;  // every cell's index fits in 32 bits (the ordered fill packs them so)
 };
 
 struct Zero {
@@ -213,27 +214,28 @@ struct Pairs {
           }
     };
     if constexpr (Ordered) {
-      if (span <= max_ordered) {
-        // the non-empty cells by their first particle's index (insertion as they come), then visited
-        std::uint32_t first[max_ordered] = {};  // set before read; nvcc's front end cannot tell
-        std::size_t cells[max_ordered];
+      if (span <= max_ordered && geo.cells32) {
+        // the non-empty cells by their first particle's index (insertion as they come), then
+        // visited: one 64-bit word a cell, the first particle's index above the cell's below (first
+        // particles differ, so the words sort as those indices do)
+        std::uint64_t order[max_ordered] = {};  // set before read; nvcc's front end cannot tell
         int m = 0;
         each_cell([&](const int*, std::size_t lin) {
           if (start[lin] == start[lin + 1]) return;
-          const std::uint32_t f = parts[start[lin]];
+          const std::uint64_t w = static_cast<std::uint64_t>(parts[start[lin]]) << 32 | lin;
           int k = m++;
-          for (; k > 0 && first[k - 1] > f; --k) first[k] = first[k - 1], cells[k] = cells[k - 1];
-          first[k] = f;
-          cells[k] = lin;
+          for (; k > 0 && order[k - 1] > w; --k) order[k] = order[k - 1];
+          order[k] = w;
         });
         for (int k = 0; k < m; ++k) {
           int cj[3] = {0, 0, 0};
-          std::size_t rest = cells[k];
+          const std::size_t lin = order[k] & 0xffffffffu;
+          std::size_t rest = lin;
           for (int d = 0; d < D; ++d) {
             cj[d] = static_cast<int>(rest % geo.g.ncell[d]);
             rest /= geo.g.ncell[d];
           }
-          cell(i, ci, rci, r2i, cj, cells[k], take);
+          cell(i, ci, rci, r2i, cj, lin, take);
         }
         return;
       }
