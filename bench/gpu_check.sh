@@ -15,9 +15,9 @@
 #      1e6 and 1.6e7 particles, with the force loop from the field arrays (the default) and from
 #      packed neighbour records (MOTE_DEVICE_FORCE_RECORDS=1), and the dusty box at 1e6 with the
 #      full one fluid, with terminal-velocity dust (both force paths) and with two-fluid dust;
-#      then mote-gpu-bench (the list, density and force loops alone; the device list built with the
-#      fill writing the lists sorted and with the segmented sort after it, and checked against
-#      the host's);
+#      then mote-gpu-bench (the list, density and force loops alone; the device list built as the
+#      solver builds it, with the count pass, and with the count pass and the segmented sort, and
+#      checked against the host's);
 # and writes the results under OUT (default: gpu_check/): device_tests.log, bench.json,
 # bench_records.json, bench_dust.json, bench_tva.json, bench_tva_records.json,
 # bench_two_fluid.json, gpu_bench.json, nvidia-smi.txt, and
@@ -134,8 +134,9 @@ echo "== mote-gpu-bench --n $SIZES (loops alone)"
 part gpu_bench
 # After the results, where the machine has them and MOTE_GPU_EXTRAS is not 0, two diagnostics,
 # each stopped by a timeout so that the results above are never lost to them:
-#  - Nsight Compute on the first step of the 1e6 box (the list's count and fill passes and its
-#    segmented sort, and the pair loops, one launch each; clocks as the card has them): occupancy, registers, the memory workload with the L1
+#  - Nsight Compute on the first steps of the 1e6 box (the list's count and fill passes, the one
+#    pass of a later rebuild and its compaction, the segmented sort where it runs, and the pair
+#    loops; clocks as the card has them): occupancy, registers, the memory workload with the L1
 #    sectors per request of the global loads (the gathers' cost), and the warps' stall reasons;
 #  - compute-sanitizer's memcheck on test_device (patterns, list, loops at small sizes).
 if [ "${MOTE_GPU_EXTRAS:-1}" != 0 ]; then
@@ -143,7 +144,7 @@ if [ "${MOTE_GPU_EXTRAS:-1}" != 0 ]; then
   if [ -n "$NCU" ]; then
     echo "== ncu ($NCU): the first step's list passes and pair loops at 1e6"
     timeout 180 "$NCU" --clock-control none --target-processes all --kernel-name-base demangled \
-      -k 'regex:list_passes::Count|list_passes::Fill|SegmentedSort|DensityFunctor|VelocityDerivsFunctor|HydroForceFunctor' --launch-count 12 \
+      -k 'regex:list_passes::Count|list_passes::Fill|list_passes::Compact|SegmentedSort|DensityFunctor|VelocityDerivsFunctor|HydroForceFunctor' --launch-count 20 \
       --section SpeedOfLight --section Occupancy --section LaunchStats --section MemoryWorkloadAnalysis \
       --section MemoryWorkloadAnalysis_Tables --section SchedulerStats --section WarpStateStats \
       "$BENCH" --backend cuda --n 1000000 --steps 1 --repeats 1 --no-stream --json "$OUT/ncu_bench.json" \

@@ -1,7 +1,9 @@
 // mote-gpu-bench: the device loops' rates. A jittered periodic 3D lattice (M4, hfact 1.2, double)
-// in Morton order, as the solver keeps it; the neighbour list built on the device (timed as the
-// solver builds it, the fill writing the lists sorted, and with the segmented sort after the fill)
-// and on the host with OpenMP, to check that it is the same list; then the density (h iteration)
+// in Morton order, as the solver keeps it; the neighbour list built on the device and on the host
+// with OpenMP, to check that it is the same list; the device build timed three ways: as the solver
+// builds it (from the second build on, one pass bounded by the last build's longest list, the
+// fill writing the lists sorted), with the count pass before the fill, and with the count pass and
+// the segmented sort after the fill (the build before either change); then the density (h iteration)
 // and hydro force loops on the device over resident arrays; rates as particles per second (median
 // of the repeats), one update = list + density + force. These are the loops alone; the whole step
 // on the device is `mote-bench --backend cuda` (docs/ARCHITECTURE.md, "Device backend"). Writes
@@ -37,8 +39,10 @@ double now() {
 
 struct Result {
   std::size_t n = 0;
-  double entries_per_particle = 0, list_s = 0, dlist_s = 0, dlist_sort_s = 0, density_s = 0, force_s = 0;
-  bool same_list = false, sorted_by_fill = false;
+  double entries_per_particle = 0, list_s = 0, dlist_s = 0, dlist_count_s = 0, dlist_sort_s = 0, density_s = 0,
+         force_s = 0;
+  bool same_list = false, sorted_by_fill = false, one_pass = false;
+  std::uint32_t longest = 0;  // the longest list
 };
 
 Result run(std::size_t target, int repeats) {
@@ -101,13 +105,18 @@ Result run(std::size_t target, int repeats) {
   ff.off = doff.data(), ff.nbr = dnbr.data(), ff.box = box;
   ff.dudt = ddu.data(), ff.vsigmax = dvsig.data(), ff.divv_out = ddivv.data();
 
-  {  // the list built on the device: its time (the fill writing the lists sorted, and with the
-     // segmented sort after it), and that it is the host's
+  {  // the list built on the device: its time three ways (above), and that it is the host's
     device::NeighbourList<3> dl;
     const Real* dxp[3] = {dx_[0].data(), dx_[1].data(), dx_[2].data()};
-    for (const bool sort_always : {true, false}) {
-      dl.set_sort_always(sort_always);
-      dl.build(dxp, drl.data(), n, box);  // warm-up
+    struct Way {
+      bool count_always, sort_always;
+      double* seconds;
+    };
+    const Way ways[] = {{true, true, &r.dlist_sort_s}, {true, false, &r.dlist_count_s}, {false, false, &r.dlist_s}};
+    for (const Way& w : ways) {
+      dl.set_count_always(w.count_always);
+      dl.set_sort_always(w.sort_always);
+      dl.build(dxp, drl.data(), n, box);  // warm-up (and the bound of the one pass)
       std::vector<double> tl;
       for (int k = 0; k < std::max(1, repeats / 2); ++k) {
         t0 = now();
@@ -115,9 +124,11 @@ Result run(std::size_t target, int repeats) {
         tl.push_back(now() - t0);
       }
       std::sort(tl.begin(), tl.end());
-      (sort_always ? r.dlist_sort_s : r.dlist_s) = tl[tl.size() / 2];
+      *w.seconds = tl[tl.size() / 2];
     }
     r.sorted_by_fill = dl.sorted_in_fill();
+    r.one_pass = dl.passes() == device::NeighbourList<3>::Passes::one;
+    r.longest = dl.longest();
     std::vector<std::uint64_t> off(n + 1);
     device::to_host(off.data(), dl.offsets(), off.size() * sizeof(std::uint64_t));
     r.same_list = dl.total() == list.total() && std::equal(off.begin(), off.end(), list.offsets());
@@ -189,19 +200,20 @@ int main(int argc, char** argv) {
   std::ofstream out(json);
   out << "{\"device\": \"" << device::why() << "\", \"precision\": \"" << (sizeof(Real) == 8 ? "double" : "float")
       << "\", \"kernel\": \"M4\", \"note\": \"density + hydro force on the device, list built on the host; not the full step\", \"results\": [";
-  std::printf("%12s %8s %10s %12s %14s %12s %12s %14s %18s %5s\n", "N", "nbr/p", "host list s", "dev list/s",
-              "+sort list/s", "density/s", "force/s", "dens+force/s", "list+dens+force/s", "same");
+  std::printf("%12s %8s %10s %12s %14s %14s %12s %12s %14s %18s %5s\n", "N", "nbr/p", "host list s", "dev list/s",
+              "counted list/s", "+sort list/s", "density/s", "force/s", "dens+force/s", "list+dens+force/s", "same");
   bool first = true;
   for (std::size_t target : sizes) {
     const Result r = run(target, repeats);
     const double dps = r.n / r.density_s, fps = r.n / r.force_s, both = r.n / (r.density_s + r.force_s);
     const double lps = r.n / r.dlist_s, all = r.n / (r.dlist_s + r.density_s + r.force_s);
-    std::printf("%12zu %8.1f %10.2f %12.3e %14.3e %12.3e %12.3e %14.3e %18.3e %5s\n", r.n, r.entries_per_particle, r.list_s,
-                lps, r.n / r.dlist_sort_s, dps, fps, both, all, r.same_list ? "yes" : "NO");
+    std::printf("%12zu %8.1f %10.2f %12.3e %14.3e %14.3e %12.3e %12.3e %14.3e %18.3e %5s\n", r.n, r.entries_per_particle,
+                r.list_s, lps, r.n / r.dlist_count_s, r.n / r.dlist_sort_s, dps, fps, both, all, r.same_list ? "yes" : "NO");
     out << (first ? "" : ",") << "\n  {\"n\": " << r.n << ", \"entries_per_particle\": " << r.entries_per_particle
         << ", \"host_list_build_s\": " << r.list_s << ", \"density_s\": " << r.density_s << ", \"force_s\": " << r.force_s
         << ", \"device_list_s\": " << r.dlist_s << ", \"device_list_sorted_by_fill\": " << (r.sorted_by_fill ? "true" : "false")
-        << ", \"device_list_sort_always_s\": " << r.dlist_sort_s
+        << ", \"device_list_one_pass\": " << (r.one_pass ? "true" : "false") << ", \"longest_list\": " << r.longest
+        << ", \"device_list_count_pass_s\": " << r.dlist_count_s << ", \"device_list_sort_always_s\": " << r.dlist_sort_s
         << ", \"device_list_same_as_host\": " << (r.same_list ? "true" : "false")
         << ", \"list_plus_density_plus_force_per_s\": " << all << ", \"density_per_s\": " << dps << ", \"force_per_s\": " << fps << ", \"density_plus_force_per_s\": " << both << "}";
     first = false;

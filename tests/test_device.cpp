@@ -63,6 +63,10 @@ TEST(DevicePatterns, SortScanAndReduceMatchTheHost) {
   std::vector<std::uint64_t> off(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) off[i + 1] = off[i] + cnt[i];
   EXPECT_EQ(doff.host(), off);
+  cnt[n / 3] = 4000000000u;  // counts beyond the 31 bits of an int
+  dc.upload(cnt.data(), n);
+  EXPECT_EQ(device::reduce_max(dc.data(), n), 4000000000u);
+  EXPECT_EQ(device::reduce_max(dc.data(), 0), 0u);
 
   std::vector<double> v(n);
   for (auto& x : v) x = test::uniform(rng, -1, 1);
@@ -337,10 +341,22 @@ TEST(DeviceLoops, MhdForceMatchesTheCpu) {
 // cell's particles are not consecutive, so the fill's lists need the sort) or, with morton, in
 // Morton order on the list's grid, as the solver orders them at every rebuild: there the fill
 // writes each list sorted wherever a particle's candidates span at most 27 cells, and
-// expect_in_fill says whether the whole list must have come out so. Each build is repeated with
-// set_sort_always, which must give the same list through the sort.
+// expect_in_fill says whether the whole list must have come out so. The list is built three times
+// by one device list: first with the count pass (no earlier build bounds the lists), then in one
+// pass with the first build's bound where the padding rule allows it (a padded array of at most
+// twice the last list plus 8 entries a particle; radii spread wide make the longest lists too long
+// for it), then with set_sort_always, which must give the same list through the sort. With grow,
+// two more builds with every radius 1.25x longer: the first must find lists beyond the bound and
+// fall back to the fill, the second take the new bound; both must be the host's list for those
+// radii. Between them, two builds with a bound set at the edges (set_next_bound): the longest
+// list's length, which it fills to the last entry, and one less, which must send it to the fill.
+// Returns which ways the checked builds went, for the callers' assertions.
+struct PassesSeen {
+  int count_then_fill = 0, one = 0, one_then_fill = 0;
+};
 template <int D>
-void same_list(int np, bool periodic, double spread, std::uint64_t seed, bool morton = false, int expect_in_fill = -1) {
+PassesSeen same_list(int np, bool periodic, double spread, std::uint64_t seed, bool morton = false,
+                     int expect_in_fill = -1, bool grow = false) {
   Box<D> box;
   for (int d = 0; d < D; ++d) box.lo[d] = 0, box.hi[d] = 1, box.periodic[d] = periodic;
   const auto lat = test::lattice<D>(np, box);
@@ -375,32 +391,93 @@ void same_list(int np, bool periodic, double spread, std::uint64_t seed, bool mo
   for (int d = 0; d < D; ++d) dxp[d] = dx.emplace_back(x[d]).data();
   device::Array<Real> drad(rad);
   device::NeighbourList<D> dev;
-  for (const bool sort_always : {false, true}) {
+  using Passes = typename device::NeighbourList<D>::Passes;
+  auto passes_name = [](Passes p) {
+    return p == Passes::count_then_fill ? "count and fill" : p == Passes::one ? "one pass" : "one pass, then the fill";
+  };
+  PassesSeen seen;
+  // the padding rule (device_neighbours.hpp): one pass where the last build's longest list, with
+  // its margin, pads to at most twice its list plus 8 entries a particle
+  auto bounded = [&] {
+    const std::uint64_t l = dev.longest(), cap = l + l / 8 + 4;
+    return l > 0 && n * cap <= 2 * dev.total() + 8 * n;
+  };
+  // build k: the device list for radii r, against the host's list for them; fits: a list as long
+  // as the last build's longest, with its margin, holds every one of this build's
+  auto check = [&](int k, const device::Array<Real>& r, const NeighbourList<D>& ref, bool sort_always, bool fits) {
+    const Passes want = !bounded() ? Passes::count_then_fill : fits ? Passes::one : Passes::one_then_fill;
     dev.set_sort_always(sort_always);
-    dev.build(dxp, drad.data(), n, box);
-    ASSERT_EQ(dev.total(), host.total()) << D << "D, periodic " << periodic;
+    dev.build(dxp, r.data(), n, box);
+    EXPECT_EQ(static_cast<int>(dev.passes()), static_cast<int>(want)) << D << "D, build " << k;
+    const Passes got = dev.passes();
+    (got == Passes::count_then_fill ? seen.count_then_fill : got == Passes::one ? seen.one : seen.one_then_fill)++;
+    ASSERT_EQ(dev.total(), ref.total()) << D << "D, periodic " << periodic << ", build " << k;
     std::vector<std::uint64_t> off(n + 1);
     std::vector<LocalIndex> idx(dev.total());
     device::to_host(off.data(), dev.offsets(), off.size() * sizeof(std::uint64_t));
     device::to_host(idx.data(), dev.indices(), idx.size() * sizeof(LocalIndex));
-    EXPECT_TRUE(std::equal(off.begin(), off.end(), host.offsets())) << D << "D, sort_always " << sort_always;
-    EXPECT_TRUE(std::equal(idx.begin(), idx.end(), host.indices())) << D << "D, sort_always " << sort_always;
+    EXPECT_TRUE(std::equal(off.begin(), off.end(), ref.offsets())) << D << "D, build " << k;
+    EXPECT_TRUE(std::equal(idx.begin(), idx.end(), ref.indices())) << D << "D, build " << k;
+    std::uint32_t longest = 0;
+    for (std::size_t i = 0; i < n; ++i) longest = std::max(longest, static_cast<std::uint32_t>(off[i + 1] - off[i]));
+    EXPECT_EQ(dev.longest(), longest) << D << "D, build " << k;
     if (sort_always) {
       EXPECT_FALSE(dev.sorted_in_fill());
-    } else if (expect_in_fill >= 0) {
-      EXPECT_EQ(dev.sorted_in_fill(), expect_in_fill == 1) << D << "D, morton " << morton;
+    } else if (expect_in_fill >= 0 && &r == &drad) {  // the Morton order is on the grid for rad
+      EXPECT_EQ(dev.sorted_in_fill(), expect_in_fill == 1) << D << "D, morton " << morton << ", build " << k;
     }
-    std::cout << D << "D periodic " << periodic << (morton ? ", Morton order" : ", lattice order") << ": " << n
-              << " particles, " << host.total() << " entries, same list"
-              << (sort_always ? " (sorted after the fill)" : dev.sorted_in_fill() ? " (sorted by the fill)" : " (the fill's lists sorted after it)")
+    std::cout << D << "D periodic " << periodic << (morton ? ", Morton order" : ", lattice order") << ", build " << k
+              << " (" << passes_name(dev.passes()) << "): " << n << " particles, " << ref.total() << " entries, same list"
+              << (sort_always            ? " (sorted after the fill)"
+                  : dev.sorted_in_fill() ? " (sorted by the fill)"
+                                         : " (the fill's lists sorted after it)")
               << "\n";
+  };
+  check(1, drad, host, false, true);
+  EXPECT_EQ(seen.count_then_fill, 1) << "a first build has no bound";
+  check(2, drad, host, false, true);
+  check(3, drad, host, true, true);
+  // the bound's edges: lists exactly as long as the bound fit; one entry longer, the fill
+  {
+    const std::uint32_t longest = dev.longest();
+    for (const std::uint32_t cap : {longest, longest - 1}) {
+      dev.set_next_bound(cap);
+      dev.set_sort_always(false);
+      dev.build(dxp, drad.data(), n, box);
+      EXPECT_EQ(static_cast<int>(dev.passes()), static_cast<int>(cap == longest ? Passes::one : Passes::one_then_fill))
+          << D << "D, bound " << cap << " for a longest list of " << longest;
+      std::vector<std::uint64_t> off(n + 1);
+      std::vector<LocalIndex> idx(dev.total());
+      device::to_host(off.data(), dev.offsets(), off.size() * sizeof(std::uint64_t));
+      device::to_host(idx.data(), dev.indices(), idx.size() * sizeof(LocalIndex));
+      EXPECT_TRUE(std::equal(off.begin(), off.end(), host.offsets())) << D << "D, bound " << cap;
+      EXPECT_TRUE(std::equal(idx.begin(), idx.end(), host.indices())) << D << "D, bound " << cap;
+    }
   }
+  if (grow) {
+    std::vector<Real> rad2(rad);
+    for (auto& r : rad2) r *= Real(1.25);
+    NeighbourList<D> host2;
+    host2.build(ExecutionSpace::serial(), xp, rad2.data(), n, box);
+    EXPECT_GT(host2.total(), host.total() * 3 / 2);  // ~1.25^D: beyond the bound's 1/8 margin
+    const device::Array<Real> drad2(rad2);
+    check(4, drad2, host2, false, false);
+    check(5, drad2, host2, false, true);
+  }
+  dev.set_count_always(true);
+  dev.build(dxp, drad.data(), n, box);
+  EXPECT_EQ(static_cast<int>(dev.passes()), static_cast<int>(Passes::count_then_fill)) << "set_count_always";
+  EXPECT_EQ(dev.total(), host.total());
+  return seen;
 }
 
 TEST(DeviceNeighbours, SameListAsTheHost) {
   MOTE_REQUIRE_DEVICE();
-  same_list<3>(16, true, 0.1, 1, false, 0);
-  same_list<3>(14, true, 0.6, 2);
+  // radii within 10 %: the second build takes one pass, and 1.25x longer radii overflow its bound
+  const PassesSeen narrow = same_list<3>(16, true, 0.1, 1, false, 0, true);
+  EXPECT_EQ(narrow.one, 3);
+  EXPECT_EQ(narrow.one_then_fill, 1);
+  same_list<3>(14, true, 0.6, 2, false, -1, true);
   same_list<3>(12, false, 0.4, 3);
   same_list<2>(40, true, 0.5, 4);
   same_list<1>(300, false, 0.5, 5);
@@ -413,7 +490,7 @@ TEST(DeviceNeighbours, MortonOrderedListsComeOutOfTheFillSorted) {
   MOTE_REQUIRE_DEVICE();
   same_list<3>(16, true, 0.1, 1, true, 1);
   same_list<3>(12, false, 0.2, 3, true, 1);
-  same_list<2>(40, true, 0.2, 4, true, 1);
+  EXPECT_EQ(same_list<2>(40, true, 0.2, 4, true, 1, true).one_then_fill, 1);
   same_list<3>(14, true, 0.6, 2, true);  // radii over 0.4-1.6x: smaller cells, more candidates
 }
 

@@ -9,10 +9,12 @@ namespace mote::device {
 MOTE_LIST_PASS(list_passes::Zero)
 MOTE_LIST_PASS(list_passes::Negate)
 MOTE_LIST_PASS(list_passes::CellRadius)
+MOTE_LIST_PASS(list_passes::Compact)
 #define MOTE_LIST_PASSES_D(D)                \
   MOTE_LIST_PASS(list_passes::Bin<D>)        \
   MOTE_LIST_PASS(list_passes::Count<D>)      \
-  MOTE_LIST_PASS(list_passes::Fill<D>)
+  MOTE_LIST_PASS(list_passes::Fill<D>)        \
+  MOTE_LIST_PASS(list_passes::FillPadded<D>)
 MOTE_LIST_PASSES_D(1)
 MOTE_LIST_PASSES_D(2)
 MOTE_LIST_PASSES_D(3)

@@ -31,13 +31,13 @@ __device__ double join(double a, double b) {
   if (op == Op::Min) return b < a ? b : a;
   return a + b;
 }
-template <Op op>
-__global__ void reduce_stage(const double* v, std::size_t n, double* out) {
+template <Op op, class T>
+__global__ void reduce_stage(const T* v, std::size_t n, double* out) {
   __shared__ double s[nthreads];
   double acc = op == Op::Max ? -1.0 / 0.0 : (op == Op::Min ? 1.0 / 0.0 : 0.0);
   for (std::size_t i = blockIdx.x * static_cast<std::size_t>(nthreads) + threadIdx.x; i < n;
        i += static_cast<std::size_t>(gridDim.x) * nthreads)
-    acc = join<op>(acc, v[i]);
+    acc = join<op>(acc, static_cast<double>(v[i]));
   s[threadIdx.x] = acc;
   __syncthreads();
   for (unsigned w = nthreads / 2; w > 0; w /= 2) {
@@ -46,11 +46,11 @@ __global__ void reduce_stage(const double* v, std::size_t n, double* out) {
   }
   if (threadIdx.x == 0) out[blockIdx.x] = s[0];
 }
-template <Op op>
-double reduce(const double* v, std::size_t n) {
+template <Op op, class T>
+double reduce(const T* v, std::size_t n) {
   Array<double> part(nblocks), total(1);
-  reduce_stage<op><<<nblocks, nthreads>>>(v, n, part.data());
-  reduce_stage<op><<<1, nthreads>>>(part.data(), nblocks, total.data());
+  reduce_stage<op, T><<<nblocks, nthreads>>>(v, n, part.data());
+  reduce_stage<op, double><<<1, nthreads>>>(part.data(), nblocks, total.data());
   detail::check_launch("reduce");
   double r = 0;
   total.download(&r, 1);
@@ -107,5 +107,8 @@ void sort_segments(const std::uint32_t* in, std::uint32_t* out, std::size_t nseg
 double reduce_sum(const double* v, std::size_t n) { return reduce<Op::Sum>(v, n); }
 double reduce_max(const double* v, std::size_t n) { return reduce<Op::Max>(v, n); }
 double reduce_min(const double* v, std::size_t n) { return reduce<Op::Min>(v, n); }
+std::uint32_t reduce_max(const std::uint32_t* v, std::size_t n) {
+  return n ? static_cast<std::uint32_t>(reduce<Op::Max>(v, n)) : 0;  // counts are exact in a double
+}
 
 }  // namespace mote::device

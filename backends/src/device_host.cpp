@@ -69,6 +69,11 @@ double reduce_max(const double* v, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) s = v[i] > s ? v[i] : s;
   return s;
 }
+std::uint32_t reduce_max(const std::uint32_t* v, std::size_t n) {
+  std::uint32_t s = 0;
+  for (std::size_t i = 0; i < n; ++i) s = v[i] > s ? v[i] : s;
+  return s;
+}
 double reduce_min(const double* v, std::size_t n) {
   double s = 1.0 / 0.0;
   for (std::size_t i = 0; i < n; ++i) s = v[i] < s ? v[i] : s;

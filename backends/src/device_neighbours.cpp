@@ -68,28 +68,57 @@ void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_
     parallel_for(nc, list_passes::CellRadius{start.data(), parts.data(), rad, rc.data()});
   }
 
-  // 3. count, scan, fill
+  // 3. the lists: with a bound on their lengths from the last build, filled in one pass into a
+  // padded array and compacted; otherwise (the first build, a bound the padding would make costly,
+  // or a list longer than the bound) counted, scanned and filled
   list_passes::Pairs<D> pa{geo, {}, rad, rc.data(), start.data(), parts.data()};
   for (int d = 0; d < D; ++d) pa.x[d] = x[d];
   off_ = Array<std::uint64_t>(n + 1);
-  {
-    Array<std::uint32_t> per(n);
-    {
-      ScopedTimer t(prof, "neigh::count");
-      parallel_for(n, list_passes::Count<D>{pa, per.data()});
-    }
+  Array<std::uint32_t> per(n);
+  Array<Real> unsorted(n);
+  Array<LocalIndex> raw;
+  const std::uint64_t cap = next_bound_ ? next_bound_ : longest_ ? longest_ + longest_ / 8 + 4 : 0;
+  const bool one_pass =
+      next_bound_ || (!count_always_ && cap > 0 && cap <= 0xffffffffu && n * cap <= 2 * last_total_ + 8 * n);
+  next_bound_ = 0;
+  bool filled = false;
+  auto scan = [&] {
     ScopedTimer t(prof, "neigh::scan");
     exclusive_scan(per.data(), off_.data(), n);
     std::uint64_t total = 0;
     to_host(&total, off_.data() + n, sizeof(total));
     total_ = static_cast<std::size_t>(total);
+    longest_ = reduce_max(per.data(), n);
+  };
+  if (one_pass) {
+    Array<LocalIndex> pad(n * cap);
+    {
+      ScopedTimer t(prof, "neigh::fill");
+      const auto c32 = static_cast<std::uint32_t>(cap);
+      parallel_for(n, list_passes::FillPadded<D>{pa, c32, pad.data(), per.data(), unsorted.data()});
+    }
+    scan();
+    if (longest_ <= cap) {
+      ScopedTimer t(prof, "neigh::compact");
+      raw = Array<LocalIndex>(total_);
+      parallel_for(n, list_passes::Compact{pad.data(), static_cast<std::uint32_t>(cap), off_.data(), raw.data()});
+      filled = true;
+    }
+  } else {
+    ScopedTimer t(prof, "neigh::count");
+    parallel_for(n, list_passes::Count<D>{pa, per.data()});
   }
-  Array<LocalIndex> raw(total_);
+  if (!filled) {
+    if (!one_pass) scan();
+    ScopedTimer t(prof, "neigh::fill");
+    raw = Array<LocalIndex>(total_);
+    parallel_for(n, list_passes::Fill<D>{pa, off_.data(), raw.data(), unsorted.data()});
+  }
+  passes_ = !one_pass ? Passes::count_then_fill : filled ? Passes::one : Passes::one_then_fill;
+  last_total_ = total_;
   bool sorted = false;
   {
     ScopedTimer t(prof, "neigh::fill");
-    Array<Real> unsorted(n);
-    parallel_for(n, list_passes::Fill<D>{pa, off_.data(), raw.data(), unsorted.data()});
     sorted = !sort_always_ && reduce_max(unsorted.data(), n) <= 0;
   }
 

@@ -27,6 +27,7 @@ void exclusive_scan(const std::uint32_t*, std::uint64_t*, std::size_t) { none("s
 double reduce_sum(const double*, std::size_t) { none("reduce"); }
 double reduce_max(const double*, std::size_t) { none("reduce"); }
 double reduce_min(const double*, std::size_t) { none("reduce"); }
+std::uint32_t reduce_max(const std::uint32_t*, std::size_t) { none("reduce"); }
 
 template <int D>
 CellGrid<D> NeighbourList<D>::make_grid(const Real* const*, const Real*, std::size_t, const Box<D>&) {

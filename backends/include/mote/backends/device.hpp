@@ -72,5 +72,7 @@ void sort_segments(const std::uint32_t* in, std::uint32_t* out, std::size_t nseg
 double reduce_sum(const double* v, std::size_t n);
 double reduce_max(const double* v, std::size_t n);
 double reduce_min(const double* v, std::size_t n);
+// the largest of n counts (0 where n is 0)
+std::uint32_t reduce_max(const std::uint32_t* v, std::size_t n);
 
 }  // namespace mote::device

@@ -276,4 +276,45 @@ struct Fill {
   }
 };
 
+// The count and the fill in one pass, for a build that knows a bound on the lists' lengths (the
+// last build's longest, with a margin): i's list into row i of a padded array of cap entries a
+// row, its whole length into count[i] even beyond cap (the build then falls back to Fill), and
+// unsorted[i] as Fill's where it fitted.
+template <int D>
+struct FillPadded {
+  Pairs<D> p;
+  std::uint32_t cap;
+  LocalIndex* pad;
+  std::uint32_t* count;
+  Real* unsorted;
+  MOTE_INLINE void operator()(std::size_t i) const {
+    LocalIndex* row = pad + i * cap;
+    std::uint32_t w = 0, prev = 0;
+    bool down = false;
+    p.template scan<true>(i, [&](std::uint32_t j) {
+      if (w < cap) {
+        down = down || (w > 0 && j < prev);
+        prev = j;
+        row[w] = j;
+      }
+      ++w;
+    });
+    count[i] = w;
+    unsorted[i] = down ? Real(1) : Real(0);
+  }
+};
+
+// Row i of the padded array to its place in the CSR list.
+struct Compact {
+  const LocalIndex* pad;
+  std::uint32_t cap;
+  const std::uint64_t* off;
+  LocalIndex* idx;
+  MOTE_INLINE void operator()(std::size_t i) const {
+    const LocalIndex* row = pad + i * cap;
+    const std::uint64_t n = off[i + 1] - off[i];
+    for (std::uint64_t k = 0; k < n; ++k) idx[off[i] + k] = row[k];
+  }
+};
+
 }  // namespace mote::device::list_passes

@@ -3,7 +3,10 @@
 // positions and radii in device memory. Steps: the cell grid from device reductions and the
 // host's rule (NeighbourList::grid_for); particles binned by a stable radix sort of their cell
 // index; the largest radius of each cell; a count pass, an exclusive scan and a fill pass, one
-// thread per particle over the cells within the largest radius; each list sorted by index. The
+// thread per particle over the cells within the largest radius — or, from the second build on,
+// where the last build's longest list bounds this one's (with a margin) and the padding costs at
+// most about the list's own size, one pass that counts and fills a padded array, the scan, and a
+// compaction (a list beyond the bound falls back to the fill); each list sorted by index. The
 // fill visits a particle's candidate cells in the order of their first particles, so where the
 // particles are ordered by cell on this grid (the solver's Morton order at every rebuild) the
 // lists come out sorted and no sort runs; otherwise (or with set_sort_always) a segmented sort.
@@ -29,13 +32,24 @@ class NeighbourList {
   // reductions); also the grid of the Morton ordering of a rebuild (device_fields.hpp).
   static CellGrid<D> make_grid(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box);
   // x[d], rad: device pointers to n values. With a profiler, the build's parts are timed under
-  // neigh::grid, neigh::bin, neigh::count, neigh::scan, neigh::fill and neigh::sort_lists (where a
-  // sort runs; every part ends in a synchronisation, so the host's clock times the device's work).
+  // neigh::grid, neigh::bin, neigh::count (where a count pass runs), neigh::scan, neigh::fill,
+  // neigh::compact (after the one pass) and neigh::sort_lists (where a sort runs; every part ends
+  // in a synchronisation, so the host's clock times the device's work).
   void build(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box, Profiler* prof = nullptr);
   // Sort the lists after the fill even where it wrote them in order (the benchmark's comparison).
   void set_sort_always(bool on) { sort_always_ = on; }
   // The last build's lists came out of the fill in index order, so no sort ran.
   bool sorted_in_fill() const { return sorted_in_fill_; }
+  // Count before the fill even where the last build bounds the lists (the benchmark's comparison).
+  void set_count_always(bool on) { count_always_ = on; }
+  // How the last build wrote its lists: a count pass and the fill; one pass into the padded array
+  // and the compaction; or one pass that found a list beyond its bound, then the fill.
+  enum class Passes { count_then_fill, one, one_then_fill };
+  Passes passes() const { return passes_; }
+  // The longest list of the last build (the next build's bound comes from it).
+  std::uint32_t longest() const { return longest_; }
+  // The next build alone takes one pass with this bound, whatever the rule says (the tests' edges).
+  void set_next_bound(std::uint32_t cap) { next_bound_ = cap; }
   std::size_t size() const { return n_; }
   std::size_t total() const { return total_; }
   const std::uint64_t* offsets() const { return off_.data(); }  // device, n + 1
@@ -49,7 +63,10 @@ class NeighbourList {
  private:
   CellGrid<D> grid_;
   std::size_t n_ = 0, total_ = 0;
-  bool sort_always_ = false, sorted_in_fill_ = false;
+  bool sort_always_ = false, sorted_in_fill_ = false, count_always_ = false;
+  Passes passes_ = Passes::count_then_fill;
+  std::uint32_t longest_ = 0, next_bound_ = 0;
+  std::size_t last_total_ = 0;
   Array<std::uint64_t> off_;
   Array<LocalIndex> idx_;
   Array<std::uint64_t> start_;
