@@ -35,6 +35,9 @@ template <int D>
 void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box, Profiler* prof) {
   static_assert(sizeof(Real) == sizeof(double), "the device list is written for double precision");
   n_ = n;
+  // the last build's lists go first: the new ones are built beside the padded rows, not beside them
+  idx_ = Array<LocalIndex>();
+  off_ = Array<std::uint64_t>();
   // 1. the grid (make_grid) and the span of every particle's search
   list_passes::Geometry<D> geo;
   {
