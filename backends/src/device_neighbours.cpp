@@ -95,16 +95,16 @@ void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_
   };
   if (one_pass) {
     Array<LocalIndex> pad(n * cap);
+    const auto c32 = static_cast<std::uint32_t>(cap);
     {
       ScopedTimer t(prof, "neigh::fill");
-      const auto c32 = static_cast<std::uint32_t>(cap);
       parallel_for(n, list_passes::FillPadded<D>{pa, c32, pad.data(), per.data(), unsorted.data()});
     }
     scan();
     if (longest_ <= cap) {
       ScopedTimer t(prof, "neigh::compact");
       raw = Array<LocalIndex>(total_);
-      parallel_for(n, list_passes::Compact{pad.data(), static_cast<std::uint32_t>(cap), off_.data(), raw.data()});
+      parallel_for(n * cap, list_passes::Compact{pad.data(), c32, off_.data(), raw.data()});
       filled = true;
     }
   } else {

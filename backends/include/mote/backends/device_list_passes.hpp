@@ -304,16 +304,17 @@ struct FillPadded {
   }
 };
 
-// Row i of the padded array to its place in the CSR list.
+// Entry t of the padded array (row t / cap, place t % cap) to its place in the CSR list, where the
+// row's list reaches it: one index per padded entry, so neighbouring threads read and write
+// neighbouring words (a GPU's loads and stores of a warp coalesce).
 struct Compact {
   const LocalIndex* pad;
   std::uint32_t cap;
   const std::uint64_t* off;
   LocalIndex* idx;
-  MOTE_INLINE void operator()(std::size_t i) const {
-    const LocalIndex* row = pad + i * cap;
-    const std::uint64_t n = off[i + 1] - off[i];
-    for (std::uint64_t k = 0; k < n; ++k) idx[off[i] + k] = row[k];
+  MOTE_INLINE void operator()(std::size_t t) const {
+    const std::size_t i = t / cap, k = t - i * cap;
+    if (k < off[i + 1] - off[i]) idx[off[i] + k] = pad[t];
   }
 };
 
