@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <numeric>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "device_harness.hpp"
@@ -402,6 +403,18 @@ PassesSeen same_list(int np, bool periodic, double spread, std::uint64_t seed, b
     const std::uint64_t l = dev.longest(), cap = l + l / 8 + 4;
     return l > 0 && n * cap <= 2 * dev.total() + 8 * n;
   };
+  // the device list's offsets and entries against ref's; returns its longest list
+  auto expect_same = [&](const NeighbourList<D>& ref, const std::string& what) {
+    std::vector<std::uint64_t> off(n + 1);
+    std::vector<LocalIndex> idx(dev.total());
+    device::to_host(off.data(), dev.offsets(), off.size() * sizeof(std::uint64_t));
+    device::to_host(idx.data(), dev.indices(), idx.size() * sizeof(LocalIndex));
+    EXPECT_TRUE(std::equal(off.begin(), off.end(), ref.offsets())) << D << "D, " << what;
+    EXPECT_TRUE(std::equal(idx.begin(), idx.end(), ref.indices())) << D << "D, " << what;
+    std::uint32_t longest = 0;
+    for (std::size_t i = 0; i < n; ++i) longest = std::max(longest, static_cast<std::uint32_t>(off[i + 1] - off[i]));
+    return longest;
+  };
   // build k: the device list for radii r, against the host's list for them; fits: a list as long
   // as the last build's longest, with its margin, holds every one of this build's
   auto check = [&](int k, const device::Array<Real>& r, const NeighbourList<D>& ref, bool sort_always, bool fits) {
@@ -412,15 +425,7 @@ PassesSeen same_list(int np, bool periodic, double spread, std::uint64_t seed, b
     const Passes got = dev.passes();
     (got == Passes::count_then_fill ? seen.count_then_fill : got == Passes::one ? seen.one : seen.one_then_fill)++;
     ASSERT_EQ(dev.total(), ref.total()) << D << "D, periodic " << periodic << ", build " << k;
-    std::vector<std::uint64_t> off(n + 1);
-    std::vector<LocalIndex> idx(dev.total());
-    device::to_host(off.data(), dev.offsets(), off.size() * sizeof(std::uint64_t));
-    device::to_host(idx.data(), dev.indices(), idx.size() * sizeof(LocalIndex));
-    EXPECT_TRUE(std::equal(off.begin(), off.end(), ref.offsets())) << D << "D, build " << k;
-    EXPECT_TRUE(std::equal(idx.begin(), idx.end(), ref.indices())) << D << "D, build " << k;
-    std::uint32_t longest = 0;
-    for (std::size_t i = 0; i < n; ++i) longest = std::max(longest, static_cast<std::uint32_t>(off[i + 1] - off[i]));
-    EXPECT_EQ(dev.longest(), longest) << D << "D, build " << k;
+    EXPECT_EQ(dev.longest(), expect_same(ref, "build " + std::to_string(k))) << D << "D, build " << k;
     if (sort_always) {
       EXPECT_FALSE(dev.sorted_in_fill());
     } else if (expect_in_fill >= 0 && &r == &drad) {  // the Morton order is on the grid for rad
@@ -446,12 +451,8 @@ PassesSeen same_list(int np, bool periodic, double spread, std::uint64_t seed, b
       dev.build(dxp, drad.data(), n, box);
       EXPECT_EQ(static_cast<int>(dev.passes()), static_cast<int>(cap == longest ? Passes::one : Passes::one_then_fill))
           << D << "D, bound " << cap << " for a longest list of " << longest;
-      std::vector<std::uint64_t> off(n + 1);
-      std::vector<LocalIndex> idx(dev.total());
-      device::to_host(off.data(), dev.offsets(), off.size() * sizeof(std::uint64_t));
-      device::to_host(idx.data(), dev.indices(), idx.size() * sizeof(LocalIndex));
-      EXPECT_TRUE(std::equal(off.begin(), off.end(), host.offsets())) << D << "D, bound " << cap;
-      EXPECT_TRUE(std::equal(idx.begin(), idx.end(), host.indices())) << D << "D, bound " << cap;
+      EXPECT_EQ(dev.total(), host.total()) << D << "D, bound " << cap;
+      if (dev.total() == host.total()) expect_same(host, "bound " + std::to_string(cap));
     }
   }
   if (grow) {
