@@ -7,7 +7,6 @@ namespace mote::device {
 
 #define MOTE_LIST_PASS(...) template void parallel_for<__VA_ARGS__>(std::size_t, const __VA_ARGS__&);
 MOTE_LIST_PASS(list_passes::Zero)
-MOTE_LIST_PASS(list_passes::Negate)
 MOTE_LIST_PASS(list_passes::CellRadius)
 MOTE_LIST_PASS(list_passes::Compact)
 #define MOTE_LIST_PASSES_D(D)                \

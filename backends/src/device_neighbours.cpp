@@ -13,21 +13,19 @@
 namespace mote::device {
 
 template <int D>
-CellGrid<D> NeighbourList<D>::make_grid(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box) {
+CellGrid<D> NeighbourList<D>::make_grid(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box,
+                                        Real* rmax_out) {
   // device reductions (max and min are exact in any order), then the rule shared with the host
-  Array<Real> tmp(n);
-  const Real rmax = reduce_max(rad, n);
-  parallel_for(n, list_passes::Negate{rad, tmp.data()});
-  const Real rmin = -reduce_max(tmp.data(), n);
+  const Real rmax = reduce_max(rad, n), rmin = reduce_min(rad, n);
   Real lo[D], hi[D];
   for (int d = 0; d < D; ++d) {
     lo[d] = box.lo[d];
     hi[d] = box.hi[d];
     if (box.periodic[d]) continue;
     hi[d] = reduce_max(x[d], n);
-    parallel_for(n, list_passes::Negate{x[d], tmp.data()});
-    lo[d] = -reduce_max(tmp.data(), n);
+    lo[d] = reduce_min(x[d], n);
   }
+  if (rmax_out) *rmax_out = rmax;
   return mote::NeighbourList<D>::grid_for(rmax, rmin, lo, hi, n, box);
 }
 
@@ -35,15 +33,15 @@ template <int D>
 void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box, Profiler* prof) {
   static_assert(sizeof(Real) == sizeof(double), "the device list is written for double precision");
   n_ = n;
-  // the last build's lists go first: the new ones are built beside the padded rows, not beside them
+  // the last build's lists are freed first, so the new ones are built beside the padded rows alone
   idx_ = Array<LocalIndex>();
   off_ = Array<std::uint64_t>();
   // 1. the grid (make_grid) and the span of every particle's search
   list_passes::Geometry<D> geo;
   {
     ScopedTimer t(prof, "neigh::grid");
-    grid_ = make_grid(x, rad, n, box);
-    const Real rmax = reduce_max(rad, n);
+    Real rmax = 0;
+    grid_ = make_grid(x, rad, n, box, &rmax);
     geo.g = grid_;
     geo.box = box;
     geo.cells32 = grid_.ncells() <= (std::size_t(1) << 32);
@@ -84,7 +82,7 @@ void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_
   const bool one_pass =
       next_bound_ || (!count_always_ && cap > 0 && cap <= 0xffffffffu && n * cap <= 2 * last_total_ + 8 * n);
   next_bound_ = 0;
-  bool filled = false;
+  passes_ = one_pass ? Passes::one : Passes::count_then_fill;
   auto scan = [&] {
     ScopedTimer t(prof, "neigh::scan");
     exclusive_scan(per.data(), off_.data(), n);
@@ -105,19 +103,21 @@ void NeighbourList<D>::build(const Real* const x[D], const Real* rad, std::size_
       ScopedTimer t(prof, "neigh::compact");
       raw = Array<LocalIndex>(total_);
       parallel_for(n * cap, list_passes::Compact{pad.data(), c32, off_.data(), raw.data()});
-      filled = true;
+    } else {
+      passes_ = Passes::one_then_fill;
     }
   } else {
-    ScopedTimer t(prof, "neigh::count");
-    parallel_for(n, list_passes::Count<D>{pa, per.data()});
+    {
+      ScopedTimer t(prof, "neigh::count");
+      parallel_for(n, list_passes::Count<D>{pa, per.data()});
+    }
+    scan();
   }
-  if (!filled) {
-    if (!one_pass) scan();
+  if (passes_ != Passes::one) {
     ScopedTimer t(prof, "neigh::fill");
     raw = Array<LocalIndex>(total_);
     parallel_for(n, list_passes::Fill<D>{pa, off_.data(), raw.data(), unsorted.data()});
   }
-  passes_ = !one_pass ? Passes::count_then_fill : filled ? Passes::one : Passes::one_then_fill;
   last_total_ = total_;
   bool sorted = false;
   {

@@ -30,7 +30,7 @@ double reduce_min(const double*, std::size_t) { none("reduce"); }
 std::uint32_t reduce_max(const std::uint32_t*, std::size_t) { none("reduce"); }
 
 template <int D>
-CellGrid<D> NeighbourList<D>::make_grid(const Real* const*, const Real*, std::size_t, const Box<D>&) {
+CellGrid<D> NeighbourList<D>::make_grid(const Real* const*, const Real*, std::size_t, const Box<D>&, Real*) {
   none("neighbour grid");
 }
 template <int D>

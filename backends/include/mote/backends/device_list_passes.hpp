@@ -53,12 +53,6 @@ struct Zero {
   MOTE_INLINE void operator()(std::size_t i) const { out[i] = 0; }
 };
 
-struct Negate {
-  const Real* in;
-  Real* out;
-  MOTE_INLINE void operator()(std::size_t i) const { out[i] = -in[i]; }
-};
-
 // Particle i's cell: its linear index as key (x fastest), i as value, and the cell's count.
 template <int D>
 struct Bin {
@@ -255,25 +249,34 @@ struct Count {
   }
 };
 
-// Writes i's list at off[i] and flags it (unsorted[i] = 1) where it came out of index order.
+// i's list into row, its first cap entries (all of them where cap is at least its length), and
+// the list's whole length returned; unsorted set where the entries written came out of index order.
+template <int D>
+MOTE_INLINE std::uint32_t write_list(const Pairs<D>& p, std::size_t i, LocalIndex* row, std::uint32_t cap,
+                                     Real& unsorted) {
+  std::uint32_t w = 0, prev = 0;
+  bool down = false;
+  p.template scan<true>(i, [&](std::uint32_t j) {
+    if (w < cap) {
+      down = down || (w > 0 && j < prev);
+      prev = j;
+      row[w] = j;
+    }
+    ++w;
+  });
+  unsorted = down ? Real(1) : Real(0);
+  return w;
+}
+
+// Writes i's list at off[i] (the count pass sized it) and flags it (unsorted[i] = 1) where it came
+// out of index order.
 template <int D>
 struct Fill {
   Pairs<D> p;
   const std::uint64_t* off;
   LocalIndex* idx;
   Real* unsorted;
-  MOTE_INLINE void operator()(std::size_t i) const {
-    const std::uint64_t w0 = off[i];
-    std::uint64_t w = w0;
-    std::uint32_t prev = 0;
-    bool down = false;
-    p.template scan<true>(i, [&](std::uint32_t j) {
-      down = down || (w > w0 && j < prev);
-      prev = j;
-      idx[w++] = j;
-    });
-    unsorted[i] = down ? Real(1) : Real(0);
-  }
+  MOTE_INLINE void operator()(std::size_t i) const { write_list(p, i, idx + off[i], 0xffffffffu, unsorted[i]); }
 };
 
 // The count and the fill in one pass, for a build that knows a bound on the lists' lengths (the
@@ -287,21 +290,7 @@ struct FillPadded {
   LocalIndex* pad;
   std::uint32_t* count;
   Real* unsorted;
-  MOTE_INLINE void operator()(std::size_t i) const {
-    LocalIndex* row = pad + i * cap;
-    std::uint32_t w = 0, prev = 0;
-    bool down = false;
-    p.template scan<true>(i, [&](std::uint32_t j) {
-      if (w < cap) {
-        down = down || (w > 0 && j < prev);
-        prev = j;
-        row[w] = j;
-      }
-      ++w;
-    });
-    count[i] = w;
-    unsorted[i] = down ? Real(1) : Real(0);
-  }
+  MOTE_INLINE void operator()(std::size_t i) const { count[i] = write_list(p, i, pad + i * cap, cap, unsorted[i]); }
 };
 
 // Entry t of the padded array (row t / cap, place t % cap) to its place in the CSR list, where the

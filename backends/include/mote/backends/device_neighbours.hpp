@@ -29,8 +29,10 @@ template <int D>
 class NeighbourList {
  public:
   // The cell grid the build uses (the host's rule, NeighbourList::grid_for, on device
-  // reductions); also the grid of the Morton ordering of a rebuild (device_fields.hpp).
-  static CellGrid<D> make_grid(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box);
+  // reductions); also the grid of the Morton ordering of a rebuild (device_fields.hpp). With
+  // rmax_out, also the largest radius it was made for.
+  static CellGrid<D> make_grid(const Real* const x[D], const Real* rad, std::size_t n, const Box<D>& box,
+                               Real* rmax_out = nullptr);
   // x[d], rad: device pointers to n values. With a profiler, the build's parts are timed under
   // neigh::grid, neigh::bin, neigh::count (where a count pass runs), neigh::scan, neigh::fill,
   // neigh::compact (after the one pass) and neigh::sort_lists (where a sort runs; every part ends
