@@ -297,6 +297,9 @@ struct Result {
   bool device_pooled = false, device_sync = true;
   double device_allocations_per_step = 0, device_allocations_rebuild = 0;  // device arrays allocated
   double device_to_host_bytes_per_step = 0;  // copied back in the natural steps
+  // loops and reductions launched (device::launches), in the natural steps and in a rebuilding one
+  double device_loops_per_step = 0, device_reductions_per_step = 0;
+  double device_loops_rebuild = 0, device_reductions_rebuild = 0;
   std::map<std::string, double> phase_seconds_per_step;  // profiler labels, natural steps
   std::map<std::string, double> build_phase_seconds;     // neigh::* labels of one rebuild
 };
@@ -420,6 +423,7 @@ Result run_config(const Config& c, const Options& o) {
       prof.clear();
       if (on_device) device::reset_memory_peak();
       const std::size_t allocs0 = device::memory_use().allocations, down0 = device::transfers().to_host_bytes;
+      const device::Launches l0 = device::launches();
       const long long rb0 = s->nrebuilds();
       const auto t0 = std::chrono::steady_clock::now();
       for (int k = 0; k < o.steps; ++k) {
@@ -442,11 +446,15 @@ Result run_config(const Config& c, const Options& o) {
         r.device_peak_steps_bytes = std::max(r.device_peak_steps_bytes, device::memory_use().peak_bytes);
         r.device_allocations_per_step += double(device::memory_use().allocations - allocs0) / (double(o.steps) * o.repeats);
         r.device_to_host_bytes_per_step += double(device::transfers().to_host_bytes - down0) / (double(o.steps) * o.repeats);
+        const device::Launches l = device::launches();
+        r.device_loops_per_step += double(l.loops - l0.loops) / (double(o.steps) * o.repeats);
+        r.device_reductions_per_step += double(l.reductions - l0.reductions) / (double(o.steps) * o.repeats);
       }
       prof.clear();
       if (on_device) device::reset_memory_peak();
       const long long rb1 = s->nrebuilds();
       const std::size_t allocs1 = device::memory_use().allocations;
+      const device::Launches l1 = device::launches();
       s->force_rebuild();
       const auto t1 = std::chrono::steady_clock::now();
       s->step();
@@ -454,6 +462,9 @@ Result run_config(const Config& c, const Options& o) {
       if (on_device) {
         r.device_peak_rebuild_bytes = std::max(r.device_peak_rebuild_bytes, device::memory_use().peak_bytes);
         r.device_allocations_rebuild += double(device::memory_use().allocations - allocs1) / o.repeats;
+        const device::Launches l = device::launches();
+        r.device_loops_rebuild += double(l.loops - l1.loops) / o.repeats;
+        r.device_reductions_rebuild += double(l.reductions - l1.reductions) / o.repeats;
       }
       const long long nb = std::max(1LL, s->nrebuilds() - rb1);
       const double tb = sum_labels(prof, is_build_label) / double(nb);
@@ -577,7 +588,11 @@ void write_json(std::ostream& os, const Options& o, const std::vector<Result>& r
          << num(double(std::max(r.device_peak_steps_bytes, r.device_peak_rebuild_bytes)) / double(r.n))
          << ", \"device_allocations_per_step\": " << num(r.device_allocations_per_step)
          << ", \"device_allocations_rebuild_step\": " << num(r.device_allocations_rebuild)
-         << ", \"device_to_host_bytes_per_step\": " << num(r.device_to_host_bytes_per_step);
+         << ", \"device_to_host_bytes_per_step\": " << num(r.device_to_host_bytes_per_step)
+         << ", \"device_loops_per_step\": " << num(r.device_loops_per_step)
+         << ", \"device_reductions_per_step\": " << num(r.device_reductions_per_step)
+         << ", \"device_loops_rebuild_step\": " << num(r.device_loops_rebuild)
+         << ", \"device_reductions_rebuild_step\": " << num(r.device_reductions_rebuild);
     os
        << ",\n     \"phase_seconds_per_step\": {";
     bool first = true;
@@ -712,7 +727,10 @@ int main(int argc, char** argv) {
                 << std::llround(r.device_peak_steps_bytes / N) << " B/particle, in a rebuilding step "
                 << std::llround(r.device_peak_rebuild_bytes / N) << " B/particle; arrays allocated "
                 << num(r.device_allocations_per_step) << " a step, " << num(r.device_allocations_rebuild)
-                << " in a rebuilding step; " << num(r.device_to_host_bytes_per_step) << " bytes back to the host a step\n";
+                << " in a rebuilding step; " << num(r.device_to_host_bytes_per_step) << " bytes back to the host a step\n"
+                << "  device launches: " << num(r.device_loops_per_step) << " loops and "
+                << num(r.device_reductions_per_step) << " reductions a step, " << num(r.device_loops_rebuild)
+                << " and " << num(r.device_reductions_rebuild) << " in a rebuilding step\n";
     }
   }
   std::cout << "columns: rb natural rebuilds in the timed steps; build% list build / a rebuilding step;\n"

@@ -48,6 +48,7 @@ __global__ void reduce_stage(const T* v, std::size_t n, double* out) {
 }
 template <Op op, class T>
 double reduce(const T* v, std::size_t n) {
+  detail::note_reduction();
   Array<double> part(nblocks), total(1);
   reduce_stage<op, T><<<nblocks, nthreads>>>(v, n, part.data());
   reduce_stage<op, double><<<1, nthreads>>>(part.data(), nblocks, total.data());

@@ -70,21 +70,25 @@ void sort_segments(const std::uint32_t* in, std::uint32_t* out, std::size_t nseg
   for (std::size_t s = 0; s < nseg; ++s) std::sort(out + off[s], out + off[s + 1]);
 }
 double reduce_sum(const double* v, std::size_t n) {
+  detail::note_reduction();
   double s = 0;
   for (std::size_t i = 0; i < n; ++i) s += v[i];
   return s;
 }
 double reduce_max(const double* v, std::size_t n) {
+  detail::note_reduction();
   double s = -1.0 / 0.0;
   for (std::size_t i = 0; i < n; ++i) s = v[i] > s ? v[i] : s;
   return s;
 }
 std::uint32_t reduce_max(const std::uint32_t* v, std::size_t n) {
+  if (n) detail::note_reduction();  // as the device's, which launches nothing for no counts
   std::uint32_t s = 0;
   for (std::size_t i = 0; i < n; ++i) s = v[i] > s ? v[i] : s;
   return s;
 }
 double reduce_min(const double* v, std::size_t n) {
+  detail::note_reduction();
   double s = 1.0 / 0.0;
   for (std::size_t i = 0; i < n; ++i) s = v[i] < s ? v[i] : s;
   return s;

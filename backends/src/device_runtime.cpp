@@ -1,8 +1,8 @@
 // The host side of the device runtime shared by the GPU builds and the emulation: the count of
 // device memory that Mote's arrays hold (device.hpp, memory_use), kept by the backends' allocate
-// and release, the bytes copied each way, and the runtime's switches from the environment. The count is one process's
-// allocations on its device, as the device's memory is; a domain decomposition over MPI gives each
-// rank its own process and so its own count.
+// and release, the bytes copied each way, the loops and reductions launched, and the runtime's
+// switches from the environment. The counts are one process's work on its device, as the device's
+// memory is; a domain decomposition over MPI gives each rank its own process and so its own count.
 #include <atomic>
 #include <cstdlib>
 #include <stdexcept>
@@ -13,7 +13,7 @@
 namespace mote::device {
 
 namespace {
-std::atomic<std::size_t> held{0}, most{0}, made{0}, up{0}, down{0};
+std::atomic<std::size_t> held{0}, most{0}, made{0}, up{0}, down{0}, loops{0}, reductions{0};
 }  // namespace
 
 namespace detail {
@@ -26,6 +26,8 @@ void note_allocated(std::size_t bytes) {
 }
 void note_released(std::size_t bytes) { held.fetch_sub(bytes); }
 void note_copied(std::size_t bytes, bool to_host) { (to_host ? down : up).fetch_add(bytes); }
+void note_loop() { loops.fetch_add(1, std::memory_order_relaxed); }
+void note_reduction() { reductions.fetch_add(1, std::memory_order_relaxed); }
 
 bool env_switch(const char* key, bool unset) {
   const char* v = std::getenv(key);
@@ -39,5 +41,6 @@ bool env_switch(const char* key, bool unset) {
 MemoryUse memory_use() { return {held.load(), most.load(), made.load()}; }
 void reset_memory_peak() { most.store(held.load()); }
 Transfers transfers() { return {up.load(), down.load()}; }
+Launches launches() { return {loops.load(), reductions.load()}; }
 
 }  // namespace mote::device

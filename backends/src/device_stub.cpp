@@ -24,6 +24,7 @@ bool sync_each_launch() { return false; }
 MemoryUse memory_use() { return {}; }
 void reset_memory_peak() {}
 Transfers transfers() { return {}; }
+Launches launches() { return {}; }
 void to_device(void*, const void*, std::size_t) { none("copy to device"); }
 void to_host(void*, const void*, std::size_t) { none("copy to host"); }
 void synchronize() { none("synchronize"); }

@@ -51,11 +51,21 @@ struct Transfers {
   std::size_t to_device_bytes = 0, to_host_bytes = 0;
 };
 Transfers transfers();
+// The device work the host has asked for since the start, in this process: loops (parallel_for,
+// one kernel each) and reductions (reduce_sum, reduce_max, reduce_min: two kernels each, and a
+// wait for their result). A rebuild's library calls (sort, scan, gather) are not in the count.
+// The emulation counts the same calls, so its figures are the device's.
+struct Launches {
+  std::size_t loops = 0, reductions = 0;
+};
+Launches launches();
 namespace detail {
 // the count behind memory_use, kept by each backend's allocate and release
 void note_allocated(std::size_t bytes);
 void note_released(std::size_t bytes);
 void note_copied(std::size_t bytes, bool to_host);  // kept by each backend's to_device and to_host
+void note_loop();                                    // kept by parallel_for
+void note_reduction();                               // kept by the reductions
 // A runtime switch from the environment: unset (or empty) gives the default, "0" and "1" off and
 // on; anything else throws std::invalid_argument naming the variable and what it expects.
 bool env_switch(const char* key, bool unset);

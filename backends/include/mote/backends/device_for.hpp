@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "mote/backends/build_config.hpp"
+#include "mote/backends/device.hpp"
 
 namespace mote::device {
 
@@ -15,6 +16,8 @@ namespace mote::device {
 // The host emulation (backends/src/device_host.cpp): a serial loop.
 template <class F>
 void parallel_for(std::size_t n, const F& f) {
+  if (n == 0) return;
+  detail::note_loop();
   for (std::size_t i = 0; i < n; ++i) f(i);
 }
 #elif MOTE_HAVE_DEVICE

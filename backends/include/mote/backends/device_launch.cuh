@@ -27,6 +27,7 @@ template <class F>
 void parallel_for(std::size_t n, const F& f) {
   if (n == 0) return;
   constexpr unsigned block = 256;
+  detail::note_loop();
   detail::for_each_index<<<static_cast<unsigned>((n + block - 1) / block), block>>>(f, n);
   detail::check_launch("parallel_for");
 }
