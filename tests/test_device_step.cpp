@@ -21,6 +21,7 @@
 #include "device_harness.hpp"
 #include "harness.hpp"
 #include "mote/app/app.hpp"
+#include "mote/app/dust_auto.hpp"
 #include "mote/app/snapshot_io.hpp"
 #include "mote/backends/device.hpp"
 #include "mote/problems/problems.hpp"
@@ -237,6 +238,44 @@ TEST(DeviceStep, StepsOnTheirListAllocateNothingAndTheRunGivesItsMemoryBack) {
     EXPECT_LE(m.peak_bytes, std::max(held, m.bytes) + pad + 12 * n + 8 * (4 * n + 64));
   }
   EXPECT_EQ(device::memory_use().bytes, base);
+}
+
+// A restart on the device: a state written after a CPU step and restored (app::restore_snapshot,
+// as the apps' restart does) into a CPU and a device solver steps the same on both. With the
+// implicit drag, the restore prepares the first kick's operator (the host's force_rebuild: the
+// predictor copy, list, densities and sound speeds); before 2026-12-22 the device skipped that
+// and its first step diverged (the disc's smoothing lengths did not converge).
+void expect_same_restored_steps(const app::AppSpec& spec, const std::vector<std::string>& overrides, int steps,
+                                double tol) {
+  const config::Scene scene = app::resolve_dust_method(spec, config::Scene::load(app::make_schema(spec), "", overrides),
+                                                       ExecutionSpace::serial(), false);
+  auto ref = make_solver(spec.configure(scene), ExecutionSpace::serial());
+  spec.setup(*ref, scene);
+  ref->initialise();
+  ref->step();
+  const io::Snapshot snap = app::make_snapshot(*ref, "");
+  auto cpu = make_solver(spec.configure(scene), ExecutionSpace::serial());
+  auto gpu = make_solver(spec.configure(scene), ExecutionSpace::create(Backend::Cuda, 1));
+  app::restore_snapshot(*cpu, snap, "(in memory)");
+  app::restore_snapshot(*gpu, snap, "(in memory)");
+  for (int k = 0; k < steps; ++k) {
+    cpu->step();
+    gpu->step();
+  }
+  expect_same_run(spec, *cpu, *gpu, steps + 1, tol, "restored");
+}
+
+TEST(DeviceStep, RestoredRunMatchesTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  expect_same_restored_steps(problems::sod_spec(), {"setup.nx=100"}, 3, 1e-12);
+  expect_same_restored_steps(problems::orszagtang_spec(), {"setup.nx=32"}, 2, 1e-12);
+  expect_same_restored_steps(
+      problems::dustywave_spec(),
+      {"dust.method=two_fluid", "dust.K=100", "dust.drag_integration=implicit", "setup.amplitude=0.01"}, 3, 1e-10);
+  expect_same_restored_steps(problems::dustydisc_spec(),
+                             {"setup.n=3000", "setup.r_in=10", "setup.r_out=60", "dust.method=two_fluid",
+                              "setup.grain_size_cm=1", "external.accretion_radius=12", "run.tmax=1e30"},
+                             2, 1e-10);
 }
 
 // A value that goes non-finite on the device stops the run with a NonFiniteError, as on the CPU

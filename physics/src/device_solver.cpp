@@ -168,7 +168,13 @@ class DeviceSolver final : public Solver {
     skin_ = cfg_.hydro.skin;
     fast_checks_ = 0;
     ngas_ = 0;  // until the rebuild orders the phases again
-    if (implicit_drag() && on_device_) {
+    if (!on_device_) {
+      // a restart (app::restore_snapshot) before the first upload: the host state is the one the
+      // device will take, so the host prepares it, with the restored clock (the implicit drag's
+      // predictor copy, list, densities and sound speeds; its check of the restored values)
+      sync_host_clock();
+      host_->force_rebuild();
+    } else if (implicit_drag()) {
       // as the host: the first kick's drag operator needs the list, densities and sound speeds
       copy_predictor(0);
       rebuild();
@@ -227,6 +233,7 @@ class DeviceSolver final : public Solver {
   void upload() {
     const ParticleSet& ps = host_->particles();
     if (ps.size() == 0) throw std::runtime_error("solver has no particles");
+    sync_host_clock();  // the host's checks name the run's time while its copy is current
     dev_.upload(ps);
     const std::size_t n = ps.size();
     scratch_ = device::Array<double>(n);
@@ -266,10 +273,13 @@ class DeviceSolver final : public Solver {
     ParticleSet& ps = host_->particles();
     if (ps.size() != dev_.size()) ps.resize(dev_.size());  // accreted on the device
     dev_.download(ps);
+    sync_host_clock();
+    host_current_ = true;
+  }
+  void sync_host_clock() const {
     host_->set_time(time_);
     host_->set_dt(dt_next_);
     host_->set_nsteps(nsteps_);
-    host_current_ = true;
   }
 
   void axpy(const char* label, FieldRef y, FieldRef dy, int c, Real k) { launch(label, loops::Axpy{dp(y, c), dp(dy, c), k}); }
