@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 #include <sstream>
 #include <string>
@@ -24,6 +25,8 @@
 #include "mote/app/dust_auto.hpp"
 #include "mote/app/snapshot_io.hpp"
 #include "mote/backends/device.hpp"
+#include "mote/backends/device_for.hpp"
+#include "mote/physics/step_loops.hpp"
 #include "mote/problems/problems.hpp"
 
 namespace mote {
@@ -240,44 +243,6 @@ TEST(DeviceStep, StepsOnTheirListAllocateNothingAndTheRunGivesItsMemoryBack) {
   EXPECT_EQ(device::memory_use().bytes, base);
 }
 
-// A restart on the device: a state written after a CPU step and restored (app::restore_snapshot,
-// as the apps' restart does) into a CPU and a device solver steps the same on both. With the
-// implicit drag, the restore prepares the first kick's operator (the host's force_rebuild: the
-// predictor copy, list, densities and sound speeds); before 2026-12-22 the device skipped that
-// and its first step diverged (the disc's smoothing lengths did not converge).
-void expect_same_restored_steps(const app::AppSpec& spec, const std::vector<std::string>& overrides, int steps,
-                                double tol) {
-  const config::Scene scene = app::resolve_dust_method(spec, config::Scene::load(app::make_schema(spec), "", overrides),
-                                                       ExecutionSpace::serial(), false);
-  auto ref = make_solver(spec.configure(scene), ExecutionSpace::serial());
-  spec.setup(*ref, scene);
-  ref->initialise();
-  ref->step();
-  const io::Snapshot snap = app::make_snapshot(*ref, "");
-  auto cpu = make_solver(spec.configure(scene), ExecutionSpace::serial());
-  auto gpu = make_solver(spec.configure(scene), ExecutionSpace::create(Backend::Cuda, 1));
-  app::restore_snapshot(*cpu, snap, "(in memory)");
-  app::restore_snapshot(*gpu, snap, "(in memory)");
-  for (int k = 0; k < steps; ++k) {
-    cpu->step();
-    gpu->step();
-  }
-  expect_same_run(spec, *cpu, *gpu, steps + 1, tol, "restored");
-}
-
-TEST(DeviceStep, RestoredRunMatchesTheCpu) {
-  MOTE_REQUIRE_DEVICE();
-  expect_same_restored_steps(problems::sod_spec(), {"setup.nx=100"}, 3, 1e-12);
-  expect_same_restored_steps(problems::orszagtang_spec(), {"setup.nx=32"}, 2, 1e-12);
-  expect_same_restored_steps(
-      problems::dustywave_spec(),
-      {"dust.method=two_fluid", "dust.K=100", "dust.drag_integration=implicit", "setup.amplitude=0.01"}, 3, 1e-10);
-  expect_same_restored_steps(problems::dustydisc_spec(),
-                             {"setup.n=3000", "setup.r_in=10", "setup.r_out=60", "dust.method=two_fluid",
-                              "setup.grain_size_cm=1", "external.accretion_radius=12", "run.tmax=1e30"},
-                             2, 1e-10);
-}
-
 // A value that goes non-finite on the device stops the run with a NonFiniteError, as on the CPU
 // (test_apps.cpp): a NaN velocity in a restored state (the restart path, whose first step
 // uploads the host's state) is carried by the first device step, and the step or check_finite()
@@ -316,6 +281,170 @@ TEST(DeviceStep, NonFiniteValueStopsTheRunWithItsName) {
   } catch (const std::exception& e) {
     FAIL() << "not a NonFiniteError: " << e.what();
   }
+}
+
+// A restart on the device: a state written after a CPU step and restored (app::restore_snapshot,
+// as the apps' restart does) into a CPU and a device solver steps the same on both. With the
+// implicit drag, the restore prepares the first kick's operator (the host's force_rebuild: the
+// predictor copy, list, densities and sound speeds); before 2026-12-22 the device skipped that
+// and its first step diverged (the disc's smoothing lengths did not converge).
+void expect_same_restored_steps(const app::AppSpec& spec, const std::vector<std::string>& overrides, int steps,
+                                double tol) {
+  const config::Scene scene = app::resolve_dust_method(spec, config::Scene::load(app::make_schema(spec), "", overrides),
+                                                       ExecutionSpace::serial(), false);
+  auto ref = make_solver(spec.configure(scene), ExecutionSpace::serial());
+  spec.setup(*ref, scene);
+  ref->initialise();
+  ref->step();
+  const io::Snapshot snap = app::make_snapshot(*ref, "");
+  auto cpu = make_solver(spec.configure(scene), ExecutionSpace::serial());
+  auto gpu = make_solver(spec.configure(scene), ExecutionSpace::create(Backend::Cuda, 1));
+  app::restore_snapshot(*cpu, snap, "(in memory)");
+  app::restore_snapshot(*gpu, snap, "(in memory)");
+  for (int k = 0; k < steps; ++k) {
+    cpu->step();
+    gpu->step();
+  }
+  expect_same_run(spec, *cpu, *gpu, steps + 1, tol, "restored");
+}
+
+TEST(DeviceStep, RestoredRunMatchesTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  expect_same_restored_steps(problems::sod_spec(), {"setup.nx=100"}, 3, 1e-12);
+  expect_same_restored_steps(problems::orszagtang_spec(), {"setup.nx=32"}, 2, 1e-12);
+  expect_same_restored_steps(
+      problems::dustywave_spec(),
+      {"dust.method=two_fluid", "dust.K=100", "dust.drag_integration=implicit", "setup.amplitude=0.01"}, 3, 1e-10);
+  expect_same_restored_steps(problems::dustydisc_spec(),
+                             {"setup.n=3000", "setup.r_in=10", "setup.r_out=60", "dust.method=two_fluid",
+                              "setup.grain_size_cm=1", "external.accretion_radius=12", "run.tmax=1e30"},
+                             2, 1e-10);
+}
+
+// The device's check (one loop and one reduction over every written component, device_solver.cpp)
+// finds what the CPU's finds: a NaN at one particle in each written component in turn stops the
+// device run with the message that stops the CPU run (from the restore, the step or
+// check_finite() after it). The NaN goes into the restart file's array (a restart from a bad
+// state), or, with in_state, into the restored state before the first step (every written
+// component, output-only ones too: each of the device loop's slots is read). Not in_state with the
+// implicit drag: the device also checks the state it takes before its first kick, where it
+// builds its list, which the CPU checked at the restore (the same values, unless they were
+// changed in between).
+void expect_same_nonfinite_stops(const app::AppSpec& spec, const std::vector<std::string>& overrides, bool in_state) {
+  const config::Scene scene = app::resolve_dust_method(spec, config::Scene::load(app::make_schema(spec), "", overrides),
+                                                       ExecutionSpace::serial(), false);
+  auto ref = make_solver(spec.configure(scene), ExecutionSpace::serial());
+  spec.setup(*ref, scene);
+  ref->initialise();
+  ref->step();
+  const io::Snapshot snap = app::make_snapshot(*ref, "");
+  std::size_t k17 = 0;
+  while (snap.find_int64("iorig")->at(k17) != 17) ++k17;
+  const auto stop_of = [&](Backend b, const std::string& field, int comp) {
+    io::Snapshot bad = snap;
+    if (!in_state)
+      for (auto& a : bad.particle_real)
+        if (a.name == field) a.data[k17 * a.ncomp + comp] = std::nan("");
+    auto s = make_solver(spec.configure(scene), ExecutionSpace::create(b, 1));
+    try {
+      app::restore_snapshot(*s, bad, "(in memory)");
+      if (in_state && !field.empty()) {
+        ParticleSet& ps = s->particles();
+        std::size_t k = 0;
+        while (ps.id[k] != 17) ++k;
+        ps.data(ps.find(field), comp)[k] = std::nan("");
+      }
+      s->step();
+      s->check_finite();
+    } catch (const NonFiniteError& e) {
+      return std::string(e.what());
+    } catch (const std::exception& e) {
+      return std::string("not a NonFiniteError: ") + e.what();
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(stop_of(Backend::Serial, "", 0), "no error");
+  EXPECT_EQ(stop_of(Backend::Cuda, "", 0), "no error");
+  const ParticleSet& ps = ref->particles();
+  int ncomp = 0, ntried = 0, nstops = 0;
+  for (std::size_t k = 0; k < ps.nfields(); ++k) {
+    const FieldRef f = ps.handle(static_cast<int>(k));
+    const FieldInfo& info = ps.info(f);
+    if (!info.output && !info.restart) continue;
+    ncomp += f.ncomp;
+    if (!in_state && !info.restart) continue;  // a restart reads only these
+    for (int c = 0; c < f.ncomp; ++c, ++ntried) {
+      SCOPED_TRACE(info.name + "[" + std::to_string(c) + "]");
+      const std::string cpu = stop_of(Backend::Serial, info.name, c);
+      const std::string gpu = stop_of(Backend::Cuda, info.name, c);
+      EXPECT_EQ(gpu, cpu);
+      if (cpu.rfind("non-finite value", 0) == 0) {
+        ++nstops;
+        EXPECT_NE(cpu.find("particle 17"), std::string::npos) << cpu;
+      }
+      if (std::getenv("MOTE_TEST_VERBOSE")) std::printf("  NaN in %s[%d]: %s\n", info.name.c_str(), c, gpu.c_str());
+    }
+  }
+  // a NaN put in a field that the step computes afresh (the density, say) is gone before the check
+  EXPECT_GE(nstops, 2 * ref->dim() + 1) << "positions, velocity and h at least";
+  const device::Launches l0 = device::launches();
+  auto s = make_solver(spec.configure(scene), ExecutionSpace::create(Backend::Cuda, 1));
+  app::restore_snapshot(*s, snap, "(in memory)");
+  s->step();
+  const device::Launches l1 = device::launches();
+  s->check_finite();
+  const device::Launches l2 = device::launches();
+  std::printf("%s: a NaN %s in %d of %d components stops the run (of %d written); checked on the device in %zu "
+              "loop(s) and %zu reduction(s)\n",
+              spec.name.c_str(), in_state ? "in the state" : "in the restart file", nstops, ntried, ncomp,
+              l2.loops - l1.loops, l2.reductions - l1.reductions);
+  EXPECT_GT(l1.loops, l0.loops);
+  const std::size_t nloops = (ncomp + loops::NonFinite::capacity - 1) / loops::NonFinite::capacity;
+  EXPECT_EQ(l2.loops - l1.loops, nloops);
+  EXPECT_EQ(l2.reductions - l1.reductions, nloops);
+}
+
+// check_finite's loop on the device (loops::NonFinite) against every slot: with n components, a
+// NaN, an infinity of either sign, or none, in each component in turn, at one index, flags that
+// index alone (a flag by reduction and every flag read back).
+TEST(DeviceStep, NonFiniteLoopReadsEveryComponent) {
+  MOTE_REQUIRE_DEVICE();
+  const std::size_t n = 300;
+  const int cap = loops::NonFinite::capacity;
+  std::vector<device::Array<Real>> a;
+  for (int c = 0; c < cap; ++c) a.emplace_back(std::vector<Real>(n, Real(1e300) * (c % 2 ? -1 : 1)));
+  device::Array<double> out(n);
+  const Real bads[] = {std::numeric_limits<Real>::quiet_NaN(), std::numeric_limits<Real>::infinity(),
+                       -std::numeric_limits<Real>::infinity()};
+  for (int ncomp : {1, 2, cap - 1, cap}) {
+    loops::NonFinite nf;
+    nf.ncomp = ncomp;
+    nf.out = out.data();
+    for (int c = 0; c < ncomp; ++c) nf.a[c] = a[c].data();
+    device::parallel_for(n, nf);
+    EXPECT_EQ(device::reduce_max(out.data(), n), 0.0) << ncomp << " finite components";
+    for (int c = 0; c < ncomp; ++c)
+      for (const Real bad : bads) {
+        const std::size_t i = (37 * std::size_t(c) + 11) % n;
+        const Real keep = Real(1e300) * (c % 2 ? -1 : 1);
+        device::to_device(a[c].data() + i, &bad, sizeof(Real));
+        device::parallel_for(n, nf);
+        const std::vector<double> flags = out.host();
+        for (std::size_t j = 0; j < n; ++j)
+          ASSERT_EQ(flags[j], j == i ? 1.0 : 0.0)
+              << "component " << c << " of " << ncomp << ", value " << bad << ", index " << j;
+        device::to_device(a[c].data() + i, &keep, sizeof(Real));
+      }
+  }
+}
+
+TEST(DeviceStep, NonFiniteValueInAnyFieldStopsTheRunAsOnTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  expect_same_nonfinite_stops(problems::orszagtang_spec(), {"setup.nx=16", "run.tmax=1"}, true);
+  expect_same_nonfinite_stops(problems::orszagtang_spec(), {"setup.nx=16", "run.tmax=1"}, false);
+  // heavy dust (dust.method = auto), the implicit drag, a point mass
+  expect_same_nonfinite_stops(problems::dustydisc_spec(), {"setup.n=1000", "run.tmax=1e30"}, false);
+  expect_same_nonfinite_stops(problems::dustywave_spec(), {"dust.method=one_fluid", "dust.K=1"}, true);
 }
 
 // Every kernel: the device loops are instantiated for each (physics/cuda/loops*.cu). Sod (1D)

@@ -191,28 +191,36 @@ class DeviceSolver final : public Solver {
         F(), [&](FieldRef f, int c) { return dp_or_null(f, c); }, types(), cfg_.mhd.enabled, cfg_.external);
     t.out = scratch_.data();
     const DiagnosticScene sc{n(), time_, dt_next_, cfg_.dust.two_fluid(), cfg_.mhd.enabled, double(cfg_.hydro.alpha)};
-    return collect_diagnostics<D>(t, sc, [&](const loops::DiagnosticTerm<D>& term, DiagnosticOp op) {
-      ScopedTimer timer(ex_.profiler(), "diag::sums");
-      device::parallel_for(n(), term);
-      return op == DiagnosticOp::Sum   ? device::reduce_sum(scratch_.data(), n())
-             : op == DiagnosticOp::Min ? device::reduce_min(scratch_.data(), n())
-                                       : device::reduce_max(scratch_.data(), n());
-    });
+    return collect_diagnostics<D>(
+        t, sc, [&](const loops::DiagnosticTerm<D>& term, DiagnosticOp op) { return reduce("diag::sums", term, op); });
   }
-  // On the device, field by field; only a non-finite value brings the fields back, for the
-  // host's message (particle, field, time).
+  // On the device, one loop and one reduction over every written component (a loop for each
+  // NonFinite::capacity of them); only a non-finite value brings the fields back, for the host's
+  // message (particle, field, time).
   void check_finite() const override {
     if (!on_device_ || host_current_) return host_->check_finite();
     const ParticleSet& ps = host_->particles();
+    loops::NonFinite nf;
+    nf.out = scratch_.data();
+    bool bad = false;
+    const auto flush = [&] {
+      if (nf.ncomp > 0 && !bad) bad = reduce("step::check_finite", nf, Op::Max) > 0;
+      nf.ncomp = 0;
+    };
     for (std::size_t k = 0; k < ps.nfields(); ++k) {
       const FieldRef f = ps.handle(static_cast<int>(k));
       const FieldInfo& info = ps.info(f);
       if (!info.output && !info.restart) continue;
-      for (int c = 0; c < f.ncomp; ++c)
-        if (reduce("step::check_finite", loops::NonFinite{dp(f, c), scratch_.data()}, true) > 0) {
-          to_host();
-          host_->check_finite();  // throws NonFiniteError naming the first one
-        }
+      for (int c = 0; c < f.ncomp; ++c) {
+        if (nf.ncomp == loops::NonFinite::capacity) flush();
+        nf.a[nf.ncomp++] = dp(f, c);
+      }
+    }
+    flush();
+    if (bad) {
+      to_host();
+      host_->check_finite();  // throws NonFiniteError naming the first one
+      throw std::logic_error("device check_finite: a non-finite value on the device is not in the host's copy");
     }
   }
   StreamCrossing stream_crossing(double t_run) override {
@@ -260,11 +268,15 @@ class DeviceSolver final : public Solver {
     ScopedTimer t(ex_.profiler(), label);
     device::parallel_for(n(), fn);
   }
+  // fn writes one value a particle into scratch_, reduced here by op
+  using Op = DiagnosticOp;
   template <class Fn>
-  double reduce(const char* label, const Fn& fn, bool max) const {
+  double reduce(const char* label, const Fn& fn, Op op) const {
     ScopedTimer t(ex_.profiler(), label);
     device::parallel_for(n(), fn);
-    return max ? device::reduce_max(scratch_.data(), n()) : device::reduce_min(scratch_.data(), n());
+    return op == DiagnosticOp::Sum   ? device::reduce_sum(scratch_.data(), n())
+           : op == DiagnosticOp::Min ? device::reduce_min(scratch_.data(), n())
+                                     : device::reduce_max(scratch_.data(), n());
   }
 
   // The device fields back into the host particle set (and the host solver's clock), when stale.
@@ -336,22 +348,22 @@ class DeviceSolver final : public Solver {
     disp.out = scratch_.data();
     const Real R = kernel_radius(cfg_.hydro.kernel);
     ++steps_on_list_;
-    const Real maxabs = Real(reduce("neigh::check", disp, true));
+    const Real maxabs = Real(reduce("neigh::check", disp, Op::Max));
     const loops::AbsoluteListSlack<D> ab{disp, dp(F().h), dp(F().rlist), R, maxabs, scratch_.data(), dp(F().rvalid)};
-    if (reduce("neigh::check", ab, true) <= 0) return true;
+    if (reduce("neigh::check", ab, Op::Max) <= 0) return true;
     if (!probe_relative(skin_, cfg_.hydro.skin, fast_checks_)) return false;
 
     Real u[D];
     for (int d = 0; d < D; ++d) {  // the reference displacement: the centre of their bounding box
       disp.component = d;
-      const Real lo = Real(reduce("neigh::check", disp, false));
-      const Real hi = Real(reduce("neigh::check", disp, true));
+      const Real lo = Real(reduce("neigh::check", disp, Op::Min));
+      const Real hi = Real(reduce("neigh::check", disp, Op::Max));
       u[d] = Real(0.5) * (lo + hi);
     }
     disp.component = -1;
     for (int d = 0; d < D; ++d) disp.u[d] = u[d];
-    const Real maxdisp = Real(reduce("neigh::check", disp, true));
-    const Real rlmin = Real(reduce("neigh::check", loops::Value{dp(F().rlist), scratch_.data()}, false));
+    const Real maxdisp = Real(reduce("neigh::check", disp, Op::Max));
+    const Real rlmin = Real(reduce("neigh::check", loops::Value{dp(F().rlist), scratch_.data()}, Op::Min));
 
     const CellGrid<D>& g = list_.grid();
     const std::size_t nc = g.ncells();
@@ -383,9 +395,11 @@ class DeviceSolver final : public Solver {
     sl.r = 2 * maxdisp;
     sl.out = scratch_.data();
     sl.valid = dp(F().rvalid);
-    const double worst = reduce("neigh::check", sl, true);
+    const double worst = reduce("neigh::check", sl, Op::Max);
     if (worst > 0) {
-      const double q = reduce("neigh::check", loops::ListApproach{dp(F().rlist), dp(F().rvalid), dp(F().h), R, scratch_.data()}, true);
+      const double q =
+          reduce("neigh::check", loops::ListApproach{dp(F().rlist), dp(F().rvalid), dp(F().h), R, scratch_.data()},
+                 Op::Max);
       skin_ = next_skin(Real(q / double(steps_on_list_)), cfg_.hydro.skin);
     }
     return worst <= 0;
@@ -468,7 +482,7 @@ class DeviceSolver final : public Solver {
   void density() {
     for (int attempt = 0;; ++attempt) {
       with_kernel([&](auto kern) { density_pass<decltype(kern)>(); });
-      const double worst = reduce("hydro::density", loops::StatusValue{status_.data(), scratch_.data()}, true);
+      const double worst = reduce("hydro::density", loops::StatusValue{status_.data(), scratch_.data()}, Op::Max);
       if (worst == 0) return;
       if (worst == 2 || attempt > 20) {
         to_host_fields();
@@ -704,7 +718,8 @@ class DeviceSolver final : public Solver {
   // parabolic step, then per substep eta, J and -curl E of the current field at fixed positions.
   void super_time_step(double dt) {
     nonideal_coefficients(F().B);
-    const StsSchedule sts = sts_schedule(dt, reduce("mhd::timestep", nonideal_step(false, true), false), cfg_.mhd.sts_nu);
+    const StsSchedule sts =
+        sts_schedule(dt, reduce("mhd::timestep", nonideal_step(false, true), Op::Min), cfg_.mhd.sts_nu);
     Real* dB[3] = {sts_d_.data(), sts_d_.data() + n(), sts_d_.data() + 2 * n()};
     Real* du = F().u.valid() ? sts_d_.data() + 3 * n() : nullptr;
     for (int j = 1; j <= sts.N; ++j) {
@@ -808,18 +823,20 @@ class DeviceSolver final : public Solver {
     sl.ch = cfg_.mhd.enabled && cfg_.mhd.cleaning ? double(ch_) : 0.0;
     sl.fixed = cfg_.fixed_particles;
     sl.out = scratch_.data();
-    double dt = reduce("step::timestep", sl, false);
+    double dt = reduce("step::timestep", sl, Op::Min);
     if (cfg_.dust.two_fluid() && !cfg_.dust.implicit_drag) {
-      const double tsmin = reduce("dust::timestep", loops::StoppingTimeOverStep{dp(F().tstop), 0, false, scratch_.data()}, false);
+      const double tsmin =
+          reduce("dust::timestep", loops::StoppingTimeOverStep{dp(F().tstop), 0, false, scratch_.data()}, Op::Min);
       dt = std::min(dt, double(cfg_.dust.c_drag) * tsmin);
     }
     if (cfg_.mhd.enabled && cfg_.mhd.nonideal()) {  // Hall always; Ohmic and ambipolar unless super-time-stepped
-      dt = std::min(dt, reduce("mhd::timestep", nonideal_step(true, !cfg_.mhd.sts), false));  // eta of the last evaluation
+      // eta of the last evaluation
+      dt = std::min(dt, reduce("mhd::timestep", nonideal_step(true, !cfg_.mhd.sts), Op::Min));
     }
     if (cfg_.dust.diffuses()) {  // as the host (hydro_solver.cpp, timestep_raw)
       const loops::DiffusionStep ds{dp(F().h), dp(F().eps), dp(F().tstop), dp(F().cs), double(cfg_.dust.c_diff),
                                     scratch_.data()};
-      const double dtd = reduce("dust::timestep", ds, false);
+      const double dtd = reduce("dust::timestep", ds, Op::Min);
       if (dtd < dt) ++validity_.steps_diffusion_limited;
       dt = std::min(dt, dtd);
     }
@@ -835,7 +852,8 @@ class DeviceSolver final : public Solver {
   // check_dust_validity): the largest t_s / dt, and the steps and particles where t_s > dt.
   void check_dust_validity(double dt) {
     if (!cfg_.dust.diffuses()) return;
-    const double tsmax = reduce("dust::validity", loops::StoppingTimeOverStep{dp(F().tstop), dt, false, scratch_.data()}, true);
+    const double tsmax =
+        reduce("dust::validity", loops::StoppingTimeOverStep{dp(F().tstop), dt, false, scratch_.data()}, Op::Max);
     validity_.max_ts_over_dt = std::max(validity_.max_ts_over_dt, tsmax / dt);
     if (tsmax > dt) {
       ++validity_.steps_ts_above_dt;

@@ -584,11 +584,20 @@ struct StatusValue {
   MOTE_INLINE void operator()(std::size_t i) const { out[i] = status[i]; }
 };
 
-// 1 where a value is NaN or infinite, else 0 (x - x is 0 exactly for every finite x).
+// 1 where any of up to `capacity` components holds a NaN or an infinity at i, else 0 (x - x is 0
+// exactly for every finite x): check_finite's pass over a scene's written fields, one loop for
+// each `capacity` of them (the pointers travel in the kernel's argument, 8 bytes each; 24 covers
+// the dust scenes in one loop and the MHD ones in two).
 struct NonFinite {
-  const Real* a;
-  double* out;
-  MOTE_INLINE void operator()(std::size_t i) const { out[i] = a[i] - a[i] == 0 ? 0.0 : 1.0; }
+  static constexpr int capacity = 24;
+  const Real* a[capacity] = {};
+  int ncomp = 0;
+  double* out = nullptr;
+  MOTE_INLINE void operator()(std::size_t i) const {
+    Real s = 0;
+    for (int c = 0; c < ncomp; ++c) s += a[c][i] - a[c][i];  // stays 0 unless one is NaN or infinite
+    out[i] = s == 0 ? 0.0 : 1.0;
+  }
 };
 
 // One particle's term of a diagnostic (Solver::diagnostics; physics/src/diagnostics.hpp sums,
