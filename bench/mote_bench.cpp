@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #if defined(__GLIBC__)
@@ -401,7 +402,7 @@ Result run_config(const Config& c, const Options& o) {
   {
     const ExecutionSpace ex = ExecutionSpace::create(c.backend, c.threads);
     auto s = make_bench_solver(c, r.hfact, o.overrides, ex);
-    r.n = s->particles().size();
+    r.n = std::as_const(*s).particles().size();
     const double N = double(r.n);
     s->initialise();
     s->step();  // warm-up
@@ -500,7 +501,7 @@ Result run_config(const Config& c, const Options& o) {
     // The list's CSR arrays and the particles binned by cell (cell starts are few and left out).
     const double list_bytes = (N + 1) * sizeof(std::uint64_t) + pairs * sizeof(LocalIndex) + N * sizeof(LocalIndex);
     r.bytes_per_particle_list = list_bytes / N;
-    r.bytes_per_particle_fields = double(s->particles().bytes()) / N + r.bytes_per_particle_list;
+    r.bytes_per_particle_fields = double(std::as_const(*s).particles().bytes()) / N + r.bytes_per_particle_list;
     r.peak_rss_bytes = proc_status_bytes("VmHWM");
   }
   r.bytes_per_particle_process =

@@ -35,8 +35,8 @@ namespace {
 // Largest relative difference over the restart and output fields (each component scaled by its
 // largest magnitude on the CPU), with the positions of both runs matched by particle id.
 double max_difference(Solver& cpu, Solver& gpu, std::string& worst) {
-  ParticleSet& a = cpu.particles();
-  ParticleSet& b = gpu.particles();
+  const ParticleSet& a = std::as_const(cpu).particles();
+  const ParticleSet& b = std::as_const(gpu).particles();
   EXPECT_EQ(a.size(), b.size());
   const std::size_t n = std::min(a.size(), b.size());
   std::vector<std::size_t> ia(n), ib(n);
@@ -319,6 +319,48 @@ TEST(DeviceStep, RestoredRunMatchesTheCpu) {
                              {"setup.n=3000", "setup.r_in=10", "setup.r_out=60", "dust.method=two_fluid",
                               "setup.grain_size_cm=1", "external.accretion_radius=12", "run.tmax=1e30"},
                              2, 1e-10);
+}
+
+// Writes through particles() take effect on the device as on the CPU: after two steps, a third
+// of the particles (by id) are given other velocities (and thermal energies) on both, and the two
+// steps after agree (with and without force_rebuild() after the writes; Sod, and the dusty wave
+// with the implicit drag, whose operator the host then prepares). Reading (the const form, as a
+// snapshot reads) leaves the device's state and list alone.
+void expect_writes_reach_the_device(const app::AppSpec& spec, std::vector<std::string> overrides, double tol) {
+  overrides.push_back("run.nmax=2");
+  for (const bool rebuild : {false, true}) {
+    SCOPED_TRACE(rebuild ? "force_rebuild after the writes" : "no force_rebuild");
+    auto cpu = app::run_in_memory(spec, overrides, ExecutionSpace::serial());
+    auto gpu = app::run_in_memory(spec, overrides, ExecutionSpace::create(Backend::Cuda, 1));
+    const long long rb = gpu.solver->nrebuilds();
+    EXPECT_GT(std::as_const(*gpu.solver).particles().size(), 0u);
+    for (Solver* s : {cpu.solver.get(), gpu.solver.get()}) {
+      ParticleSet& ps = s->particles();
+      const HydroFields& f = s->fields();
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.id[i] % 3 == 0) {
+          ps.data(f.v, 0)[i] += Real(0.01);
+          if (f.u.valid()) ps.data(f.u)[i] *= Real(1.1);  // (the dusty wave is isothermal)
+        }
+      if (rebuild) s->force_rebuild();
+    }
+    if (!rebuild) {
+      EXPECT_EQ(gpu.solver->nrebuilds(), rb) << "reading and writing on the host rebuild nothing there";
+    }
+    for (int k = 0; k < 2; ++k) {
+      cpu.solver->step();
+      gpu.solver->step();
+    }
+    expect_same_run(spec, *cpu.solver, *gpu.solver, 4, tol, rebuild ? "written, rebuilt" : "written");
+  }
+}
+
+TEST(DeviceStep, WritesThroughParticlesReachTheDevice) {
+  MOTE_REQUIRE_DEVICE();
+  expect_writes_reach_the_device(problems::sod_spec(), {"setup.nx=100"}, 1e-12);
+  expect_writes_reach_the_device(
+      problems::dustywave_spec(),
+      {"dust.method=two_fluid", "dust.K=100", "dust.drag_integration=implicit", "setup.amplitude=0.01"}, 1e-10);
 }
 
 // The device's check (one loop and one reduction over every written component, device_solver.cpp)

@@ -25,6 +25,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "device_solver.hpp"
@@ -74,9 +75,16 @@ class DeviceSolver final : public Solver {
   }
 
   int dim() const override { return D; }
+  // The host's copy, brought back; written through the non-const form, it is the state again (the
+  // next step uploads it: host_written_).
   ParticleSet& particles() override {
     to_host();
+    if (on_device_) host_written_ = true;
     return host_->particles();
+  }
+  const ParticleSet& particles() const override {
+    to_host();
+    return std::as_const(*host_).particles();
   }
   const HydroFields& fields() const override { return host_->fields(); }
   const HydroParams& params() const override { return host_->params(); }
@@ -102,9 +110,10 @@ class DeviceSolver final : public Solver {
   }
 
   // The first step uploads the host state when initialise() did not (a restart restores a
-  // snapshot into particles() and sets the clock, without an evaluation: as on the host).
+  // snapshot into particles() and sets the clock, without an evaluation: as on the host), and so
+  // does a step after the host's copy was written (particles(), non-const).
   void step(double dt_max) override {
-    if (!on_device_) upload();
+    if (!on_device_ || host_written_) upload();
     host_current_ = false;  // from the first kick on (a check within the step must read the device)
     double dt = dt_next_;
     if (dt_max > 0 && dt > dt_max) dt = dt_max;
@@ -168,10 +177,11 @@ class DeviceSolver final : public Solver {
     skin_ = cfg_.hydro.skin;
     fast_checks_ = 0;
     ngas_ = 0;  // until the rebuild orders the phases again
-    if (!on_device_) {
-      // a restart (app::restore_snapshot) before the first upload: the host state is the one the
-      // device will take, so the host prepares it, with the restored clock (the implicit drag's
-      // predictor copy, list, densities and sound speeds; its check of the restored values)
+    if (!on_device_ || host_written_) {
+      // a restart (app::restore_snapshot) before the first upload, or a state written on the
+      // host: that is the state the device will take, so the host prepares it, with the run's
+      // clock (the implicit drag's predictor copy, list, densities and sound speeds; its check of
+      // the values)
       sync_host_clock();
       host_->force_rebuild();
     } else if (implicit_drag()) {
@@ -258,6 +268,7 @@ class DeviceSolver final : public Solver {
     rebuild_next_ = true;
     on_device_ = true;
     host_current_ = true;
+    host_written_ = false;
     // the implicit drag acts in the first kick, before any search: it takes the list built here
     // (the densities and sound speeds it needs came with the fields)
     if (implicit_drag()) rebuild();
@@ -889,6 +900,7 @@ class DeviceSolver final : public Solver {
   bool rebuild_next_ = true;
   bool on_device_ = false;            // initialise() has uploaded the fields
   mutable bool host_current_ = true;  // the host particle set holds the device state
+  bool host_written_ = false;         // ... and was written since (particles()): the next step uploads it
 };
 
 }  // namespace

@@ -107,6 +107,7 @@ class HydroSolver final : public Solver {
 
   int dim() const override { return D; }
   ParticleSet& particles() override { return ps_; }
+  const ParticleSet& particles() const override { return ps_; }
   const HydroFields& fields() const override { return f_; }
   const HydroParams& params() const override { return p_; }
   const DustParams& dust() const override { return dust_; }

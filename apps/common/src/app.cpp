@@ -11,6 +11,7 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <utility>
 
 #include "mote/app/snapshot_io.hpp"
 #include "mote/io/io.hpp"
@@ -410,7 +411,7 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
       std::ofstream rec(cl.out_dir + "/scene_used.toml");
       rec << "# scene of " << spec.name << " (" << scene.source() << " + command line)\n" << scene_toml.str();
     }
-    const std::size_t n = solver->particles().size();
+    const std::size_t n = std::as_const(*solver).particles().size();
     std::cout << spec.name << ": " << n << " particles, " << solver->dim() << "D, kernel "
               << kernel_name(solver->params().kernel) << ", eos " << eos_name(solver->params().eos)
               << ", backend " << ex.describe() << ", output to " << cl.out_dir << "\n";

@@ -13,8 +13,7 @@ constexpr int ntypes = 8;  // Phantom's maxtypes in a standard build is larger; 
 }
 
 io::Snapshot make_snapshot(const Solver& solver, const std::string& scene_toml) {
-  Solver& s = const_cast<Solver&>(solver);
-  const ParticleSet& ps = s.particles();
+  const ParticleSet& ps = solver.particles();
   const HydroFields& f = solver.fields();
   const HydroParams& p = solver.params();
   const std::size_t n = ps.size();

@@ -214,7 +214,7 @@ app::AppSpec dustydisc_spec() {
 }
 
 DiscChecks dustydisc_checks(const Solver& solver, const config::Scene& sc, const std::string& csv_path) {
-  Solver& s = const_cast<Solver&>(solver);
+  const Solver& s = solver;
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
   const DiscModel d = disc_model(sc);

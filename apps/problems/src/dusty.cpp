@@ -103,7 +103,7 @@ app::AppSpec dustywave_spec() {
 }
 
 DustyWaveNorms dustywave_errors(const Solver& solver, const config::Scene& sc, const std::string& csv_path) {
-  Solver& s = const_cast<Solver&>(solver);
+  const Solver& s = solver;
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
   const exact::DustyWaveSolution ex = exact::solve_dustywave(dustywave_exact(sc));
@@ -240,7 +240,7 @@ app::AppSpec dustydiffuse_spec() {
 
 // L1 and L2 errors of eps against the Barenblatt solution (in l1_rho, l2_rho), over all particles.
 Norms dustydiffuse_errors(const Solver& solver, const config::Scene& sc, const std::string& csv_path) {
-  Solver& s = const_cast<Solver&>(solver);
+  const Solver& s = solver;
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
   exact::DustyDiffuse p;
@@ -367,7 +367,7 @@ exact::DustyBox dustybox_exact(const config::Scene& sc) {
 }
 
 double dustybox_delta_v(const Solver& solver) {
-  Solver& s = const_cast<Solver&>(solver);
+  const Solver& s = solver;
   const ParticleSet& ps = s.particles();
   if (s.dust().full_one_fluid()) {  // mass-weighted mean Delta v
     double m = 0, mdv = 0;
@@ -452,7 +452,7 @@ app::AppSpec dustyshock_spec() {
 }
 
 DustyShockNorms dustyshock_errors(const Solver& solver, const config::Scene& sc, const std::string& csv_path) {
-  Solver& s = const_cast<Solver&>(solver);
+  const Solver& s = solver;
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
   const double rl = sc.get_real("setup.rho_left"), rr = sc.get_real("setup.rho_right");
@@ -597,7 +597,7 @@ app::AppSpec dustysettle_spec() {
 // relative velocity is used because the SPH column itself slowly readjusts (its free surfaces are
 // not exactly in balance), which moves gas and dust together.
 double dustysettle_ratio(const Solver& solver, const config::Scene& sc) {
-  Solver& s = const_cast<Solver&>(solver);
+  const Solver& s = solver;
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
   const DustParams& dp = s.dust();

@@ -121,7 +121,7 @@ app::AppSpec alfvenwave_spec() {
 }
 
 double alfvenwave_error(const Solver& solver, const config::Scene& sc) {
-  auto& s = const_cast<Solver&>(solver);
+  const Solver& s = solver;
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
   const double amp = sc.get_real("setup.amplitude"), ca = std::cos(alfven_angle), sa = std::sin(alfven_angle);
@@ -255,7 +255,7 @@ app::AppSpec divblob_spec() {
 }
 
 double divb_energy(const Solver& solver) {
-  auto& s = const_cast<Solver&>(solver);
+  const Solver& s = solver;
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
   double e = 0;
@@ -316,7 +316,7 @@ app::AppSpec mhdwave_spec() {
 }
 
 double mhdwave_amplitude(const Solver& solver) {
-  auto& s = const_cast<Solver&>(solver);
+  const Solver& s = solver;
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
   double a = 0;
@@ -399,7 +399,7 @@ app::AppSpec briowu_spec() {
 }
 
 BrioWuProfile briowu_profile(const Solver& solver) {
-  auto& s = const_cast<Solver&>(solver);
+  const Solver& s = solver;
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
   std::vector<std::size_t> order(ps.size());

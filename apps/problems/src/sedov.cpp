@@ -67,7 +67,7 @@ app::AppSpec sedov_spec() {
 }
 
 Norms sedov_errors(const Solver& solver, const config::Scene& sc, const std::string& csv_path) {
-  Solver& s = const_cast<Solver&>(solver);
+  const Solver& s = solver;
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
   const double gam = s.params().gamma, t = s.time();

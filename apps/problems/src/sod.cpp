@@ -76,7 +76,7 @@ app::AppSpec sod_spec() {
 }
 
 Norms sod_errors(const Solver& solver, const config::Scene& sc, const std::string& csv_path) {
-  Solver& s = const_cast<Solver&>(solver);
+  const Solver& s = solver;
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
   const double gam = s.params().gamma;

@@ -81,7 +81,7 @@ app::AppSpec soundwave_spec() {
 }
 
 Norms soundwave_errors(const Solver& solver, const config::Scene& sc, const std::string& csv_path) {
-  Solver& s = const_cast<Solver&>(solver);
+  const Solver& s = solver;
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
   exact::SoundWave w = wave_of(sc);

@@ -39,7 +39,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
 // phases the barycentric v, so they are measured as v against each exact phase velocity; the full
 // one fluid reconstructs v_g = v - eps Delta v and v_d = v + (1 - eps) Delta v.
 double dustywave_error(const Solver& solver, const config::Scene& sc) {
-  Solver& s = const_cast<Solver&>(solver);
+  const Solver& s = solver;
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
   const exact::DustyWaveSolution ex = exact::solve_dustywave(problems::dustywave_exact(sc));
@@ -82,7 +82,7 @@ double dustydiffuse_error(const Solver& s, const config::Scene& sc) { return pro
 // (the same for every method: dust particles, or m eps of mixture particles), smooth where a
 // histogram of a few particles per bin would not be.
 std::vector<double> dustysettle_profile(const Solver& solver, const config::Scene& sc) {
-  Solver& s = const_cast<Solver&>(solver);
+  const Solver& s = solver;
   const ParticleSet& ps = s.particles();
   const HydroFields& f = s.fields();
   const bool two = s.dust().two_fluid();
