@@ -319,6 +319,18 @@ TEST(DeviceStep, RestoredRunMatchesTheCpu) {
                              {"setup.n=3000", "setup.r_in=10", "setup.r_out=60", "dust.method=two_fluid",
                               "setup.grain_size_cm=1", "external.accretion_radius=12", "run.tmax=1e30"},
                              2, 1e-10);
+  // terminal-velocity dust (its diffusion step and validity counts), the full one fluid, heavy
+  // dust with accretion, and super-time-stepped ambipolar diffusion
+  expect_same_restored_steps(problems::dustydiffuse_spec(), {"setup.nx=12", "kernel.type=M4"}, 2, 1e-12);
+  expect_same_restored_steps(problems::dustywave_spec(), {"dust.method=one_fluid", "dust.K=1"}, 3, 1e-12);
+  expect_same_restored_steps(problems::dustydisc_spec(),
+                             {"setup.n=3000", "setup.r_in=10", "setup.r_out=60", "dust.method=heavy",
+                              "external.accretion_radius=12", "run.tmax=1e30"},
+                             2, 1e-10);
+  expect_same_restored_steps(problems::mhdwave_spec(),
+                             {"setup.nx=64", "kernel.type=M4", "setup.amplitude=0.05", "mhd.gamma_ad=50",
+                              "mhd.rho_ion=1", "mhd.sts=true"},
+                             3, 1e-9);
 }
 
 // Writes through particles() take effect on the device as on the CPU: after two steps, a third
