@@ -288,15 +288,31 @@ TEST(DeviceStep, NonFiniteValueStopsTheRunWithItsName) {
 // implicit drag, the restore prepares the first kick's operator (the host's force_rebuild: the
 // predictor copy, list, densities and sound speeds); before 2026-12-22 the device skipped that
 // and its first step diverged (the disc's smoothing lengths did not converge).
+// The scene (its dust method resolved as the apps resolve it), a serial solver after one step of
+// it and the restart file written then, for the restart tests below.
+struct RestartFile {
+  config::Scene scene;
+  std::unique_ptr<Solver> ref;
+  io::Snapshot snap;
+};
+
+RestartFile restart_after_one_step(const app::AppSpec& spec, const std::vector<std::string>& overrides) {
+  RestartFile r;
+  r.scene = app::resolve_dust_method(spec, config::Scene::load(app::make_schema(spec), "", overrides),
+                                     ExecutionSpace::serial(), false);
+  r.ref = make_solver(spec.configure(r.scene), ExecutionSpace::serial());
+  spec.setup(*r.ref, r.scene);
+  r.ref->initialise();
+  r.ref->step();
+  r.snap = app::make_snapshot(*r.ref, "");
+  return r;
+}
+
 void expect_same_restored_steps(const app::AppSpec& spec, const std::vector<std::string>& overrides, int steps,
                                 double tol) {
-  const config::Scene scene = app::resolve_dust_method(spec, config::Scene::load(app::make_schema(spec), "", overrides),
-                                                       ExecutionSpace::serial(), false);
-  auto ref = make_solver(spec.configure(scene), ExecutionSpace::serial());
-  spec.setup(*ref, scene);
-  ref->initialise();
-  ref->step();
-  const io::Snapshot snap = app::make_snapshot(*ref, "");
+  const RestartFile file = restart_after_one_step(spec, overrides);
+  const config::Scene& scene = file.scene;
+  const io::Snapshot& snap = file.snap;
   auto cpu = make_solver(spec.configure(scene), ExecutionSpace::serial());
   auto gpu = make_solver(spec.configure(scene), ExecutionSpace::create(Backend::Cuda, 1));
   app::restore_snapshot(*cpu, snap, "(in memory)");
@@ -385,13 +401,10 @@ TEST(DeviceStep, WritesThroughParticlesReachTheDevice) {
 // builds its list, which the CPU checked at the restore (the same values, unless they were
 // changed in between).
 void expect_same_nonfinite_stops(const app::AppSpec& spec, const std::vector<std::string>& overrides, bool in_state) {
-  const config::Scene scene = app::resolve_dust_method(spec, config::Scene::load(app::make_schema(spec), "", overrides),
-                                                       ExecutionSpace::serial(), false);
-  auto ref = make_solver(spec.configure(scene), ExecutionSpace::serial());
-  spec.setup(*ref, scene);
-  ref->initialise();
-  ref->step();
-  const io::Snapshot snap = app::make_snapshot(*ref, "");
+  const RestartFile file = restart_after_one_step(spec, overrides);
+  const config::Scene& scene = file.scene;
+  const io::Snapshot& snap = file.snap;
+  const Solver& ref = *file.ref;
   std::size_t k17 = 0;
   while (snap.find_int64("iorig")->at(k17) != 17) ++k17;
   const auto stop_of = [&](Backend b, const std::string& field, int comp) {
@@ -419,7 +432,7 @@ void expect_same_nonfinite_stops(const app::AppSpec& spec, const std::vector<std
   };
   EXPECT_EQ(stop_of(Backend::Serial, "", 0), "no error");
   EXPECT_EQ(stop_of(Backend::Cuda, "", 0), "no error");
-  const ParticleSet& ps = ref->particles();
+  const ParticleSet& ps = ref.particles();
   int ncomp = 0, ntried = 0, nstops = 0;
   for (std::size_t k = 0; k < ps.nfields(); ++k) {
     const FieldRef f = ps.handle(static_cast<int>(k));
@@ -440,7 +453,7 @@ void expect_same_nonfinite_stops(const app::AppSpec& spec, const std::vector<std
     }
   }
   // a NaN put in a field that the step computes afresh (the density, say) is gone before the check
-  EXPECT_GE(nstops, 2 * ref->dim() + 1) << "positions, velocity and h at least";
+  EXPECT_GE(nstops, 2 * ref.dim() + 1) << "positions, velocity and h at least";
   const device::Launches l0 = device::launches();
   auto s = make_solver(spec.configure(scene), ExecutionSpace::create(Backend::Cuda, 1));
   app::restore_snapshot(*s, snap, "(in memory)");
