@@ -285,9 +285,9 @@ class DeviceSolver final : public Solver {
   double reduce(const char* label, const Fn& fn, Op op) const {
     ScopedTimer t(ex_.profiler(), label);
     device::parallel_for(n(), fn);
-    return op == DiagnosticOp::Sum   ? device::reduce_sum(scratch_.data(), n())
-           : op == DiagnosticOp::Min ? device::reduce_min(scratch_.data(), n())
-                                     : device::reduce_max(scratch_.data(), n());
+    return op == Op::Sum   ? device::reduce_sum(scratch_.data(), n())
+           : op == Op::Min ? device::reduce_min(scratch_.data(), n())
+                           : device::reduce_max(scratch_.data(), n());
   }
 
   // The device fields back into the host particle set (and the host solver's clock), when stale.
