@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "harness.hpp"
 #include "mote/problems/problems.hpp"
@@ -171,9 +172,40 @@ TEST_P(DustExtremesTest, OneFluidRefusesCrossingDustStreams) {
   EXPECT_GT(c3.mass_fraction, 0.2);
   std::printf("settling column, one_fluid: folding dust mass %.3g (t_run = 1), %.3g (t_run = 3); to t = 1 eps in [%.3g, %.3g]\n",
               c1.mass_fraction, c3.mass_fraction, d.eps_min, d.eps_max);
+  // with a rebuild due (force_rebuild(), as after a snapshot or an accretion) the pairs are built
+  // afresh from the current state (R h, no skin): the same estimate as over the cached list
+  start.solver->force_rebuild();
+  const long long nrebuilds = start.solver->nrebuilds();
+  const StreamCrossing f3 = start.solver->stream_crossing(3.0);
+  EXPECT_NEAR(f3.max_fold, c3.max_fold, 1e-12 * c3.max_fold);
+  EXPECT_NEAR(f3.mass_fraction, c3.mass_fraction, 1e-14);
+  EXPECT_EQ(start.solver->nrebuilds(), nrebuilds) << "the query rebuilds nothing of the solver's";
   auto two = app::run_in_memory(problems::dustysettle_spec(), with({"dust.method=auto", "run.tmax=3", "run.nmax=200"}), ex);
   EXPECT_EQ(two.solver->dust().method, DustMethod::TwoFluid);
   EXPECT_NO_THROW(two.solver->check_finite());
+}
+
+// The stream-crossing estimate between steps, after an accretion has removed particles (and
+// reordered the rest) since the last list: that of the same particles (every field) copied into
+// a new solver. Before 2026-12-22 it ran over the list from before the removal (a wrong estimate,
+// and reads past the arrays).
+TEST_P(DustExtremesTest, StreamCrossingAfterAnAccretion) {
+  const auto spec = problems::dustydisc_spec();
+  auto run = app::run_in_memory(spec,
+                                {"setup.n=3000", "setup.r_in=10", "setup.r_out=60", "setup.grain_size_cm=0.1",
+                                 "dust.method=one_fluid", "external.accretion_radius=12", "run.tmax=60", "run.nmax=1"},
+                                ex);
+  ASSERT_GT(run.solver->naccreted(), 0);
+  const StreamCrossing c = run.solver->stream_crossing(30.0);
+  auto copy = make_solver(spec.configure(run.scene), ex);
+  copy->particles() = std::as_const(*run.solver).particles();
+  const StreamCrossing r = copy->stream_crossing(30.0);
+  std::printf("disc, one fluid, %lld accreted in the first step: max -div xi %.6g (in a new solver %.6g)\n",
+              run.solver->naccreted(), c.max_fold, r.max_fold);
+  ASSERT_TRUE(std::isfinite(r.max_fold));
+  EXPECT_GT(r.max_fold, 0.0);
+  EXPECT_NEAR(c.max_fold, r.max_fold, 1e-12 * r.max_fold);
+  EXPECT_DOUBLE_EQ(c.mass_fraction, r.mass_fraction);
 }
 
 MOTE_INSTANTIATE_EVERY_SPACE(DustExtremesTest);

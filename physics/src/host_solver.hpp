@@ -220,7 +220,22 @@ class HydroSolver final : public Solver {
         out[i] = Real((1 - double(eps[i])) * (dv[i] * tau + 0.5 * F[i] * tau * tau));
       });
     }
-    // div xi with the velocity-divergence operator of the density pass
+    // div xi with the velocity-divergence operator of the density pass, over the cached list
+    // where it is current; where a rebuild is due (after an accretion or force_rebuild(), or when
+    // a device solver has brought its state, in its own order, back to this one), over the pairs
+    // of the current state (R h, no skin), built here: the solver's list, order and counts stay
+    NeighbourList<D> fresh;
+    if (rebuild_next_) {
+      check_finite();
+      aligned_vector<Real> rad(n);
+      const Real* h = ps_.data(f_.h);
+      Real* r = rad.data();
+      const Real R = kernel_radius(p_.kernel);
+      parallel_for(ex_, "dust::validity", n, [=](std::size_t i) { r[i] = R * h[i]; });
+      const Real* x[D];
+      for (int d = 0; d < D; ++d) x[d] = ps_.data(f_.x, d);
+      fresh.build(ex_, x, r, n, box_);
+    }
     visit_kernel(p_.kernel, [&](auto kern) {
       VelocityDerivsFunctor<D, decltype(kern)> fn;
       for (int d = 0; d < D; ++d) {
@@ -228,6 +243,10 @@ class HydroSolver final : public Solver {
         fn.v[d] = xi.data() + d * n;
       }
       fill_pair_inputs(fn);
+      if (rebuild_next_) {
+        fn.off = fresh.offsets();
+        fn.nbr = fresh.indices();
+      }
       fn.divv = div.data();
       fn.curlv = nullptr;
       parallel_for(ex_, "dust::validity", n, fn);
