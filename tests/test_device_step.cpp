@@ -391,6 +391,107 @@ TEST(DeviceStep, WritesThroughParticlesReachTheDevice) {
       {"dust.method=two_fluid", "dust.K=100", "dust.drag_integration=implicit", "setup.amplitude=0.01"}, 1e-10);
 }
 
+// The calls a driver may make between steps act on the device as on the CPU: initialise() again
+// (an evaluation of the run's current state, the counts going on), set_time/set_dt read back
+// through diagnostics(), stream_crossing() after steps (the host's pairs of the current state:
+// the device's order and, after an accretion, its size are not the host's list's),
+// force_rebuild() after a read with the implicit drag (the rebuild reorders the device's
+// particles, so the host's copy is stale), and neighbour_pairs() straight after initialise().
+TEST(DeviceStep, CallsBetweenStepsActAsOnTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  const auto both = [](const app::AppSpec& spec, const std::vector<std::string>& overrides) {
+    return std::make_pair(app::run_in_memory(spec, overrides, ExecutionSpace::serial()),
+                          app::run_in_memory(spec, overrides, ExecutionSpace::create(Backend::Cuda, 1)));
+  };
+  {
+    SCOPED_TRACE("initialise() after three steps");
+    for (const auto& [spec, ov] :
+         {std::pair{problems::sod_spec(), std::vector<std::string>{"setup.nx=100", "run.nmax=3"}},
+          // t_s above the step from the start: the validity counts go on (amplitude 0.01, as the
+          // terminal-velocity test below: the accelerations are a small remainder)
+          {problems::dustywave_spec(), {"dust.method=tva", "dust.K=10", "setup.amplitude=0.01", "run.nmax=3"}}}) {
+      auto [cpu, gpu] = both(spec, ov);
+      for (Solver* s : {cpu.solver.get(), gpu.solver.get()}) {
+        s->initialise();
+        s->step();
+      }
+      expect_same_run(spec, *cpu.solver, *gpu.solver, 4, 1e-9, "initialised again");
+      EXPECT_EQ(cpu.solver->nderivs(), 6);  // initialise, 3 steps, initialise, a step
+      const DustValidity &vc = cpu.solver->dust_validity(), &vg = gpu.solver->dust_validity();
+      EXPECT_EQ(vg.steps_ts_above_dt, vc.steps_ts_above_dt);
+      EXPECT_EQ(vg.steps_diffusion_limited, vc.steps_diffusion_limited);
+      EXPECT_EQ(vg.particles_ts_above_dt, vc.particles_ts_above_dt);
+      EXPECT_DOUBLE_EQ(vg.time_first_violation, vc.time_first_violation);
+    }
+  }
+  {
+    SCOPED_TRACE("set_time and set_dt, then the diagnostics and a step");
+    auto [cpu, gpu] = both(problems::sod_spec(), {"setup.nx=100", "run.nmax=0"});
+    EXPECT_EQ(gpu.solver->neighbour_pairs(), cpu.solver->neighbour_pairs());
+    EXPECT_GT(cpu.solver->neighbour_pairs(), 0u);
+    for (Solver* s : {cpu.solver.get(), gpu.solver.get()}) {
+      s->set_time(0.05);
+      s->set_dt(1e-4);
+    }
+    const Diagnostics dg = gpu.solver->diagnostics();
+    EXPECT_DOUBLE_EQ(dg.time, 0.05);
+    EXPECT_DOUBLE_EQ(dg.dt, 1e-4);
+    cpu.solver->step();
+    gpu.solver->step();
+    expect_same_run(problems::sod_spec(), *cpu.solver, *gpu.solver, 1, 1e-12, "clock set");
+  }
+  {
+    SCOPED_TRACE("stream_crossing after steps that accrete");
+    const auto spec = problems::dustydisc_spec();
+    auto [cpu, gpu] = both(spec, {"setup.n=3000", "setup.r_in=10", "setup.r_out=60", "setup.grain_size_cm=0.1",
+                                  "dust.method=one_fluid", "external.accretion_radius=12", "run.tmax=60", "run.nmax=3"});
+    EXPECT_GT(cpu.solver->naccreted(), 0);
+    EXPECT_EQ(gpu.solver->naccreted(), cpu.solver->naccreted());
+    for (const double t_run : {1.0, 30.0}) {
+      const StreamCrossing c = cpu.solver->stream_crossing(t_run), g = gpu.solver->stream_crossing(t_run);
+      std::printf("disc, one fluid, after %lld accreted: stream crossing over t_run = %g: max -div xi %.6g (device "
+                  "%.6g), dust mass folding %.4g (device %.4g)\n",
+                  cpu.solver->naccreted(), t_run, c.max_fold, g.max_fold, c.mass_fraction, g.mass_fraction);
+      EXPECT_GT(c.max_fold, 0.0);
+      EXPECT_NEAR(g.max_fold, c.max_fold, 1e-10 * c.max_fold);
+      EXPECT_NEAR(g.mass_fraction, c.mass_fraction, 1e-12);
+    }
+    // the query leaves the runs alone: the next steps still agree
+    for (int k = 0; k < 2; ++k) {
+      cpu.solver->step();
+      gpu.solver->step();
+    }
+    expect_same_run(spec, *cpu.solver, *gpu.solver, 5, 1e-10, "after stream_crossing");
+  }
+  {
+    SCOPED_TRACE("force_rebuild after a read, then a write, with the implicit drag");
+    const auto spec = problems::dustywave_spec();
+    auto [cpu, gpu] = both(spec, {"dust.method=two_fluid", "dust.K=100", "dust.drag_integration=implicit",
+                                  "setup.amplitude=0.01", "run.nmax=2"});
+    for (Solver* s : {cpu.solver.get(), gpu.solver.get()}) {
+      EXPECT_GT(std::as_const(*s).particles().size(), 0u);  // a snapshot's read
+      s->force_rebuild();
+    }
+    // the device's rebuild reordered its particles (and refreshed the predictor): a read now
+    // brings them back, where the host's copy from before would be in the old order
+    const std::size_t before = device::transfers().to_host_bytes;
+    EXPECT_GT(std::as_const(*gpu.solver).particles().size(), 0u);
+    EXPECT_GT(device::transfers().to_host_bytes, before) << "the host's copy from before the rebuild was read";
+    std::string worst;
+    EXPECT_LE(max_difference(*cpu.solver, *gpu.solver, worst), 1e-10) << "after the rebuild: " << worst;
+    for (Solver* s : {cpu.solver.get(), gpu.solver.get()}) {
+      ParticleSet& ps = s->particles();
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.id[i] % 3 == 0) ps.data(s->fields().v, 0)[i] += Real(0.01);
+    }
+    for (int k = 0; k < 2; ++k) {
+      cpu.solver->step();
+      gpu.solver->step();
+    }
+    expect_same_run(spec, *cpu.solver, *gpu.solver, 4, 1e-10, "rebuilt after a read, then written");
+  }
+}
+
 // The device's check (one loop and one reduction over every written component, device_solver.cpp)
 // finds what the CPU's finds: a NaN at one particle in each written component in turn stops the
 // device run with the message that stops the CPU run (from the restore, the step or

@@ -97,15 +97,20 @@ class DeviceSolver final : public Solver {
   std::vector<bool> box_periodic() const override { return host_->box_periodic(); }
 
   // On the host (the set-up's first evaluation and time step), then every field to the device.
+  // Called again after steps, it evaluates the run's current state (brought back first), as on
+  // the CPU, and the counts go on from the run's: the host's evaluation adds to them.
   void initialise() override {
-    host_->set_time(time_);
-    host_->set_nsteps(nsteps_);
+    to_host();
+    const long long nd = host_->nderivs(), ns = host_->sts_substeps(), nr = host_->nrebuilds();
+    const DustValidity v0 = host_->dust_validity();
+    sync_host_clock();
     host_->initialise();
     dt_next_ = host_->dt();
-    nderivs_ = host_->nderivs();
-    sts_substeps_ = host_->sts_substeps();
-    nrebuilds_ = host_->nrebuilds();
-    validity_ = host_->dust_validity();  // the set-up's first step, counted there
+    nderivs_ += host_->nderivs() - nd;
+    sts_substeps_ += host_->sts_substeps() - ns;
+    nrebuilds_ += host_->nrebuilds() - nr;
+    npairs_ = host_->neighbour_pairs();
+    add_validity(v0, host_->dust_validity());  // the evaluation's time step, counted there
     upload();
   }
 
@@ -186,17 +191,22 @@ class DeviceSolver final : public Solver {
       host_->force_rebuild();
     } else if (implicit_drag()) {
       // as the host: the first kick's drag operator needs the list, densities and sound speeds
+      // (and the rebuild reorders the particles: the host's copy is stale)
       copy_predictor(0);
       rebuild();
       density();
       eos();
+      host_current_ = false;
     }
   }
 
   // On the device: the host's terms (collect_diagnostics) reduced over the resident fields, so a
   // log written every step brings none of them back.
   Diagnostics diagnostics() const override {
-    if (!on_device_ || host_current_) return host_->diagnostics();
+    if (!on_device_ || host_current_) {
+      sync_host_clock();  // (set_time or set_dt since the host's copy was made)
+      return host_->diagnostics();
+    }
     auto t = diagnostic_terms<D>(
         F(), [&](FieldRef f, int c) { return dp_or_null(f, c); }, types(), cfg_.mhd.enabled, cfg_.external);
     t.out = scratch_.data();
@@ -208,7 +218,10 @@ class DeviceSolver final : public Solver {
   // NonFinite::capacity of them); only a non-finite value brings the fields back, for the host's
   // message (particle, field, time).
   void check_finite() const override {
-    if (!on_device_ || host_current_) return host_->check_finite();
+    if (!on_device_ || host_current_) {
+      sync_host_clock();
+      return host_->check_finite();
+    }
     const ParticleSet& ps = host_->particles();
     loops::NonFinite nf;
     nf.out = scratch_.data();
@@ -234,7 +247,8 @@ class DeviceSolver final : public Solver {
     }
   }
   StreamCrossing stream_crossing(double t_run) override {
-    // the host's list is the one of its own evaluation: rebuilt there from the current state
+    // on the host's copy of the state; the host's list is the one of its own evaluation, in its
+    // order then: with a rebuild due, its stream_crossing builds the pairs of the current state
     to_host();
     host_->force_rebuild();
     return host_->stream_crossing(t_run);
@@ -861,6 +875,17 @@ class DeviceSolver final : public Solver {
 
   // Where the terminal-velocity approximation is used with t_s above the step (as the host's
   // check_dust_validity): the largest t_s / dt, and the steps and particles where t_s > dt.
+  // The host's counts from before to after an evaluation there, added to the run's.
+  void add_validity(const DustValidity& before, const DustValidity& after) {
+    validity_.max_ts_over_dt = std::max(validity_.max_ts_over_dt, after.max_ts_over_dt);
+    validity_.steps_diffusion_limited += after.steps_diffusion_limited - before.steps_diffusion_limited;
+    if (after.steps_ts_above_dt > before.steps_ts_above_dt) {
+      validity_.steps_ts_above_dt += after.steps_ts_above_dt - before.steps_ts_above_dt;
+      validity_.particles_ts_above_dt = after.particles_ts_above_dt;
+      if (validity_.time_first_violation < 0) validity_.time_first_violation = after.time_first_violation;
+    }
+  }
+
   void check_dust_validity(double dt) {
     if (!cfg_.dust.diffuses()) return;
     const double tsmax =
