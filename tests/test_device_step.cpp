@@ -704,6 +704,22 @@ TEST(DeviceStep, AccretionMatchesTheCpu) {
   EXPECT_EQ(gpu.solver->naccreted(), cpu.solver->naccreted());
   EXPECT_EQ(gpu.solver->particles().size(), cpu.solver->particles().size());
   EXPECT_NEAR(gpu.solver->accreted_mass(), cpu.solver->accreted_mass(), 1e-12 * cpu.solver->accreted_mass());
+  // a radius that takes every particle stops both runs with the same message (and the device
+  // launches nothing over no particles)
+  const auto stop_of = [](Backend b) {
+    try {
+      app::run_in_memory(problems::dustydisc_spec(),
+                         {"setup.n=1000", "dust.method=heavy", "external.accretion_radius=1000", "run.nmax=3",
+                          "run.tmax=1e30"},
+                         ExecutionSpace::create(b, 1));
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string c = stop_of(Backend::Serial);
+  EXPECT_NE(c.find("every particle left (1000)"), std::string::npos) << c;
+  EXPECT_EQ(stop_of(Backend::Cuda), c);
 }
 
 // Two-fluid dust (gas and dust particles, ordered gas first at each rebuild): the dusty wave (1D)

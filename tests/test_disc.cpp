@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 #include "mote/app/dust_auto.hpp"
 #include "mote/problems/problems.hpp"
@@ -137,6 +139,27 @@ TEST(DustyDisc, AccretionRemovesAndCountsMass) {
     left.push_back(double(ps.size()));
   }
   EXPECT_EQ(left[0], left[1]);
+}
+
+// An accretion radius that takes every particle stops the run after that step with a message
+// naming the key, the count and the time (before 2026-12-22: "time step collapsed to inf").
+TEST(DustyDisc, AccretionOfEveryParticleStopsTheRun) {
+  for (const ExecutionSpace& ex : {ExecutionSpace::serial(), ExecutionSpace::create(Backend::OpenMP, 2)}) {
+    try {
+      app::run_in_memory(problems::dustydisc_spec(),
+                         {"setup.n=1000", "dust.method=heavy", "external.accretion_radius=1000", "run.nmax=3",
+                          "run.tmax=1e30"},
+                         ex);
+      ADD_FAILURE() << "no error";
+    } catch (const NonFiniteError& e) {
+      ADD_FAILURE() << "a NonFiniteError: " << e.what();
+    } catch (const std::runtime_error& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("external.accretion_radius = 1000: every particle left (1000) is inside it after step 1"),
+                std::string::npos)
+          << m;
+    }
+  }
 }
 
 }  // namespace

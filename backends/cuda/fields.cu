@@ -20,6 +20,10 @@ __global__ void gather(const T* in, const LocalIndex* order, T* out, std::size_t
 template <class T>
 void permute_array(Array<T>& a, const LocalIndex* order, std::size_t n) {
   Array<T> out(n);
+  if (n == 0) {  // (a launch of no blocks is an error)
+    a = std::move(out);
+    return;
+  }
   gather<<<blocks(n), block>>>(a.data(), order, out.data(), n);
   detail::check_launch("permute");
   a = std::move(out);
@@ -54,9 +58,10 @@ template <int D>
 Array<LocalIndex> morton_order(const Real* const x[D], std::size_t n, const CellGrid<D>& grid, const std::int8_t* group) {
   for (int d = 0; d < D; ++d)
     if (grid.ncell[d] > (1 << 20)) throw std::runtime_error("device morton_order: more than 2^20 cells a side");
+  Array<LocalIndex> order(n);
+  if (n == 0) return order;  // (a launch of no blocks is an error)
   Array<const Real*> xp(x, D);
   Array<std::uint64_t> key(n);
-  Array<LocalIndex> order(n);
   Array<int> bad(1);
   const int zero = 0;
   bad.upload(&zero, 1);

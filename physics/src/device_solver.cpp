@@ -164,6 +164,7 @@ class DeviceSolver final : public Solver {
     const std::size_t nold = n();
     const double count = device::reduce_sum(scratch_.data(), nold);
     if (count == 0) return;
+    if (static_cast<std::size_t>(count) == nold) throw_every_particle_accreted(ext, nold, time_, nsteps_);
     std::vector<double> flag(nold);
     std::vector<Real> m(nold);
     device::to_host(flag.data(), scratch_.data(), nold * sizeof(double));

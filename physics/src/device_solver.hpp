@@ -2,6 +2,8 @@
 #pragma once
 #include <cstddef>
 #include <memory>
+#include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "mote/physics/solver.hpp"
@@ -42,6 +44,18 @@ std::vector<LocalIndex> accretion_order(std::size_t n, Inside inside, const Real
   count += static_cast<long long>(gone.size());
   order.insert(order.end(), gone.begin(), gone.end());
   return order;
+}
+
+// An accretion that would remove every particle stops the run (nothing would be left to step:
+// the time step of no particles is infinite), naming the key, the count and when.
+[[noreturn]] inline void throw_every_particle_accreted(const ExternalForces& ext, std::size_t n, double time,
+                                                       long long step) {
+  std::ostringstream os;
+  os.precision(10);
+  os << "external.accretion_radius = " << ext.accretion_radius << ": every particle left (" << n
+     << ") is inside it after step " << step << " (t = " << time
+     << "); nothing would be left to evolve (a smaller radius, or an earlier run.tmax)";
+  throw std::runtime_error(os.str());
 }
 
 // The device step of any scene the host solver runs; throws std::runtime_error where no device is

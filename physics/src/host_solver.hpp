@@ -1144,6 +1144,7 @@ class HydroSolver final : public Solver {
     const std::size_t count = parallel_reduce<Sum<std::size_t>>(
         ex_, "external::accrete", n, [=](std::size_t i, std::size_t& c) { c += acc.inside(i) ? 1 : 0; });
     if (count == 0) return;
+    if (count == n) throw_every_particle_accreted(ext_, n, time_, nsteps_);
     std::vector<LocalIndex> order = accretion_order(n, [&](std::size_t i) { return acc.inside(i); },
                                                     ps_.data(f_.m), accreted_mass_, naccreted_);
     ps_.permute(order);
