@@ -70,10 +70,16 @@ elseif(MOTE_ENABLE_HIP)
     get_filename_component(_abs ${_src} ABSOLUTE)
     get_filename_component(_name ${_src} NAME_WE)  # the sources' names are unique
     set(_obj ${CMAKE_CURRENT_BINARY_DIR}/hip/${_name}.o)
+    # HIP's __dadd_rn and __dmul_rn are the plain operators, which clang fuses by default: the list's
+    # pair tests (device_list_passes.hpp) round as the host's only without contraction
+    set(_contract)
+    if(_name STREQUAL "neighbours")
+      set(_contract -ffp-contract=off)
+    endif()
     add_custom_command(
       OUTPUT ${_obj}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/hip
-      COMMAND ${MOTE_HIP_COMPILER} -x hip -std=c++17 -O3 -fPIC -Wall -Wextra ${_hip_arch_flags}
+      COMMAND ${MOTE_HIP_COMPILER} -x hip -std=c++17 -O3 -fPIC -Wall -Wextra ${_contract} ${_hip_arch_flags}
               -I${CMAKE_SOURCE_DIR}/core/include -I${CMAKE_SOURCE_DIR}/physics/include
               -I${CMAKE_CURRENT_SOURCE_DIR}/include -I${CMAKE_CURRENT_BINARY_DIR}/include
               $<$<BOOL:${MOTE_USE_FLOAT}>:-DMOTE_USE_FLOAT> -c ${_abs} -o ${_obj}

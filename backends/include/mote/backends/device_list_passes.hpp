@@ -6,7 +6,8 @@
 // Every pair is tested as the host build tests it (core/src/neighbours.cpp): from i's side
 // against rad_i, with the periodic shift (or minimum image) that i's cell uses, and from j's
 // side against rad_j, each distance summed over d from zero with separate roundings. On the device
-// the round-to-nearest intrinsics keep nvcc from fusing them into multiply-adds; on the host the
+// the round-to-nearest intrinsics keep nvcc from fusing them into multiply-adds (HIP maps them to
+// the plain operators, so hipcc compiles neighbours.cu with -ffp-contract=off); on the host the
 // translation unit that runs these bodies is compiled with -ffp-contract=off, as the host build is.
 #pragma once
 #include <cmath>
