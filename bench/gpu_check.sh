@@ -25,7 +25,8 @@
 # MOTE_DEVICE_SYNC=0, no wait after each launch),
 # bench_records.json, bench_dust.json, bench_tva.json, bench_tva_records.json,
 # bench_two_fluid.json, gpu_bench.json, nvidia-smi.txt, and
-# timings.txt (the seconds each part took; the whole check has 8 minutes); then, where the machine
+# timings.txt (the seconds each part took; the whole check has 8 minutes; where the device tests
+# skip for want of a usable GPU the check stops after them, status 3, with the reason); then, where the machine
 # has them, ncu.txt (Nsight Compute on the first step at 1e6) and memcheck.txt (compute-sanitizer on
 # test_device), each under a timeout (MOTE_GPU_EXTRAS=0 skips them). With MOTE_GPU_BUNDLE=FILE
 # it also packs OUT into the one archive FILE after every part, so that a check stopped part-way
@@ -109,6 +110,16 @@ rc=0
 "$TEST_DEVICE" 2>&1 | tee "$OUT/device_tests.log" || rc=$?
 "$TEST_DEVICE_STEP" 2>&1 | tee -a "$OUT/device_tests.log" || rc=$?
 part device_tests
+# Tests that skip because the runtime finds no usable GPU pass, and the benchmarks after them would
+# only refuse: the check stops here with the runtime's reason and the driver's version (a pack
+# built with a newer toolkit than the driver takes, say), rather than spend its minutes on them.
+if grep -q "no usable GPU" "$OUT/device_tests.log"; then
+  { echo "gpu_check: the device tests skipped: $(grep -m1 "no usable GPU" "$OUT/device_tests.log")"
+    echo "gpu_check: $(grep -m1 -io "driver version: *[0-9.]*" "$OUT/nvidia-smi.txt" || echo "nvidia-smi shows no driver version"); the pack: $(grep -m1 -i "nvcc\|cuda" "$OUT/pack_manifest.txt" 2> /dev/null || echo "built here")"
+  } | tee -a "$OUT/timings.txt"
+  bundle
+  exit 3
+fi
 # Device memory comes from the stream-ordered pool (backends/cuda/runtime.cu), which no test had
 # run on a GPU before this check. Where the tests fail, they run again with plain allocation
 # (MOTE_DEVICE_POOL=0); if they pass so, the pool is the cause, and the benchmarks below run
