@@ -283,11 +283,6 @@ TEST(DeviceStep, NonFiniteValueStopsTheRunWithItsName) {
   }
 }
 
-// A restart on the device: a state written after a CPU step and restored (app::restore_snapshot,
-// as the apps' restart does) into a CPU and a device solver steps the same on both. With the
-// implicit drag, the restore prepares the first kick's operator (the host's force_rebuild: the
-// predictor copy, list, densities and sound speeds); before 2026-12-22 the device skipped that
-// and its first step diverged (the disc's smoothing lengths did not converge).
 // The scene (its dust method resolved as the apps resolve it), a serial solver after one step of
 // it and the restart file written then, for the restart tests below.
 struct RestartFile {
@@ -308,6 +303,11 @@ RestartFile restart_after_one_step(const app::AppSpec& spec, const std::vector<s
   return r;
 }
 
+// A restart on the device: a state written after a CPU step and restored (app::restore_snapshot,
+// as the apps' restart does) into a CPU and a device solver steps the same on both. With the
+// implicit drag, the restore prepares the first kick's operator (the host's force_rebuild: the
+// predictor copy, list, densities and sound speeds); before 2026-12-22 the device skipped that
+// and its first step diverged (the disc's smoothing lengths did not converge).
 void expect_same_restored_steps(const app::AppSpec& spec, const std::vector<std::string>& overrides, int steps,
                                 double tol) {
   const RestartFile file = restart_after_one_step(spec, overrides);
@@ -349,6 +349,24 @@ TEST(DeviceStep, RestoredRunMatchesTheCpu) {
                              3, 1e-9);
 }
 
+// The scene run in memory on the serial CPU and on the device (first and second).
+auto run_on_cpu_and_device(const app::AppSpec& spec, const std::vector<std::string>& overrides) {
+  return std::make_pair(app::run_in_memory(spec, overrides, ExecutionSpace::serial()),
+                        app::run_in_memory(spec, overrides, ExecutionSpace::create(Backend::Cuda, 1)));
+}
+
+// A third of the particles (by id) written through particles(): v_x up by 0.01, u (where the
+// scene has one) by 10 %.
+void write_to_a_third(Solver& s) {
+  ParticleSet& ps = s.particles();
+  const HydroFields& f = s.fields();
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.id[i] % 3 == 0) {
+      ps.data(f.v, 0)[i] += Real(0.01);
+      if (f.u.valid()) ps.data(f.u)[i] *= Real(1.1);
+    }
+}
+
 // Writes through particles() take effect on the device as on the CPU: after two steps, a third
 // of the particles (by id) are given other velocities (and thermal energies) on both, and the two
 // steps after agree (with and without force_rebuild() after the writes; Sod, and the dusty wave
@@ -358,18 +376,11 @@ void expect_writes_reach_the_device(const app::AppSpec& spec, std::vector<std::s
   overrides.push_back("run.nmax=2");
   for (const bool rebuild : {false, true}) {
     SCOPED_TRACE(rebuild ? "force_rebuild after the writes" : "no force_rebuild");
-    auto cpu = app::run_in_memory(spec, overrides, ExecutionSpace::serial());
-    auto gpu = app::run_in_memory(spec, overrides, ExecutionSpace::create(Backend::Cuda, 1));
+    auto [cpu, gpu] = run_on_cpu_and_device(spec, overrides);
     const long long rb = gpu.solver->nrebuilds();
     EXPECT_GT(std::as_const(*gpu.solver).particles().size(), 0u);
     for (Solver* s : {cpu.solver.get(), gpu.solver.get()}) {
-      ParticleSet& ps = s->particles();
-      const HydroFields& f = s->fields();
-      for (std::size_t i = 0; i < ps.size(); ++i)
-        if (ps.id[i] % 3 == 0) {
-          ps.data(f.v, 0)[i] += Real(0.01);
-          if (f.u.valid()) ps.data(f.u)[i] *= Real(1.1);  // (the dusty wave is isothermal)
-        }
+      write_to_a_third(*s);  // (the dusty wave is isothermal: v only)
       if (rebuild) s->force_rebuild();
     }
     if (!rebuild) {
@@ -399,10 +410,6 @@ TEST(DeviceStep, WritesThroughParticlesReachTheDevice) {
 // particles, so the host's copy is stale), and neighbour_pairs() straight after initialise().
 TEST(DeviceStep, CallsBetweenStepsActAsOnTheCpu) {
   MOTE_REQUIRE_DEVICE();
-  const auto both = [](const app::AppSpec& spec, const std::vector<std::string>& overrides) {
-    return std::make_pair(app::run_in_memory(spec, overrides, ExecutionSpace::serial()),
-                          app::run_in_memory(spec, overrides, ExecutionSpace::create(Backend::Cuda, 1)));
-  };
   {
     SCOPED_TRACE("initialise() after three steps");
     for (const auto& [spec, ov] :
@@ -410,7 +417,7 @@ TEST(DeviceStep, CallsBetweenStepsActAsOnTheCpu) {
           // t_s above the step from the start: the validity counts go on (amplitude 0.01, as the
           // terminal-velocity test below: the accelerations are a small remainder)
           {problems::dustywave_spec(), {"dust.method=tva", "dust.K=10", "setup.amplitude=0.01", "run.nmax=3"}}}) {
-      auto [cpu, gpu] = both(spec, ov);
+      auto [cpu, gpu] = run_on_cpu_and_device(spec, ov);
       for (Solver* s : {cpu.solver.get(), gpu.solver.get()}) {
         s->initialise();
         s->step();
@@ -426,7 +433,7 @@ TEST(DeviceStep, CallsBetweenStepsActAsOnTheCpu) {
   }
   {
     SCOPED_TRACE("set_time and set_dt, then the diagnostics and a step");
-    auto [cpu, gpu] = both(problems::sod_spec(), {"setup.nx=100", "run.nmax=0"});
+    auto [cpu, gpu] = run_on_cpu_and_device(problems::sod_spec(), {"setup.nx=100", "run.nmax=0"});
     EXPECT_EQ(gpu.solver->neighbour_pairs(), cpu.solver->neighbour_pairs());
     EXPECT_GT(cpu.solver->neighbour_pairs(), 0u);
     for (Solver* s : {cpu.solver.get(), gpu.solver.get()}) {
@@ -443,8 +450,9 @@ TEST(DeviceStep, CallsBetweenStepsActAsOnTheCpu) {
   {
     SCOPED_TRACE("stream_crossing after steps that accrete");
     const auto spec = problems::dustydisc_spec();
-    auto [cpu, gpu] = both(spec, {"setup.n=3000", "setup.r_in=10", "setup.r_out=60", "setup.grain_size_cm=0.1",
-                                  "dust.method=one_fluid", "external.accretion_radius=12", "run.tmax=60", "run.nmax=3"});
+    auto [cpu, gpu] =
+        run_on_cpu_and_device(spec, {"setup.n=3000", "setup.r_in=10", "setup.r_out=60", "setup.grain_size_cm=0.1",
+                                     "dust.method=one_fluid", "external.accretion_radius=12", "run.tmax=60", "run.nmax=3"});
     EXPECT_GT(cpu.solver->naccreted(), 0);
     EXPECT_EQ(gpu.solver->naccreted(), cpu.solver->naccreted());
     for (const double t_run : {1.0, 30.0}) {
@@ -466,8 +474,8 @@ TEST(DeviceStep, CallsBetweenStepsActAsOnTheCpu) {
   {
     SCOPED_TRACE("force_rebuild after a read, then a write, with the implicit drag");
     const auto spec = problems::dustywave_spec();
-    auto [cpu, gpu] = both(spec, {"dust.method=two_fluid", "dust.K=100", "dust.drag_integration=implicit",
-                                  "setup.amplitude=0.01", "run.nmax=2"});
+    auto [cpu, gpu] = run_on_cpu_and_device(spec, {"dust.method=two_fluid", "dust.K=100", "dust.drag_integration=implicit",
+                                                   "setup.amplitude=0.01", "run.nmax=2"});
     for (Solver* s : {cpu.solver.get(), gpu.solver.get()}) {
       EXPECT_GT(std::as_const(*s).particles().size(), 0u);  // a snapshot's read
       s->force_rebuild();
@@ -479,11 +487,7 @@ TEST(DeviceStep, CallsBetweenStepsActAsOnTheCpu) {
     EXPECT_GT(device::transfers().to_host_bytes, before) << "the host's copy from before the rebuild was read";
     std::string worst;
     EXPECT_LE(max_difference(*cpu.solver, *gpu.solver, worst), 1e-10) << "after the rebuild: " << worst;
-    for (Solver* s : {cpu.solver.get(), gpu.solver.get()}) {
-      ParticleSet& ps = s->particles();
-      for (std::size_t i = 0; i < ps.size(); ++i)
-        if (ps.id[i] % 3 == 0) ps.data(s->fields().v, 0)[i] += Real(0.01);
-    }
+    for (Solver* s : {cpu.solver.get(), gpu.solver.get()}) write_to_a_third(*s);  // (isothermal: v only)
     for (int k = 0; k < 2; ++k) {
       cpu.solver->step();
       gpu.solver->step();
@@ -635,8 +639,7 @@ TEST(DeviceStep, EveryKernelMatchesTheCpu) {
 // diffusion blob (3D, particles fixed, where the diffusion step sets dt), with the validity counts.
 void expect_same_validity(const app::AppSpec& spec, std::vector<std::string> overrides, int steps) {
   overrides.push_back("run.nmax=" + std::to_string(steps));
-  auto cpu = app::run_in_memory(spec, overrides, ExecutionSpace::serial());
-  auto gpu = app::run_in_memory(spec, overrides, ExecutionSpace::create(Backend::Cuda, 1));
+  auto [cpu, gpu] = run_on_cpu_and_device(spec, overrides);
   const DustValidity &vc = cpu.solver->dust_validity(), &vg = gpu.solver->dust_validity();
   EXPECT_EQ(vg.steps_diffusion_limited, vc.steps_diffusion_limited);
   EXPECT_EQ(vg.steps_ts_above_dt, vc.steps_ts_above_dt);

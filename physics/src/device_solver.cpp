@@ -874,8 +874,6 @@ class DeviceSolver final : public Solver {
     return dt;
   }
 
-  // Where the terminal-velocity approximation is used with t_s above the step (as the host's
-  // check_dust_validity): the largest t_s / dt, and the steps and particles where t_s > dt.
   // The host's counts from before to after an evaluation there, added to the run's.
   void add_validity(const DustValidity& before, const DustValidity& after) {
     validity_.max_ts_over_dt = std::max(validity_.max_ts_over_dt, after.max_ts_over_dt);
@@ -887,6 +885,8 @@ class DeviceSolver final : public Solver {
     }
   }
 
+  // Where the terminal-velocity approximation is used with t_s above the step (as the host's
+  // check_dust_validity): the largest t_s / dt, and the steps and particles where t_s > dt.
   void check_dust_validity(double dt) {
     if (!cfg_.dust.diffuses()) return;
     const double tsmax =
