@@ -500,6 +500,43 @@ TEST_P(NonFiniteEverySpace, CheckFiniteNamesTheFirstFieldAndLowestIndex) {
 }
 MOTE_INSTANTIATE_EVERY_SPACE(NonFiniteEverySpace);
 
+// A NaN position set between steps on a list the step would keep (the box at rest: the list
+// check's absolute bound holds) stops that step itself: the list check counts it as an infinite
+// displacement (a max over a NaN would drop it), so the step rebuilds, and the rebuild's check of
+// its inputs names the particle and 'xyz'. On every space, with the same message.
+class NonFiniteOnTheListEverySpace : public test::EverySpace {};
+TEST_P(NonFiniteOnTheListEverySpace, NanPositionStopsTheStepThatWouldKeepItsList) {
+  const app::AppSpec spec = problems::box_spec();
+  const config::Schema schema = app::make_schema(spec);
+  const config::Scene scene = config::Scene::load(schema, "", {"setup.nx=10"});
+  auto solver = make_solver(spec.configure(scene), ex);
+  spec.setup(*solver, scene);
+  solver->initialise();
+  solver->step();
+  const long long rb = solver->nrebuilds();
+  solver->step();
+  ASSERT_EQ(solver->nrebuilds(), rb) << "the step keeps its list";
+  for (const Real bad : {Real(std::nan("")), std::numeric_limits<Real>::infinity()}) {
+    ParticleSet& ps = solver->particles();
+    std::size_t k = 0;
+    while (ps.id[k] != 123) ++k;
+    const Real keep = ps.data(solver->fields().x, 1)[k];
+    ps.data(solver->fields().x, 1)[k] = bad;
+    try {
+      solver->step();
+      FAIL() << "no NonFiniteError for a position of " << bad;
+    } catch (const NonFiniteError& e) {
+      const std::string m = e.what();
+      EXPECT_HAS(m, "particle 123 ");
+      EXPECT_HAS(m, "field 'xyz' (component 1)");
+    } catch (const std::exception& e) {
+      FAIL() << "not a NonFiniteError: " << e.what();
+    }
+    solver->particles().data(solver->fields().x, 1)[k] = keep;
+  }
+}
+MOTE_INSTANTIATE_EVERY_SPACE(NonFiniteOnTheListEverySpace);
+
 // In memory: a NaN velocity set between steps is reported by the next step as a NonFiniteError
 // naming the particle (the drift has carried it into 'xyz' by the time the neighbour rebuild,
 // which checks its inputs, sees it).

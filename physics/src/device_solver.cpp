@@ -375,6 +375,7 @@ class DeviceSolver final : public Solver {
     const Real R = kernel_radius(cfg_.hydro.kernel);
     ++steps_on_list_;
     const Real maxabs = Real(reduce("neigh::check", disp, Op::Max));
+    if (!(maxabs <= loops::kRealBig)) return false;  // a NaN or infinite position: the rebuild names it
     const loops::AbsoluteListSlack<D> ab{disp, dp(F().h), dp(F().rlist), R, maxabs, scratch_.data(), dp(F().rvalid)};
     if (reduce("neigh::check", ab, Op::Max) <= 0) return true;
     if (!probe_relative(skin_, cfg_.hydro.skin, fast_checks_)) return false;

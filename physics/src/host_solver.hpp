@@ -510,6 +510,7 @@ class HydroSolver final : public Solver {
     ++steps_on_list_;
     const Real maxabs = parallel_reduce<Max<Real>>(ex_, "neigh::check", n,
                                                    [=](std::size_t i, Real& s) { s = std::max(s, disp.value(i)); });
+    if (!(maxabs <= loops::kRealBig)) return false;  // a NaN or infinite position: the rebuild names it
     const loops::AbsoluteListSlack<D> ab{disp, h, rl, R, maxabs, nullptr, rv};
     const Real worst_abs = parallel_reduce<Max<Real>>(ex_, "neigh::check", n,
                                                       [=](std::size_t i, Real& s) { s = std::max(s, ab.slack(i)); });

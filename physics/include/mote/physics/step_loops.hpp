@@ -294,7 +294,9 @@ struct StepLimit {
 
 // Displacement since the list was built, |x - x_build - u| (minimum image; u a reference
 // displacement, zero unless set), written to out; with component >= 0, that component of
-// x - x_build alone.
+// x - x_build alone. A NaN position gives an infinite displacement, not a NaN, which a max would
+// drop (and in an order of its own): the list check then fails, and the rebuild's check of its
+// inputs stops the run naming the particle.
 template <int D>
 struct Displacement {
   const Real* x[D];
@@ -309,7 +311,7 @@ struct Displacement {
       const Real dx = box.wrap_dx(d, x[d][i] - xb[d][i]) - u[d];
       r2 += dx * dx;
     }
-    return std::sqrt(r2);
+    return r2 == r2 ? std::sqrt(r2) : Real(HUGE_VAL);
   }
   MOTE_INLINE void operator()(std::size_t i) const {
     out[i] = component >= 0 ? double(box.wrap_dx(component, x[component][i] - xb[component][i])) : double(value(i));
