@@ -371,13 +371,18 @@ void write_to_a_third(Solver& s) {
 // of the particles (by id) are given other velocities (and thermal energies) on both, and the two
 // steps after agree (with and without force_rebuild() after the writes; Sod, and the dusty wave
 // with the implicit drag, whose operator the host then prepares). Reading (the const form, as a
-// snapshot reads) leaves the device's state and list alone.
-void expect_writes_reach_the_device(const app::AppSpec& spec, std::vector<std::string> overrides, double tol) {
-  overrides.push_back("run.nmax=2");
-  for (const bool rebuild : {false, true}) {
-    SCOPED_TRACE(rebuild ? "force_rebuild after the writes" : "no force_rebuild");
+// snapshot reads) leaves the device's state and list alone. Without force_rebuild() the device
+// keeps its list and skin over the writes, as the CPU does: the steps after rebuild as often on
+// both, and end with as many pairs. The same writes straight after initialise() (before the
+// device's first step, or with the implicit drag after its first build there).
+void expect_writes_reach_the_device(const app::AppSpec& spec, const std::vector<std::string>& scene, double tol) {
+  for (const auto& [rebuild, nmax] : {std::pair{false, 2}, {true, 2}, {false, 0}}) {
+    SCOPED_TRACE(std::string(rebuild ? "force_rebuild after the writes" : "no force_rebuild") + ", after " +
+                 std::to_string(nmax) + " steps");
+    std::vector<std::string> overrides = scene;
+    overrides.push_back("run.nmax=" + std::to_string(nmax));
     auto [cpu, gpu] = run_on_cpu_and_device(spec, overrides);
-    const long long rb = gpu.solver->nrebuilds();
+    const long long rb = gpu.solver->nrebuilds(), rb_cpu = cpu.solver->nrebuilds();
     EXPECT_GT(std::as_const(*gpu.solver).particles().size(), 0u);
     for (Solver* s : {cpu.solver.get(), gpu.solver.get()}) {
       write_to_a_third(*s);  // (the dusty wave is isothermal: v only)
@@ -390,7 +395,14 @@ void expect_writes_reach_the_device(const app::AppSpec& spec, std::vector<std::s
       cpu.solver->step();
       gpu.solver->step();
     }
-    expect_same_run(spec, *cpu.solver, *gpu.solver, 4, tol, rebuild ? "written, rebuilt" : "written");
+    expect_same_run(spec, *cpu.solver, *gpu.solver, nmax + 2, tol, rebuild ? "written, rebuilt" : "written");
+    std::printf("%s, %d steps, %s: %lld list builds in the two steps after the writes on the CPU, %lld on the device; %zu and %zu pairs\n",
+                spec.name.c_str(), nmax, rebuild ? "force_rebuild" : "no force_rebuild", cpu.solver->nrebuilds() - rb_cpu,
+                gpu.solver->nrebuilds() - rb, cpu.solver->neighbour_pairs(), gpu.solver->neighbour_pairs());
+    if (!rebuild && nmax > 0) {  // (the device's first step builds a list of its own)
+      EXPECT_EQ(gpu.solver->nrebuilds() - rb, cpu.solver->nrebuilds() - rb_cpu);
+      EXPECT_EQ(gpu.solver->neighbour_pairs(), cpu.solver->neighbour_pairs());
+    }
   }
 }
 
@@ -400,6 +412,38 @@ TEST(DeviceStep, WritesThroughParticlesReachTheDevice) {
   expect_writes_reach_the_device(
       problems::dustywave_spec(),
       {"dust.method=two_fluid", "dust.K=100", "dust.drag_integration=implicit", "setup.amplitude=0.01"}, 1e-10);
+}
+
+// A NaN or infinite position written through particles() between steps stops the next step on
+// the device with the CPU's message (test_apps.cpp, NanPositionStopsTheStepThatWouldKeepItsList):
+// the box at rest keeps its list on both, the write keeps the device's list too, and the list
+// check counts the position as an infinite displacement (a max would drop a NaN), so the step
+// rebuilds, and the rebuild's check names the particle, the field and the time.
+TEST(DeviceStep, NonFinitePositionWrittenOnAKeptListStopsTheStepAsOnTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  for (const Real bad : {std::numeric_limits<Real>::quiet_NaN(), std::numeric_limits<Real>::infinity()}) {
+    SCOPED_TRACE(bad);
+    auto [cpu, gpu] = run_on_cpu_and_device(problems::box_spec(), {"setup.nx=10", "run.nmax=2"});
+    std::string msg[2];
+    Solver* solvers[2] = {cpu.solver.get(), gpu.solver.get()};
+    for (int k = 0; k < 2; ++k) {
+      ParticleSet& ps = solvers[k]->particles();
+      std::size_t i = 0;
+      while (ps.id[i] != 123) ++i;
+      ps.data(solvers[k]->fields().x, 1)[i] = bad;
+      try {
+        solvers[k]->step();
+        ADD_FAILURE() << (k ? "device" : "CPU") << ": no NonFiniteError";
+      } catch (const NonFiniteError& e) {
+        msg[k] = e.what();
+      }
+    }
+    std::printf("position %g written: the CPU's step stops with \"%s\"; the device's, %s\n", double(bad),
+                msg[0].c_str(), msg[1] == msg[0] ? "the same" : msg[1].c_str());
+    EXPECT_NE(msg[0].find("particle 123 "), std::string::npos) << msg[0];
+    EXPECT_NE(msg[0].find("field 'xyz' (component 1)"), std::string::npos) << msg[0];
+    EXPECT_EQ(msg[1], msg[0]);
+  }
 }
 
 // The calls a driver may make between steps act on the device as on the CPU: initialise() again

@@ -8,6 +8,15 @@
 namespace mote::device {
 
 void ParticleFields::upload(const ParticleSet& ps) {
+  if (ps.size() == n_ && n_ > 0 && same_layout(ps)) {  // into the arrays held: no allocation
+    for (std::size_t f = 0; f < ps.nfields(); ++f) {
+      const FieldRef h = ps.handle(static_cast<int>(f));
+      for (int c = 0; c < h.ncomp; ++c) comps_[f][c].upload(ps.data(h, c), n_);
+    }
+    itype_.upload(ps.itype.data(), n_);
+    id_.upload(ps.id.data(), n_);
+    return;
+  }
   n_ = ps.size();
   comps_.clear();
   comps_.resize(ps.nfields());
@@ -17,6 +26,17 @@ void ParticleFields::upload(const ParticleSet& ps) {
   }
   itype_ = Array<std::int8_t>(ps.itype);
   id_ = Array<std::int64_t>(ps.id);
+}
+
+bool ParticleFields::same_layout(const ParticleSet& ps) const {
+  if (ps.nfields() != comps_.size() || itype_.size() != n_ || id_.size() != n_) return false;
+  for (std::size_t f = 0; f < comps_.size(); ++f) {
+    const FieldRef h = ps.handle(static_cast<int>(f));
+    if (comps_[f].size() != static_cast<std::size_t>(h.ncomp)) return false;
+    for (const auto& comp : comps_[f])
+      if (comp.size() != n_) return false;
+  }
+  return true;
 }
 
 void ParticleFields::download(ParticleSet& ps) const {

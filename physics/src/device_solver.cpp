@@ -116,9 +116,13 @@ class DeviceSolver final : public Solver {
 
   // The first step uploads the host state when initialise() did not (a restart restores a
   // snapshot into particles() and sets the clock, without an evaluation: as on the host), and so
-  // does a step after the host's copy was written (particles(), non-const).
+  // does a step after the host's copy was written (particles(), non-const). After a write to the
+  // device's own particles (brought back in its order, with its list's build positions and radii,
+  // no rebuild due, no particle added or removed), the device keeps its list and skin, as the
+  // CPU keeps its own: the list check then decides, over the written positions.
   void step(double dt_max) override {
-    if (!on_device_ || host_written_) upload();
+    if (!on_device_ || host_written_)
+      upload(on_device_ && host_in_device_order_ && !rebuild_next_ && host_->particles().size() == n());
     host_current_ = false;  // from the first kick on (a check within the step must read the device)
     double dt = dt_next_;
     if (dt_max > 0 && dt > dt_max) dt = dt_max;
@@ -190,6 +194,7 @@ class DeviceSolver final : public Solver {
       // the values)
       sync_host_clock();
       host_->force_rebuild();
+      host_in_device_order_ = false;  // (the implicit drag's rebuild there reorders it)
     } else if (implicit_drag()) {
       // as the host: the first kick's drag operator needs the list, densities and sound speeds
       // (and the rebuild reorders the particles: the host's copy is stale)
@@ -252,6 +257,7 @@ class DeviceSolver final : public Solver {
     // order then: with a rebuild due, its stream_crossing builds the pairs of the current state
     to_host();
     host_->force_rebuild();
+    host_in_device_order_ = false;  // (the implicit drag's rebuild there reorders it)
     return host_->stream_crossing(t_run);
   }
 
@@ -262,12 +268,18 @@ class DeviceSolver final : public Solver {
   Real* dp_or_null(FieldRef f, int c = 0) const { return f.valid() ? dev_.data(f, c) : nullptr; }
 
   // Every field of the host particle set to the device, with the device's scratch arrays; the
-  // first evaluation there rebuilds the list.
-  void upload() {
+  // first evaluation there rebuilds the list. With keep_list (the host's copy is the device's
+  // particles in its order, written), into the arrays held, and the list, its skin and the
+  // scratch arrays stay.
+  void upload(bool keep_list = false) {
     const ParticleSet& ps = host_->particles();
     if (ps.size() == 0) throw std::runtime_error("solver has no particles");
     sync_host_clock();  // the host's checks name the run's time while its copy is current
     dev_.upload(ps);
+    host_current_ = true;
+    host_written_ = false;
+    host_in_device_order_ = true;
+    if (keep_list) return;
     const std::size_t n = ps.size();
     scratch_ = device::Array<double>(n);
     status_ = device::Array<std::uint8_t>(n);
@@ -282,8 +294,6 @@ class DeviceSolver final : public Solver {
     fast_checks_ = 0;
     rebuild_next_ = true;
     on_device_ = true;
-    host_current_ = true;
-    host_written_ = false;
     // the implicit drag acts in the first kick, before any search: it takes the list built here
     // (the densities and sound speeds it needs came with the fields)
     if (implicit_drag()) rebuild();
@@ -313,6 +323,7 @@ class DeviceSolver final : public Solver {
     dev_.download(ps);
     sync_host_clock();
     host_current_ = true;
+    host_in_device_order_ = true;
   }
   void sync_host_clock() const {
     host_->set_time(time_);
@@ -436,6 +447,7 @@ class DeviceSolver final : public Solver {
     // as the host's rebuild: a NaN position or h would otherwise surface as a neighbour-search
     // error (check_finite reduces on the device and brings the fields back only to name the value)
     check_finite();
+    host_in_device_order_ = false;  // the device's particles are reordered (the host's copy, until brought back)
     const Real R = kernel_radius(cfg_.hydro.kernel);
     const Real fac = R * (1 + (cfg_.hydro.cache_neighbours ? skin_ : Real(0)));
     steps_on_list_ = 0;
@@ -928,6 +940,10 @@ class DeviceSolver final : public Solver {
   bool on_device_ = false;            // initialise() has uploaded the fields
   mutable bool host_current_ = true;  // the host particle set holds the device state
   bool host_written_ = false;         // ... and was written since (particles()): the next step uploads it
+  // the host's copy holds the device's particles in the device's order, with the fields of the
+  // device's list (xbuild, rlist): false from a reordering on either side (a rebuild on the
+  // device; the host's force_rebuild, in force_rebuild and stream_crossing) until brought back
+  mutable bool host_in_device_order_ = false;
 };
 
 }  // namespace

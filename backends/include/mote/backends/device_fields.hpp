@@ -17,7 +17,8 @@ namespace mote::device {
 
 class ParticleFields {
  public:
-  // Allocates and copies every field of ps (its layout: field ids and components).
+  // Copies every field of ps (its layout: field ids and components), into the arrays held where
+  // ps has their size and layout, and into new ones otherwise.
   void upload(const ParticleSet& ps);
   // Copies every field back into ps (same layout and size as uploaded).
   void download(ParticleSet& ps) const;
@@ -32,6 +33,8 @@ class ParticleFields {
   void permute(const LocalIndex* order, std::size_t m);
 
  private:
+  bool same_layout(const ParticleSet& ps) const;  // ps's fields and components, each array of size n_
+
   std::size_t n_ = 0;
   std::vector<std::vector<Array<Real>>> comps_;
   Array<std::int8_t> itype_;
