@@ -506,13 +506,8 @@ MOTE_INSTANTIATE_EVERY_SPACE(NonFiniteEverySpace);
 // its inputs names the particle and 'xyz'. On every space, with the same message.
 class NonFiniteOnTheListEverySpace : public test::EverySpace {};
 TEST_P(NonFiniteOnTheListEverySpace, NanPositionStopsTheStepThatWouldKeepItsList) {
-  const app::AppSpec spec = problems::box_spec();
-  const config::Schema schema = app::make_schema(spec);
-  const config::Scene scene = config::Scene::load(schema, "", {"setup.nx=10"});
-  auto solver = make_solver(spec.configure(scene), ex);
-  spec.setup(*solver, scene);
-  solver->initialise();
-  solver->step();
+  auto run = app::run_in_memory(problems::box_spec(), {"setup.nx=10", "run.tmax=10", "run.nmax=1"}, ex);
+  Solver* solver = run.solver.get();
   const long long rb = solver->nrebuilds();
   solver->step();
   ASSERT_EQ(solver->nrebuilds(), rb) << "the step keeps its list";

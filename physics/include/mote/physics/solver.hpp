@@ -89,8 +89,9 @@ class Solver {
   virtual ~Solver() = default;
   virtual int dim() const = 0;
   // The particle set. Writes through the non-const form take effect from the next step on every
-  // backend (on the device the host's copy is uploaded again, and the list rebuilt, before it);
-  // after adding or removing particles call force_rebuild(). The const form is for reading: on
+  // backend (on the device the host's copy is uploaded again before it, and the list check
+  // decides, as on the CPU, whether the list stays); after adding or removing particles call
+  // force_rebuild(). The const form is for reading: on
   // the device it brings the fields back without marking them written (std::as_const(solver) from
   // a non-const solver: a snapshot, a log).
   virtual ParticleSet& particles() = 0;
