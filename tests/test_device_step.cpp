@@ -119,8 +119,8 @@ void expect_same_diagnostics(const Diagnostics& dc, const Diagnostics& dg, doubl
     near(what, a, b, own(a));
 }
 
-// The device run against the CPU's: step count, time, dt, evaluations, the diagnostics (computed
-// on the device), every field.
+// The device run against the CPU's: step count, time, dt, evaluations, list builds and the
+// list's pairs, the diagnostics (computed on the device), every field.
 void expect_same_run(const app::AppSpec& spec, Solver& cpu, Solver& gpu, int steps, double tol, const char* form) {
   {
     const std::size_t before = device::transfers().to_host_bytes;
@@ -138,6 +138,8 @@ void expect_same_run(const app::AppSpec& spec, Solver& cpu, Solver& gpu, int ste
   EXPECT_NEAR(gpu.dt(), cpu.dt(), tol * cpu.dt()) << form;
   EXPECT_EQ(gpu.nderivs(), cpu.nderivs()) << form;
   EXPECT_EQ(gpu.sts_substeps(), cpu.sts_substeps()) << form;
+  EXPECT_EQ(gpu.nrebuilds(), cpu.nrebuilds()) << form << ": list builds";
+  EXPECT_EQ(gpu.neighbour_pairs(), cpu.neighbour_pairs()) << form << ": pairs in the list";
   std::string worst;
   const double d = max_difference(cpu, gpu, worst);
   std::printf("%s, %d step(s), %s: largest difference %.3g (%s)\n", spec.name.c_str(), steps, form, d, worst.c_str());
@@ -192,8 +194,8 @@ TEST(DeviceStep, OrszagTangOneStepMatchesTheCpu) {
 }
 
 // The list check over several steps: at rest the absolute bound keeps the list; in a bulk flow
-// the relative one (cell boxes, blocks of cells) does, on the device as on the host. The device
-// builds a list of its own at the upload, so it counts one build more than the host.
+// the relative one (cell boxes, blocks of cells) does, on the device as on the host, and the two
+// rebuild as often (expect_same_run): the device takes the list of the host's first evaluation.
 TEST(DeviceStep, ListCheckKeepsTheListInABulkFlow) {
   MOTE_REQUIRE_DEVICE();
   for (const char* vb : {"0", "1"}) {
@@ -203,7 +205,6 @@ TEST(DeviceStep, ListCheckKeepsTheListInABulkFlow) {
     std::printf("box, vbulk %s, 6 steps: %lld list builds on the host, %lld on the device\n", vb,
                 runs.first.solver->nrebuilds(), runs.second.solver->nrebuilds());
     EXPECT_LT(runs.first.solver->nrebuilds(), 3);
-    EXPECT_LE(runs.second.solver->nrebuilds(), runs.first.solver->nrebuilds() + 1);
   }
 }
 
@@ -373,8 +374,8 @@ void write_to_a_third(Solver& s) {
 // with the implicit drag, whose operator the host then prepares). Reading (the const form, as a
 // snapshot reads) leaves the device's state and list alone. Without force_rebuild() the device
 // keeps its list and skin over the writes, as the CPU does: the steps after rebuild as often on
-// both, and end with as many pairs. The same writes straight after initialise() (before the
-// device's first step, or with the implicit drag after its first build there).
+// both, and end with as many pairs. The same writes straight after initialise(), on the list the
+// device took from the host's evaluation.
 void expect_writes_reach_the_device(const app::AppSpec& spec, const std::vector<std::string>& scene, double tol) {
   for (const auto& [rebuild, nmax] : {std::pair{false, 2}, {true, 2}, {false, 0}}) {
     SCOPED_TRACE(std::string(rebuild ? "force_rebuild after the writes" : "no force_rebuild") + ", after " +
@@ -399,10 +400,7 @@ void expect_writes_reach_the_device(const app::AppSpec& spec, const std::vector<
     std::printf("%s, %d steps, %s: %lld list builds in the two steps after the writes on the CPU, %lld on the device; %zu and %zu pairs\n",
                 spec.name.c_str(), nmax, rebuild ? "force_rebuild" : "no force_rebuild", cpu.solver->nrebuilds() - rb_cpu,
                 gpu.solver->nrebuilds() - rb, cpu.solver->neighbour_pairs(), gpu.solver->neighbour_pairs());
-    if (!rebuild && nmax > 0) {  // (the device's first step builds a list of its own)
-      EXPECT_EQ(gpu.solver->nrebuilds() - rb, cpu.solver->nrebuilds() - rb_cpu);
-      EXPECT_EQ(gpu.solver->neighbour_pairs(), cpu.solver->neighbour_pairs());
-    }
+    EXPECT_EQ(gpu.solver->nrebuilds() - rb, cpu.solver->nrebuilds() - rb_cpu);
   }
 }
 

@@ -111,7 +111,7 @@ class DeviceSolver final : public Solver {
     nrebuilds_ += host_->nrebuilds() - nr;
     npairs_ = host_->neighbour_pairs();
     add_validity(v0, host_->dust_validity());  // the evaluation's time step, counted there
-    upload();
+    upload(List::host_built);
   }
 
   // The first step uploads the host state when initialise() did not (a restart restores a
@@ -122,7 +122,8 @@ class DeviceSolver final : public Solver {
   // CPU keeps its own: the list check then decides, over the written positions.
   void step(double dt_max) override {
     if (!on_device_ || host_written_)
-      upload(on_device_ && host_in_device_order_ && !rebuild_next_ && host_->particles().size() == n());
+      upload(on_device_ && host_in_device_order_ && !rebuild_next_ && host_->particles().size() == n() ? List::keep
+                                                                                                        : List::rebuild);
     host_current_ = false;  // from the first kick on (a check within the step must read the device)
     double dt = dt_next_;
     if (dt_max > 0 && dt > dt_max) dt = dt_max;
@@ -267,11 +268,15 @@ class DeviceSolver final : public Solver {
   Real* dp(FieldRef f, int c = 0) const { return dev_.data(f, c); }
   Real* dp_or_null(FieldRef f, int c = 0) const { return f.valid() ? dev_.data(f, c) : nullptr; }
 
-  // Every field of the host particle set to the device, with the device's scratch arrays; the
-  // first evaluation there rebuilds the list. With keep_list (the host's copy is the device's
-  // particles in its order, written), into the arrays held, and the list, its skin and the
-  // scratch arrays stay.
-  void upload(bool keep_list = false) {
+  // What an upload does with the device's list: the next evaluation rebuilds it (a restart, a
+  // write on the host that reordered or resized the particles); it stays, with its skin and the
+  // scratch arrays (the host's copy is the device's particles in its order, written); or the
+  // device takes the list the host's evaluation has just built (initialise).
+  enum class List { rebuild, keep, host_built };
+
+  // Every field of the host particle set to the device (into the arrays held with List::keep),
+  // with the device's scratch arrays.
+  void upload(List list) {
     const ParticleSet& ps = host_->particles();
     if (ps.size() == 0) throw std::runtime_error("solver has no particles");
     sync_host_clock();  // the host's checks name the run's time while its copy is current
@@ -279,7 +284,7 @@ class DeviceSolver final : public Solver {
     host_current_ = true;
     host_written_ = false;
     host_in_device_order_ = true;
-    if (keep_list) return;
+    if (list == List::keep) return;
     const std::size_t n = ps.size();
     scratch_ = device::Array<double>(n);
     status_ = device::Array<std::uint8_t>(n);
@@ -290,13 +295,37 @@ class DeviceSolver final : public Solver {
       hinv_ = device::Array<Real>(n);
       if (cfg_.mhd.sts && cfg_.mhd.parabolic()) sts_d_ = device::Array<Real>(4 * n);
     }
-    skin_ = cfg_.hydro.skin;
+    skin_ = cfg_.hydro.skin;  // the host's list was built with it: its solver never adapts a skin
     fast_checks_ = 0;
     rebuild_next_ = true;
     on_device_ = true;
-    // the implicit drag acts in the first kick, before any search: it takes the list built here
+    // the implicit drag acts in the first kick, before any search: it takes a list made here
     // (the densities and sound speeds it needs came with the fields)
-    if (implicit_drag()) rebuild();
+    if (list == List::host_built && (cfg_.hydro.cache_neighbours || implicit_drag()))
+      take_host_list();
+    else if (implicit_drag())
+      rebuild();
+  }
+
+  // The list of the host's evaluation, made again on the device: the same build (every pair
+  // within rlist at the build positions xbuild, both uploaded with the fields), on the host's
+  // Morton order. Not a rebuild of the run's: the host counted it, and the first step's list check
+  // decides over it, as the CPU's first step decides over its own.
+  void take_host_list() {
+    const Real* xb[D];
+    for (int d = 0; d < D; ++d) xb[d] = dp(F().xbuild, d);
+    steps_on_list_ = 0;
+    list_.build(xb, dp(F().rlist), n(), box_, ex_.profiler());
+    npairs_ = list_.total();
+    count_gas();
+    rebuild_next_ = false;
+  }
+  void count_gas() {
+    ngas_ = 0;
+    if (types()) {
+      launch("neigh::reorder", loops::GasFlag{types(), scratch_.data()});
+      ngas_ = static_cast<LocalIndex>(device::reduce_sum(scratch_.data(), n()));
+    }
   }
 
   template <class Fn>
@@ -467,11 +496,7 @@ class DeviceSolver final : public Solver {
     for (int d = 0; d < D; ++d) launch("neigh::radius", loops::Copy{dp(F().xbuild, d), dp(F().x, d)});
     launch("neigh::radius", loops::Copy{dp(F().rvalid), dp(F().rlist)});
     npairs_ = list_.total();
-    ngas_ = 0;
-    if (types()) {
-      launch("neigh::reorder", loops::GasFlag{types(), scratch_.data()});
-      ngas_ = static_cast<LocalIndex>(device::reduce_sum(scratch_.data(), n()));
-    }
+    count_gas();
     ++nrebuilds_;
     rebuild_next_ = false;
   }
