@@ -405,7 +405,10 @@ Result run_config(const Config& c, const Options& o) {
     r.n = std::as_const(*s).particles().size();
     const double N = double(r.n);
     s->initialise();
-    s->step();  // warm-up
+    // warm-up: one step with a list build, so every loop the timed steps and the forced rebuild
+    // run has run once (on a GPU: loaded, and the pool grown) whichever list initialise() left
+    s->force_rebuild();
+    s->step();
     Profiler& prof = *ex.profiler();
     const bool on_device = c.backend == Backend::Cuda;
     if (on_device) {
