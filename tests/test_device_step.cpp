@@ -787,5 +787,21 @@ TEST(DeviceStep, TwoFluidMatchesTheCpu) {
                     3, 1e-10);
 }
 
+// Without the list cache (neighbours.cache = false) every step builds its list, on the device as
+// on the CPU: the list of initialise() serves only the implicit drag's first kick, then each
+// step rebuilds, and, with no skin, again wherever the density iteration grows an h beyond its
+// list's radius (expect_same_run: as many builds, as many pairs).
+TEST(DeviceStep, EveryStepRebuildsWithoutTheListCache) {
+  MOTE_REQUIRE_DEVICE();
+  const int steps = 3;
+  auto sod = expect_same_steps(problems::sod_spec(), {"setup.nx=100", "neighbours.cache=false"}, steps, 1e-12);
+  EXPECT_GE(sod.first.solver->nrebuilds(), 1 + steps) << "initialise() and every step";
+  auto drag = expect_same_steps(problems::dustywave_spec(),
+                                {"dust.method=two_fluid", "dust.K=100", "dust.drag_integration=implicit",
+                                 "setup.amplitude=0.01", "neighbours.cache=false"},
+                                steps, 1e-10);
+  EXPECT_GE(drag.first.solver->nrebuilds(), 1 + steps) << "initialise() and every step";
+}
+
 }  // namespace
 }  // namespace mote
