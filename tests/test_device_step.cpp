@@ -142,7 +142,8 @@ void expect_same_run(const app::AppSpec& spec, Solver& cpu, Solver& gpu, int ste
   EXPECT_EQ(gpu.neighbour_pairs(), cpu.neighbour_pairs()) << form << ": pairs in the list";
   std::string worst;
   const double d = max_difference(cpu, gpu, worst);
-  std::printf("%s, %d step(s), %s: largest difference %.3g (%s)\n", spec.name.c_str(), steps, form, d, worst.c_str());
+  std::printf("%s, %d step(s), %s: largest difference %.3g (%s); %lld list build(s), %zu pairs\n", spec.name.c_str(),
+              steps, form, d, worst.c_str(), gpu.nrebuilds(), gpu.neighbour_pairs());
   EXPECT_LE(d, tol) << form << ": " << worst;
 }
 
