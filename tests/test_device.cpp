@@ -12,6 +12,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "device_harness.hpp"
@@ -99,6 +100,57 @@ TEST(DeviceRuntime, SwitchesTakeZeroOrOne) {
   GTEST_SKIP() << device::why();
 #endif
 }
+#if MOTE_DEVICE_EMULATION
+// The emulation runs a loop in the order MOTE_EMULATION_LOOPS asks (device_for.hpp), read at each
+// launch: forward, reverse, or interleaved over 4 threads (index i on the thread of i mod 4, each
+// index once, the loop's writes seen after it returns); anything else is refused with the
+// variable's name. scripts/device_race_check.sh runs the device tests in the last two orders.
+TEST(DeviceEmulation, LoopsRunInTheOrderAsked) {
+  const char* key = "MOTE_EMULATION_LOOPS";
+  const char* was = std::getenv(key);
+  const std::string old = was ? was : "";
+  constexpr std::size_t n = 103;
+  std::vector<std::size_t> order;
+  auto record = [&](const char* value) {
+    setenv(key, value, 1);
+    order.clear();
+    device::parallel_for(n, [&](std::size_t i) { order.push_back(i); });
+  };
+  std::vector<std::size_t> up(n);
+  std::iota(up.begin(), up.end(), std::size_t(0));
+  record("forward");
+  EXPECT_EQ(order, up);
+  record("");
+  EXPECT_EQ(order, up);
+  record("reverse");
+  EXPECT_EQ(order, std::vector<std::size_t>(up.rbegin(), up.rend()));
+
+  setenv(key, "threads", 1);
+  std::vector<std::thread::id> by(n);
+  std::vector<int> visits(n, 0);
+  device::parallel_for(n, [&](std::size_t i) {  // each iteration writes its own slots only
+    by[i] = std::this_thread::get_id();
+    ++visits[i];
+  });
+  EXPECT_EQ(visits, std::vector<int>(n, 1));
+  for (std::size_t i = 4; i < n; ++i) EXPECT_EQ(by[i], by[i % 4]) << i;
+  for (std::size_t a = 0; a < 4; ++a)
+    for (std::size_t b = a + 1; b < 4; ++b) EXPECT_NE(by[a], by[b]);
+  EXPECT_EQ(by[0], std::this_thread::get_id());  // the caller takes the first share
+
+  setenv(key, "sideways", 1);
+  try {
+    device::parallel_for(n, [](std::size_t) {});
+    ADD_FAILURE() << "MOTE_EMULATION_LOOPS=sideways was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("MOTE_EMULATION_LOOPS"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sideways"), std::string::npos) << e.what();
+  }
+  if (was) setenv(key, old.c_str(), 1);
+  else unsetenv(key);
+}
+#endif
+
 
 TEST(DevicePatterns, SortScanAndReduceMatchTheHost) {
   MOTE_REQUIRE_DEVICE();

@@ -1,5 +1,6 @@
 // The device API emulated on the host (CMake option MOTE_DEVICE_EMULATION, with the CUDA backend
-// off): "device" memory is host memory, device::parallel_for a serial loop (device_for.hpp), and
+// off): "device" memory is host memory, device::parallel_for a loop on the host (device_for.hpp:
+// in index order, reversed, or over threads for a race detector), and
 // the patterns (sort, scan, reductions) and the Morton reordering the host's own (the CUDA versions
 // are tested against those on a GPU, tests/test_device.cpp). The device neighbour list is the
 // device's own algorithm (backends/src/device_neighbours.cpp) over these patterns, so it is tested
@@ -12,9 +13,12 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "mote/backends/device.hpp"
 #include "mote/backends/device_fields.hpp"
+#include "mote/backends/device_for.hpp"
 #include "mote/core/execution_space.hpp"
 #include "mote/core/neighbours.hpp"
 
@@ -22,7 +26,9 @@ namespace mote::device {
 
 bool built() { return true; }
 int count() { return 1; }
-std::string why() { return "host emulation of the device backend (MOTE_DEVICE_EMULATION): device arrays in host memory, serial loops"; }
+std::string why() {
+  return "host emulation of the device backend (MOTE_DEVICE_EMULATION): device arrays in host memory, loops on the host";
+}
 
 void* allocate(std::size_t bytes) {
   void* p = std::aligned_alloc(64, (bytes + 63) / 64 * 64);
@@ -46,6 +52,27 @@ void to_host(void* dst, const void* src, std::size_t bytes) {
   detail::note_copied(bytes, true);
 }
 void synchronize() {}
+
+namespace detail {
+EmulatedLoops emulated_loops() {  // read at every launch, so a test can change it
+  const char* v = std::getenv("MOTE_EMULATION_LOOPS");
+  if (!v || !*v || !std::strcmp(v, "forward")) return EmulatedLoops::forward;
+  if (!std::strcmp(v, "reverse")) return EmulatedLoops::reverse;
+  if (!std::strcmp(v, "threads")) return EmulatedLoops::threads;
+  throw std::invalid_argument(
+      std::string("environment variable MOTE_EMULATION_LOOPS: expected forward, reverse or threads, got '") + v + "'");
+}
+void run_interleaved(std::size_t n, void (*body)(const void* f, std::size_t i), const void* f) {
+  constexpr std::size_t nthreads = 4;  // neighbours in the Morton order fall on different threads
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < nthreads && t < n; ++t)
+    pool.emplace_back([=] {
+      for (std::size_t i = t; i < n; i += nthreads) body(f, i);
+    });
+  for (std::size_t i = 0; i < n; i += nthreads) body(f, i);
+  for (auto& th : pool) th.join();
+}
+}  // namespace detail
 
 void sort_pairs(std::uint64_t* keys, std::uint32_t* values, std::size_t n) {
   std::vector<std::size_t> idx(n);
