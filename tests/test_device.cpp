@@ -100,15 +100,16 @@ TEST(DeviceRuntime, SwitchesTakeZeroOrOne) {
   GTEST_SKIP() << device::why();
 #endif
 }
+
 #if MOTE_DEVICE_EMULATION
 // The emulation runs a loop in the order MOTE_EMULATION_LOOPS asks (device_for.hpp), read at each
 // launch: forward, reverse, or interleaved over 4 threads (index i on the thread of i mod 4, each
 // index once, the loop's writes seen after it returns); anything else is refused with the
-// variable's name. scripts/device_race_check.sh runs the device tests in the last two orders.
+// variable's name. scripts/device_emulation.sh runs the device tests reversed as well, and
+// scripts/device_race_check.sh over threads under ThreadSanitizer.
 TEST(DeviceEmulation, LoopsRunInTheOrderAsked) {
   const char* key = "MOTE_EMULATION_LOOPS";
-  const char* was = std::getenv(key);
-  const std::string old = was ? was : "";
+  const ScopedEnv restore(key, "forward");  // put back as it was however the test ends
   constexpr std::size_t n = 103;
   std::vector<std::size_t> order;
   auto record = [&](const char* value) {
@@ -146,11 +147,8 @@ TEST(DeviceEmulation, LoopsRunInTheOrderAsked) {
     EXPECT_NE(std::string(e.what()).find("MOTE_EMULATION_LOOPS"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("sideways"), std::string::npos) << e.what();
   }
-  if (was) setenv(key, old.c_str(), 1);
-  else unsetenv(key);
 }
 #endif
-
 
 TEST(DevicePatterns, SortScanAndReduceMatchTheHost) {
   MOTE_REQUIRE_DEVICE();

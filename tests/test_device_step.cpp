@@ -68,26 +68,6 @@ double max_difference(Solver& cpu, Solver& gpu, std::string& worst) {
   return diff;
 }
 
-// An environment variable set for a scope, and put back as it was after it.
-class ScopedEnv {
- public:
-  ScopedEnv(const char* key, const char* value) : key_(key) {
-    if (const char* old = std::getenv(key)) old_ = old, had_ = true;
-    setenv(key, value, 1);
-  }
-  ~ScopedEnv() {
-    if (had_) setenv(key_, old_.c_str(), 1);
-    else unsetenv(key_);
-  }
-  ScopedEnv(const ScopedEnv&) = delete;
-  ScopedEnv& operator=(const ScopedEnv&) = delete;
-
- private:
-  const char* key_;
-  std::string old_;
-  bool had_ = false;
-};
-
 // The diagnostics of the device run against the CPU's, each within tol of its scale: the energies
 // of the total energy's largest part, momenta and angular momentum of sum m |v| (times the
 // largest |x| for the angular momentum), the others of their own size. The device computes them
