@@ -30,8 +30,12 @@ std::string why() {
   return "host emulation of the device backend (MOTE_DEVICE_EMULATION): device arrays in host memory, loops on the host";
 }
 
+// Exactly the bytes asked for, aligned as a GPU's allocator aligns: no rounding up, so that an
+// AddressSanitizer build (scripts/device_memory_check.sh) reports a loop that reads or writes
+// even one element past an array's end, where a rounded block would have hidden it.
 void* allocate(std::size_t bytes) {
-  void* p = std::aligned_alloc(64, (bytes + 63) / 64 * 64);
+  void* p = nullptr;
+  if (posix_memalign(&p, 256, bytes ? bytes : 1) != 0) p = nullptr;
   if (!p) throw std::runtime_error("device (emulated): allocate " + std::to_string(bytes) + " bytes: out of memory");
   detail::note_allocated(bytes);
   return p;
