@@ -166,7 +166,13 @@ TEST(DeviceStep, SodOneStepMatchesTheCpu) {
 
 TEST(DeviceStep, DustyWaveOneFluidOneStepMatchesTheCpu) {
   MOTE_REQUIRE_DEVICE();
-  expect_same_steps(problems::dustywave_spec(), {"dust.method=one_fluid", "dust.K=1"}, 1, 1e-12);
+  // amplitude 0.03 (A/k = 0.0048: every particle stays in the box): the wave's d(dv)/dt and
+  // accelerations are a remainder of order A k h of the pressure sums, so their rounding relative
+  // to them grows as 1/A. With the emulated device loops rounded without FMA contraction and the
+  // CPU's with it, one step differs by 7.1e-11 at the default A = 1e-4, 9.0e-13 at 0.01 and
+  // 3.0e-13 at 0.03 (ddeltav), where the same rounding on both gave 0; a GPU, which fuses where
+  // nvcc chooses, would differ by more than 1e-12 at the default amplitude from rounding alone
+  expect_same_steps(problems::dustywave_spec(), {"dust.method=one_fluid", "dust.K=1", "setup.amplitude=0.03"}, 1, 1e-12);
 }
 
 TEST(DeviceStep, OrszagTangOneStepMatchesTheCpu) {
@@ -320,7 +326,10 @@ TEST(DeviceStep, RestoredRunMatchesTheCpu) {
   // terminal-velocity dust (its diffusion step and validity counts), the full one fluid, heavy
   // dust with accretion, and super-time-stepped ambipolar diffusion
   expect_same_restored_steps(problems::dustydiffuse_spec(), {"setup.nx=12", "kernel.type=M4"}, 2, 1e-12);
-  expect_same_restored_steps(problems::dustywave_spec(), {"dust.method=one_fluid", "dust.K=1"}, 3, 1e-12);
+  // (the one fluid at amplitude 0.03, as in its one-step test; three steps differ by 1.1e-12 with
+  // and without FMA contraction, 5.5e-10 at the default amplitude)
+  expect_same_restored_steps(problems::dustywave_spec(), {"dust.method=one_fluid", "dust.K=1", "setup.amplitude=0.03"}, 3,
+                             1e-11);
   expect_same_restored_steps(problems::dustydisc_spec(),
                              {"setup.n=3000", "setup.r_in=10", "setup.r_out=60", "dust.method=heavy",
                               "external.accretion_radius=12", "run.tmax=1e30"},
@@ -672,12 +681,14 @@ void expect_same_validity(const app::AppSpec& spec, std::vector<std::string> ove
 
 TEST(DeviceStep, DustyWaveTerminalVelocityMatchesTheCpu) {
   MOTE_REQUIRE_DEVICE();
-  // amplitude 0.01 (A/k = 0.0016: the set-up keeps every particle in the box): the host's SIMD pair
-  // loop and the device's scalar one round differently, and the wave's accelerations are a small
-  // remainder of O(1) pressure terms, so 1e-11 after one step (1.6e-12 measured)
+  // amplitude 0.03 (A/k = 0.0048: the set-up keeps every particle in the box): the wave's
+  // accelerations and dust fluxes are a small remainder of O(1) pressure terms, and the device's
+  // loops round differently from the CPU's (the emulation's without FMA contraction, a GPU's as nvcc
+  // fuses), so 1e-11 after one step: measured with and without contraction, 4.0e-13 (s) and
+  // 3.0e-12 (eps) at 0.03, where 0.01 gave 1.4e-12 and 9.6e-12
   for (const char* var : {"dust.variable=sqrt_rho_eps", "dust.variable=eps"}) {
-    expect_same_steps(problems::dustywave_spec(), {"dust.method=tva", "dust.K=1000", "setup.amplitude=0.01", var}, 1, 1e-11);
-    expect_same_steps(problems::dustywave_spec(), {"dust.method=tva", "dust.K=1000", "setup.amplitude=0.01", var}, 5, 1e-9);
+    expect_same_steps(problems::dustywave_spec(), {"dust.method=tva", "dust.K=1000", "setup.amplitude=0.03", var}, 1, 1e-11);
+    expect_same_steps(problems::dustywave_spec(), {"dust.method=tva", "dust.K=1000", "setup.amplitude=0.03", var}, 5, 1e-9);
   }
   // t_s above the step: counted alike (K = 10 gives t_s = 0.05, above dt)
   expect_same_validity(problems::dustywave_spec(), {"dust.method=tva", "dust.K=10"}, 3);
