@@ -18,10 +18,8 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${MOTE_MEMORY_BUILD_DIR:-$ROOT/build-asan}"
 JOBS="${MOTE_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 ASAN=(-fsanitize=address -fno-sanitize-address-use-after-scope --param=asan-stack=0 -fno-omit-frame-pointer)
-cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTE_ENABLE_CUDA=OFF -DMOTE_ENABLE_CUDA_CHECK=OFF \
-      -DMOTE_DEVICE_EMULATION=ON -DMOTE_ENABLE_OPENMP=OFF \
-      "-DCMAKE_CXX_FLAGS=${ASAN[*]}" "-DCMAKE_EXE_LINKER_FLAGS=${ASAN[*]}" "-DCMAKE_SHARED_LINKER_FLAGS=${ASAN[*]}" > /dev/null
-cmake --build "$BUILD" -j"$JOBS" --target test_device test_device_step
+source "$ROOT/scripts/sanitized_emulation.sh"
+sanitized_emulation_build "$BUILD" "${ASAN[@]}"
 # halt_on_error: the first report fails the test that showed it, with its stack and the array's
 # allocation; allocator_may_return_null: the test of a 4 PiB request sees the refusal a GPU gives,
 # not the sanitizer's abort
@@ -29,22 +27,10 @@ export ASAN_OPTIONS="halt_on_error=1 exitcode=66 detect_leaks=1 allocator_may_re
 # First the check of the check: the sanitizer must run here, stay silent on a loop that keeps to
 # its arrays, and report one that reads one element past an array's end, and one over a released
 # array (tests/memory/probe.cpp).
-CXX_USED="$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$BUILD/CMakeCache.txt")"
-"$CXX_USED" -std=c++17 -O1 -g -Wall -Wextra "${ASAN[@]}" "$ROOT/tests/memory/probe.cpp" -I"$ROOT/backends/include" \
-  -I"$BUILD/backends/include" -I"$ROOT/core/include" "$BUILD/backends/libmote_device.a" "$BUILD/core/libmote_core.a" \
-  -lpthread -o "$BUILD/memory_probe"
-"$BUILD/memory_probe" > "$BUILD/memory_probe.log" 2>&1 ||
-  { cat "$BUILD/memory_probe.log"; echo "device_memory_check: AddressSanitizer fails on a loop that keeps to its arrays (above)"; exit 1; }
-for probe in "overrun heap-buffer-overflow" "freed heap-use-after-free"; do
-  set -- $probe
-  rc=0
-  "$BUILD/memory_probe" "$1" > "$BUILD/memory_probe.log" 2>&1 || rc=$?
-  if [ "$rc" != 66 ] || ! grep -q "AddressSanitizer: $2" "$BUILD/memory_probe.log"; then
-    cat "$BUILD/memory_probe.log"
-    echo "device_memory_check: AddressSanitizer did not report the probe's $2 (exit $rc)"
-    exit 1
-  fi
-done
+sanitized_probe "$BUILD" "$ROOT/tests/memory/probe.cpp" "$BUILD/memory_probe" "${ASAN[@]}"
+probe_must_pass device_memory_check "$BUILD/memory_probe"
+probe_must_report device_memory_check "AddressSanitizer: heap-buffer-overflow" "$BUILD/memory_probe" overrun
+probe_must_report device_memory_check "AddressSanitizer: heap-use-after-free" "$BUILD/memory_probe" freed
 echo "memory probe: AddressSanitizer reports a read one element past a device array and one of a released array, and nothing without them"
 echo "== device tests under AddressSanitizer"
 ctest --test-dir "$BUILD" --output-on-failure -j"$JOBS" -L device

@@ -18,29 +18,17 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${MOTE_RACE_BUILD_DIR:-$ROOT/build-tsan}"
 JOBS="${MOTE_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 TSAN=(-fsanitize=thread -fno-omit-frame-pointer)
-cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTE_ENABLE_CUDA=OFF -DMOTE_ENABLE_CUDA_CHECK=OFF \
-      -DMOTE_DEVICE_EMULATION=ON -DMOTE_ENABLE_OPENMP=OFF \
-      "-DCMAKE_CXX_FLAGS=${TSAN[*]}" "-DCMAKE_EXE_LINKER_FLAGS=${TSAN[*]}" "-DCMAKE_SHARED_LINKER_FLAGS=${TSAN[*]}" > /dev/null
-cmake --build "$BUILD" -j"$JOBS" --target test_device test_device_step
+source "$ROOT/scripts/sanitized_emulation.sh"
+sanitized_emulation_build "$BUILD" "${TSAN[@]}"
 # halt_on_error: the first report fails the test that showed it, with the two stacks;
 # allocator_may_return_null: the test of a 4 PiB request sees the refusal a GPU gives, not the
 # sanitizer's abort
 export TSAN_OPTIONS="halt_on_error=1 exitcode=66 second_deadlock_stack=1 allocator_may_return_null=1 ${TSAN_OPTIONS:-}"
 # First the check of the check: the sanitizer must run here, stay silent on a loop whose
 # iterations keep to their own element, and report one whose iterations read their neighbour's.
-CXX_USED="$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$BUILD/CMakeCache.txt")"
-"$CXX_USED" -std=c++17 -O1 -g -Wall -Wextra "${TSAN[@]}" "$ROOT/tests/race/probe.cpp" -I"$ROOT/backends/include" \
-  -I"$BUILD/backends/include" -I"$ROOT/core/include" "$BUILD/backends/libmote_device.a" "$BUILD/core/libmote_core.a" \
-  -lpthread -o "$BUILD/race_probe"
-MOTE_EMULATION_LOOPS=threads "$BUILD/race_probe" > "$BUILD/race_probe.log" 2>&1 ||
-  { cat "$BUILD/race_probe.log"; echo "device_race_check: ThreadSanitizer fails on a loop without a race (above)"; exit 1; }
-rc=0
-MOTE_EMULATION_LOOPS=threads "$BUILD/race_probe" race > "$BUILD/race_probe.log" 2>&1 || rc=$?
-if [ "$rc" != 66 ] || ! grep -q "ThreadSanitizer: data race" "$BUILD/race_probe.log"; then
-  cat "$BUILD/race_probe.log"
-  echo "device_race_check: ThreadSanitizer did not report the probe's race (exit $rc)"
-  exit 1
-fi
+sanitized_probe "$BUILD" "$ROOT/tests/race/probe.cpp" "$BUILD/race_probe" "${TSAN[@]}"
+MOTE_EMULATION_LOOPS=threads probe_must_pass device_race_check "$BUILD/race_probe"
+MOTE_EMULATION_LOOPS=threads probe_must_report device_race_check "ThreadSanitizer: data race" "$BUILD/race_probe" race
 echo "race probe: ThreadSanitizer reports the race between neighbouring iterations, and nothing without it"
 echo "== device tests under ThreadSanitizer, MOTE_EMULATION_LOOPS=threads"
 MOTE_EMULATION_LOOPS=threads ctest --test-dir "$BUILD" --output-on-failure -j"$JOBS" -L device
