@@ -8,9 +8,9 @@
 # (backends/src/device_host.cpp), so the sanitizer reports any access outside an array, by a
 # device loop, an emulated pattern or the host code around them, and the test that made it fails.
 # Heap and global objects are checked; the stack is not (asan-stack=0 and no use-after-scope:
-# with them GCC takes over 10 minutes on each host solver file, without them about 1; device
-# arrays are heap memory either way). Leaks are reported too, at each test program's exit.
-# About 10 minutes to build and 3 to run on 2 cores; CI runs it (.ci/run).
+# with them GCC 12 took 10 min 46 s on physics/src/host_solver_1d.cpp at -O0, without them 79 s
+# at -O1; device arrays are heap memory either way). Leaks are reported too, at each test
+# program's exit. About 10 minutes to build and 20 s to run on 2 cores; CI runs it (.ci/run).
 #
 #   bash scripts/device_memory_check.sh      env: MOTE_MEMORY_BUILD_DIR (build-asan), MOTE_JOBS
 set -euo pipefail

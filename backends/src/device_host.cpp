@@ -35,8 +35,7 @@ std::string why() {
 // even one element past an array's end, where a rounded block would have hidden it.
 void* allocate(std::size_t bytes) {
   void* p = nullptr;
-  if (posix_memalign(&p, 256, bytes ? bytes : 1) != 0) p = nullptr;
-  if (!p) throw std::runtime_error("device (emulated): allocate " + std::to_string(bytes) + " bytes: out of memory");
+  if (posix_memalign(&p, 256, bytes ? bytes : 1) != 0) throw std::runtime_error("device (emulated): allocate " + std::to_string(bytes) + " bytes: out of memory");
   detail::note_allocated(bytes);
   return p;
 }
