@@ -2,8 +2,10 @@
 // NeighbourList::build against a brute-force O(N^2) search in 1D/2D/3D, periodic, open and mixed
 // boxes with varied per-particle radii, including boxes with only two cells per periodic dimension
 // (periodic image de-duplication) and sparse open domains; the list is identical (same order) on
-// every space; morton_order is a permutation.
+// every space; morton_order is a permutation. The cell of a far or non-finite position, and the
+// periodic wrap of a position any number of box lengths away.
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -358,6 +360,46 @@ TEST_P(NeighbourTest, MortonOrderIsTheSortedKeyOrder) {
 }
 
 MOTE_INSTANTIATE_EVERY_SPACE(NeighbourTest);
+
+// A position far outside the grid, or not finite, takes an edge cell and never reaches the
+// conversion to int outside int's range (undefined behaviour, caught by scripts/ub_check.sh; on
+// x86 it gave INT_MIN and so cell 0 by accident, on a GPU it saturates): the cell search of a step
+// whose positions went bad must still end, so that the step's check of finite values reports them.
+TEST(CellGrid, FarAndNonFinitePositionsTakeAnEdgeCell) {
+  CellGrid<1> g;
+  g.lo[0] = -0.5;
+  g.cell[0] = 0.1;
+  g.ncell[0] = 10;
+  const Real inf = std::numeric_limits<Real>::infinity();
+  const std::vector<std::pair<Real, int>> cases = {
+      {Real(-1e30), 0}, {Real(-0.55), 0}, {Real(-0.45), 0}, {Real(0.05), 5},  {Real(0.49), 9},
+      {Real(0.55), 9},   {Real(1e30), 9}, {inf, 9},         {-inf, 0},       {Real(std::nan("")), 0}};
+  for (const auto& [x, c] : cases) EXPECT_EQ(g.coord(0, x), c) << "x = " << x;
+}
+
+// Periodic wrapping brings any finite position into [lo, hi), however many box lengths away, and
+// leaves an infinite or NaN one as it is for the step's check of finite values to report. A
+// position a whole number of box lengths below lo, two or more, used to come back as hi.
+TEST(Box, WrapBringsAnyFinitePositionIntoTheBox) {
+  Box<1> box;
+  box.lo[0] = -0.5;
+  box.hi[0] = 1.5;
+  box.periodic[0] = true;
+  const double L = 2;
+  for (const double x : {-0.5, 1.0, 1.5, -4.5, -6.5, -2.75, 3.5, 5.25, 1e6 + 0.25, -1e6 + 0.25}) {
+    const Real w = box.wrap_x(0, Real(x));
+    EXPECT_GE(w, box.lo[0]) << "x = " << x;
+    EXPECT_LT(w, box.hi[0]) << "x = " << x;
+    const double k = (x - double(w)) / L;
+    EXPECT_NEAR(k, std::round(k), 1e-9) << "x = " << x << " came back as " << w;
+  }
+  const Real inf = std::numeric_limits<Real>::infinity();
+  EXPECT_EQ(box.wrap_x(0, inf), inf);
+  EXPECT_EQ(box.wrap_x(0, -inf), -inf);
+  EXPECT_TRUE(std::isnan(box.wrap_x(0, Real(std::nan("")))));
+  box.periodic[0] = false;
+  EXPECT_EQ(box.wrap_x(0, Real(-4.5)), Real(-4.5)) << "an open dimension does not wrap";
+}
 
 }  // namespace
 }  // namespace mote

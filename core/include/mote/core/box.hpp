@@ -1,6 +1,8 @@
 // The simulation domain: per dimension an extent and whether it is periodic. Pair separations are
 // taken as the minimum image in periodic dimensions (valid while search radii are below L/2).
 #pragma once
+#include <cmath>
+
 #include "mote/core/types.hpp"
 
 namespace mote {
@@ -28,8 +30,10 @@ struct Box {
     if (x >= hi[d]) x -= L;
     else if (x < lo[d]) x += L;
     if (x >= hi[d] || x < lo[d]) {  // moved more than one box length (never in a sane run)
-      Real k = (x - lo[d]) / L;
-      x -= L * static_cast<Real>(static_cast<long long>(k >= 0 ? k : k - 1));
+      const Real k = std::floor((x - lo[d]) / L);
+      // An infinite position has no place in the box: it stays as it is, for the step's check of
+      // finite values to report (converting it to an integer would be undefined behaviour).
+      if (std::isfinite(k)) x -= L * k;
     }
     return x;
   }

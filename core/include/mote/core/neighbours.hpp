@@ -28,9 +28,13 @@ struct CellGrid {
     for (int d = 0; d < D; ++d) c *= static_cast<std::size_t>(ncell[d]);
     return c;
   }
+  // Clamped to the grid before the conversion to int, which is undefined outside int's range: a
+  // position far outside the grid takes its edge cell, and a NaN cell 0 (the step's check of
+  // finite values reports it).
   MOTE_INLINE int coord(int d, Real x) const {
-    int c = static_cast<int>((x - lo[d]) / cell[d]);
-    return c < 0 ? 0 : (c >= ncell[d] ? ncell[d] - 1 : c);
+    const Real s = (x - lo[d]) / cell[d];
+    if (!(s >= Real(0))) return 0;
+    return s < Real(ncell[d]) ? static_cast<int>(s) : ncell[d] - 1;
   }
 };
 
