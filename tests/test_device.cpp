@@ -195,7 +195,6 @@ TEST(DevicePatterns, SortScanAndReduceMatchTheHost) {
 // A jittered periodic 12^3 box with varied masses, velocities, energies and a smooth field; the
 // neighbour list and the first density pass on the CPU.
 struct Box3 {
-  static constexpr int D = 3;
   std::size_t n = 0;
   Box<3> box;
   std::vector<Real> x[3], v[3], B[3], m, h, rlist, u, P, cs, rho, omega, psi, alphaB, zero;

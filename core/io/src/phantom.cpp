@@ -30,7 +30,6 @@ constexpr std::size_t kLenId = 100;
 // Data type sections, in file order (Phantom's i_int .. i_real8, zero-based).
 enum Kind : int { kInt = 0, kIntKind1, kIntKind2, kIntKind4, kIntKind8, kReal, kRealKind4, kRealKind8 };
 constexpr int kNumKinds = 8;
-constexpr std::size_t kKindSize[kNumKinds] = {4, 1, 2, 4, 8, 8, 4, 8};
 
 // gfortran splits records longer than this into subrecords (sign of the
 // markers flags continuation).
