@@ -11,6 +11,8 @@ add_test(NAME consumer_find_package
     -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     -DC_COMPILER=${CMAKE_C_COMPILER}
+    "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+    "-DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     -P ${CMAKE_CURRENT_LIST_DIR}/consumer/run_consumer.cmake)
 # Installs the whole build, so it runs after every target is built (ctest runs after the build);
 # RESOURCE_LOCK keeps two runs of it from sharing the scratch prefix.

@@ -3,7 +3,9 @@
 #
 #   cmake -DMOTE_BINARY_DIR=<build> -DCONSUMER_SOURCE_DIR=<tests/consumer> -DWORK_DIR=<scratch>
 #         [-DCONFIG=Release] [-DGENERATOR=...] [-DMAKE_PROGRAM=...] [-DCXX_COMPILER=...]
-#         [-DC_COMPILER=...] -P run_consumer.cmake
+#         [-DC_COMPILER=...] [-DCXX_FLAGS=...] [-DEXE_LINKER_FLAGS=...] -P run_consumer.cmake
+# CXX_FLAGS and EXE_LINKER_FLAGS are the build's own CMAKE_CXX_FLAGS and CMAKE_EXE_LINKER_FLAGS:
+# a consumer compiles and links as the libraries were (a sanitizer's runtime, scripts/ub_check.sh).
 cmake_minimum_required(VERSION 3.20)
 
 foreach(_var IN ITEMS MOTE_BINARY_DIR CONSUMER_SOURCE_DIR WORK_DIR)
@@ -59,6 +61,12 @@ if(CXX_COMPILER)
 endif()
 if(C_COMPILER)
   list(APPEND _cfg_args "-DCMAKE_C_COMPILER=${C_COMPILER}")
+endif()
+if(CXX_FLAGS)
+  list(APPEND _cfg_args "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}")
+endif()
+if(EXE_LINKER_FLAGS)
+  list(APPEND _cfg_args "-DCMAKE_EXE_LINKER_FLAGS=${EXE_LINKER_FLAGS}")
 endif()
 _step("configure the consumer" "${CMAKE_COMMAND}" ${_cfg_args})
 message("${_step_output}")
