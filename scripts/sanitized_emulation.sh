@@ -1,5 +1,6 @@
 # Shared by scripts/device_race_check.sh and scripts/device_memory_check.sh (sourced, not run):
 # the device emulation built with a sanitizer, and the probe that shows the sanitizer works here.
+# scripts/ub_check.sh, which builds the whole tree its own way, uses the probe functions only.
 # The caller sets ROOT and JOBS.
 
 # sanitized_emulation_build BUILD FLAG...: the emulation (MOTE_DEVICE_EMULATION, OpenMP off) with

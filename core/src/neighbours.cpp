@@ -431,12 +431,12 @@ std::vector<LocalIndex> NeighbourList<D>::morton_order(const ExecutionSpace& ex,
     // the one sorted order whatever the number of slices
     ScopedTimer t(ex.profiler(), "neigh::sort");
     const std::size_t ns = static_cast<std::size_t>(std::max(1, std::min(ex.concurrency(), 64)));
-    auto edge = [&](std::size_t s) { return keys.begin() + static_cast<std::ptrdiff_t>(n * s / ns); };
-    // slice s as pointers (the last slice's end is keys.end(), which may not be dereferenced)
-    auto first = [&](std::size_t s) { return keys.data() + n * s / ns; };
+    // where slice s begins, as a pointer: the last slice ends one past the keys, a pointer that
+    // may be formed but not dereferenced (&*keys.end() would be undefined)
+    auto edge = [&](std::size_t s) { return keys.data() + n * s / ns; };
     std::vector<Key> tmp(n);
     detail::run_chunks(ex, ns, [&](std::size_t s) {
-      radix_sort_keys(first(s), first(s + 1), tmp.data() + n * s / ns);
+      radix_sort_keys(edge(s), edge(s + 1), tmp.data() + (edge(s) - keys.data()));
     });
     for (std::size_t w = 1; w < ns; w *= 2)
       for (std::size_t s = 0; s + w < ns; s += 2 * w)

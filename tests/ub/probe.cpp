@@ -1,15 +1,13 @@
 // The undefined-behaviour check's own check (scripts/ub_check.sh): that UndefinedBehaviorSanitizer
-// runs on this machine and stops an emulated device loop at the three kinds of undefined
+// runs on this machine and stops an emulated device loop at three kinds of undefined
 // behaviour an SPH step can reach from a bad particle. With no argument, loops that stay defined
 // (no report, exit 0). With "overflow", a signed integer overflow, as a cell's linear index
 // multiplied out in int would give on a large grid. With "cast", a double outside int's range
 // converted to int, as a NaN or escaped position turned into a cell coordinate would give. With
 // "bounds", an index one past a fixed-size array, as a stencil's offset would give. Each is
-// expected to stop the program with "runtime error" and exit code 66. The values come from the
-// command line so that the compiler cannot fold them.
+// expected to stop the program with "runtime error" and exit code 66.
 #include <climits>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 
 #include "mote/backends/device.hpp"
@@ -18,7 +16,7 @@
 int main(int argc, char** argv) {
   const std::size_t n = 1000;
   const char* mode = argc > 1 ? argv[1] : "";
-  // a number the compiler cannot see: the program's own argument count, 1 when clean
+  // 1, made from argc so that the compiler cannot fold the values below
   const int one = argc > 1 ? 1 : argc;
   mote::device::Array<int> cells(n);
   mote::device::Array<double> x(n);
