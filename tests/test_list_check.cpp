@@ -35,7 +35,7 @@ class ListCheckTest : public test::EverySpace {
   // then every particle moves by bulk + amp * (smooth field) + jitter * (random).
   template <int D>
   Outcome run(const Box<D>& box, std::size_t n, Real bulk, Real amp, Real jitter, std::uint64_t seed,
-              Real hratio = 2) {
+              Real hratio = 2, Real fling = 0) {
     const test::Positions<D> pb = test::random_positions<D>(n, box, seed);
     std::mt19937_64 rng(seed + 1);
     Real vol = 1;
@@ -60,7 +60,8 @@ class ListCheckTest : public test::EverySpace {
       for (int d = 0; d < D; ++d) {
         const int e = (d + 1) % D;
         const Real s = std::sin(two_pi * (pb.x[e][i] - box.lo[e]) / box.length(e));
-        const Real dx = bulk + amp * s * box.length(d) + jitter * h0 * test::uniform(rng, -1, 1);
+        Real dx = bulk + amp * s * box.length(d) + jitter * h0 * test::uniform(rng, -1, 1);
+        if (i == 0 && d == 0) dx += fling;  // particle 0 thrown far along dimension 0
         Real x = pb.x[d][i] + dx;
         if (box.periodic[d]) x = box.wrap_x(d, x);
         p.x[d][i] = x;
@@ -222,6 +223,23 @@ TEST_P(ListCheckTest, OpenAndMixed3D) {
   expect_bounded<3>(test::cube_box<3>(1.0, false), 2000);
   const Box<3> mixed = test::make_box<3>({0, -0.5, 0}, {1, 0.5, 0.5}, {true, false, true});
   expect_bounded<3>(mixed, 3000);
+}
+
+// A particle thrown farther than int's range of cells from its build position in an open
+// dimension (a particle that went nowhere near the others, so that no Courant limit held it): the
+// reach of every particle's range of cells is then far outside the grid, and is clamped to its
+// edge cells before it becomes an int (the conversion of a value outside int's range is undefined
+// behaviour, caught by scripts/ub_check.sh). The check must still rebuild, and bound every pair.
+TEST_P(ListCheckTest, ParticleThrownFarInAnOpenBox) {
+  for (const Real fling : {Real(1e13), Real(-1e13)}) {
+    const Outcome o1 = run<1>(test::cube_box<1>(1.0, false), 300, 0, Real(0.001), Real(0.3), 41, 2, fling);
+    const Outcome o3 = run<3>(test::cube_box<3>(1.0, false), 2000, 0, Real(0.001), Real(0.3), 43, 2, fling);
+    for (const Outcome& o : {o1, o3}) {
+      EXPECT_GT(o.worst_slack, 0) << "the check kept a list after a particle left, fling " << fling;
+      EXPECT_EQ(o.violations, 0u) << "fling " << fling;
+      EXPECT_EQ(o.missing, 0u) << "fling " << fling;
+    }
+  }
 }
 
 MOTE_INSTANTIATE_EVERY_SPACE(ListCheckTest);

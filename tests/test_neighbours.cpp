@@ -377,6 +377,16 @@ TEST(CellGrid, FarAndNonFinitePositionsTakeAnEdgeCell) {
   for (const auto& [x, c] : cases) EXPECT_EQ(g.coord(0, x), c) << "x = " << x;
 }
 
+// floor_to_range: floor(s) within [lo, hi], clamped before the conversion to int; a NaN gives lo.
+TEST(CellGrid, FloorToRangeClampsBeforeTheConversion) {
+  const Real inf = std::numeric_limits<Real>::infinity();
+  const std::vector<std::pair<Real, int>> cases = {
+      {Real(-1e300), -3}, {-inf, -3},        {Real(-3.5), -3}, {Real(-2.5), -3}, {Real(-2), -2},
+      {Real(-0.5), -1},   {Real(0), 0},      {Real(4.99), 4},  {Real(7), 7},     {Real(7.5), 7},
+      {Real(3e9), 7},     {Real(1e300), 7},  {inf, 7},         {Real(std::nan("")), -3}};
+  for (const auto& [s, c] : cases) EXPECT_EQ(floor_to_range(s, -3, 7), c) << "s = " << s;
+}
+
 // Periodic wrapping brings any finite position into [lo, hi), however many box lengths away, and
 // leaves an infinite or NaN one as it is for the step's check of finite values to report. A
 // position a whole number of box lengths below lo, two or more, used to come back as hi.

@@ -378,8 +378,7 @@ CellGrid<D> NeighbourList<D>::grid_for(Real rmax, Real rmin, const Real* xlo, co
       throw std::runtime_error(os.str());
     }
     const Real len = std::max(hi - lo, Real(1e-30));
-    int nc = target > 0 ? static_cast<int>(std::floor(len / target)) : 1;
-    nc = std::clamp(nc, 1, 1 << 20);
+    const int nc = target > 0 ? floor_to_range(len / target, 1, 1 << 20) : 1;
     g.lo[d] = lo;
     g.ncell[d] = nc;
     g.cell[d] = box.periodic[d] ? len / nc : std::max(len / nc, target);

@@ -6,6 +6,7 @@
 // array; the pairs that only the larger radius reaches are found in the same passes and merged in
 // place. Each particle's neighbours are sorted by index, so every backend sees the same list.
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -16,6 +17,15 @@
 #include "mote/core/types.hpp"
 
 namespace mote {
+
+// floor(s) as an int in [lo, hi], clamped in floating point before the conversion, which is
+// undefined where the value is outside int's range (a particle thrown far from the others, a
+// reach of many box lengths): a NaN gives lo. Host and device.
+MOTE_INLINE int floor_to_range(Real s, int lo, int hi) {
+  const Real f = std::floor(s);
+  if (!(f > Real(lo))) return lo;
+  return f < Real(hi) ? static_cast<int>(f) : hi;
+}
 
 template <int D>
 struct CellGrid {

@@ -446,16 +446,20 @@ struct RelativeListSlack {
     const Real reach = (rlist[i] + r) * (1 + Real(1e-9));
     for (int d = 0; d < D; ++d) {
       const int n = grid.ncell[d];
-      int c0 = static_cast<int>(std::floor((xb[d][i] - reach - grid.lo[d]) / grid.cell[d]));
-      int c1 = static_cast<int>(std::floor((xb[d][i] + reach - grid.lo[d]) / grid.cell[d]));
+      // the range in floating point, clamped before it becomes an int (floor_to_range): a
+      // particle thrown far since the build makes the reach of every range many grids long
+      const Real s0 = (xb[d][i] - reach - grid.lo[d]) / grid.cell[d];
+      const Real s1 = (xb[d][i] + reach - grid.lo[d]) / grid.cell[d];
+      int c0, c1;
       if (!grid.periodic[d]) {
-        c0 = max_of(c0, 0);
-        c1 = min_of(c1, n - 1);
-      } else if (c1 - c0 + 1 >= n) {
+        c0 = floor_to_range(s0, 0, n - 1);
+        c1 = floor_to_range(s1, 0, n - 1);
+      } else if (!(std::floor(s1) - std::floor(s0) + 1 < Real(n))) {  // (a NaN too: the whole row)
         c0 = 0;
         c1 = n - 1;
-      } else {
-        const int span = c1 - c0;
+      } else {  // the build position is in the box and the range shorter than it: within +-2 n
+        c0 = floor_to_range(s0, -2 * n, 2 * n);
+        const int span = floor_to_range(s1, -2 * n, 2 * n) - c0;
         c0 = ((c0 % n) + n) % n;
         c1 = c0 + span;
       }
@@ -555,8 +559,7 @@ void unite_blocks(const CellGrid<D>& g, Boxes& box, RelativeListSlack<D>& sl, co
 template <int D>
 inline void window_widths(const CellGrid<D>& g, Real rmin, int width[D]) {
   for (int d = 0; d < D; ++d) {
-    const Real w = std::floor(2 * rmin / g.cell[d]) + 1;
-    width[d] = w >= Real(g.ncell[d]) ? g.ncell[d] : max_of(static_cast<int>(w), 1);
+    width[d] = floor_to_range(std::floor(2 * rmin / g.cell[d]) + 1, 1, g.ncell[d]);
   }
 }
 
