@@ -359,6 +359,27 @@ TEST_P(NeighbourTest, MortonOrderIsTheSortedKeyOrder) {
   }
 }
 
+// One particle far out along x from a cluster: the grid, capped at 4 n + 64 cells, coarsens x
+// (the long dimension) and keeps the cluster's cells across y and z. Halving every dimension at
+// once had left one cell across them (the whole cluster in one row of cells); at 1e13 away the
+// cell count along x also exceeds int's range before it is clamped.
+TEST_P(NeighbourTest, FarParticleKeepsTheClusterCells) {
+  const Box<3> box = test::cube_box<3>(1.0, false);
+  for (const Real far : {Real(1e4), Real(1e13)}) {
+    auto p = test::random_positions<3>(2000, box, 71);
+    p.x[0][7] = far;
+    const auto rad = radii(2000, 0.1, 0.15, 1.0, 72);
+    check<3>(p, rad, box);
+    NeighbourList<3> list;
+    const auto xp = p.ptrs();
+    list.build(ex, xp.data(), rad.data(), p.size(), box);
+    const CellGrid<3>& g = list.grid();
+    EXPECT_LE(g.ncells(), 4 * p.size() + 64);
+    EXPECT_GE(g.ncell[1], 6) << "far " << far;
+    EXPECT_GE(g.ncell[2], 6) << "far " << far;
+  }
+}
+
 MOTE_INSTANTIATE_EVERY_SPACE(NeighbourTest);
 
 // A position far outside the grid, or not finite, takes an edge cell and never reaches the

@@ -383,14 +383,17 @@ CellGrid<D> NeighbourList<D>::grid_for(Real rmax, Real rmin, const Real* xlo, co
     g.ncell[d] = nc;
     g.cell[d] = box.periodic[d] ? len / nc : std::max(len / nc, target);
   }
-  // Keep the number of cells proportional to n (sparse open domains).
+  // Keep the number of cells proportional to n (sparse open domains), halving the dimension with
+  // the most cells each time: a particle far out along one axis stretches only that one, and
+  // halving every dimension at once coarsened the cluster's too (20000 particles in a unit cube
+  // and one 1e4 away along x: 14138 x 2 x 2 cells, the serial build 0.117 s; now 442 x 11 x 11,
+  // 0.042 s; one 1e13 away: 65536 x 1 x 1 cells, 0.361 s, against 512 x 11 x 11, 0.042 s).
   while (g.ncells() > 4 * n + 64) {
-    for (int d = 0; d < D; ++d) {
-      if (g.ncell[d] > 1) {
-        g.ncell[d] = (g.ncell[d] + 1) / 2;
-        g.cell[d] = box.periodic[d] ? box.length(d) / g.ncell[d] : g.cell[d] * 2;
-      }
-    }
+    int dm = 0;
+    for (int d = 1; d < D; ++d)
+      if (g.ncell[d] > g.ncell[dm]) dm = d;
+    g.ncell[dm] = (g.ncell[dm] + 1) / 2;
+    g.cell[dm] = box.periodic[dm] ? box.length(dm) / g.ncell[dm] : g.cell[dm] * 2;
   }
   return g;
 }
