@@ -10,6 +10,8 @@
 #include <limits>
 #include <random>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -381,6 +383,25 @@ TEST_P(NeighbourTest, FarParticleKeepsTheClusterCells) {
 }
 
 MOTE_INSTANTIATE_EVERY_SPACE(NeighbourTest);
+
+// More particles than 32-bit particle and cell indices hold are refused before anything is
+// binned (the grid's rule, which the device list shares), with the count and the limit.
+TEST(CellGrid, RefusesMoreParticlesThanItsIndicesHold) {
+  const Box<3> box = test::cube_box<3>(1.0, false);
+  const Real lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+  const std::size_t cap = NeighbourList<3>::max_particles;
+  EXPECT_GT(cap, std::size_t(1) << 29);
+  EXPECT_LE(4 * cap + 64, std::size_t(std::numeric_limits<LocalIndex>::max()));
+  const CellGrid<3> g = NeighbourList<3>::grid_for(Real(0.01), Real(0.01), lo, hi, cap, box);
+  EXPECT_LE(g.ncells(), 4 * cap + 64);
+  try {
+    NeighbourList<3>::grid_for(Real(0.01), Real(0.01), lo, hi, cap + 1, box);
+    ADD_FAILURE() << "no error for " << cap + 1 << " particles";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(std::to_string(cap + 1) + " particles"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::to_string(cap)), std::string::npos) << e.what();
+  }
+}
 
 // A position far outside the grid, or not finite, takes an edge cell and never reaches the
 // conversion to int outside int's range (undefined behaviour, caught by scripts/ub_check.sh; on

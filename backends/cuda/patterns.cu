@@ -15,6 +15,15 @@ void check(gpuError_t e, const char* what) {
   if (e != gpuSuccess) throw std::runtime_error(std::string("device: ") + what + ": " + gpuGetErrorString(e));
 }
 
+// CUB's and rocPRIM's sort and scan take a 32-bit count (gpu_runtime.hpp): a larger one is refused
+// rather than cut short (a list's cells can number 4 n + 64, past 2^31 from n = 5.4e8).
+int count32(std::size_t n, const char* what) {
+  if (n > static_cast<std::size_t>(INT_MAX))
+    throw std::runtime_error(std::string("device: ") + what + ": " + std::to_string(n) +
+                             " items exceed the 32-bit count of the GPU library's sort and scan");
+  return static_cast<int>(n);
+}
+
 __global__ void widen(const std::uint32_t* in, std::uint64_t* out, std::size_t n) {
   const std::size_t i = blockIdx.x * static_cast<std::size_t>(blockDim.x) + threadIdx.x;
   if (i < n) out[i] = in[i];
@@ -65,12 +74,13 @@ void sort_pairs(std::uint64_t* keys, std::uint32_t* values, std::size_t n) {
   Array<std::uint32_t> v2(n);
   std::uint64_t* kcur = keys;
   std::uint32_t* vcur = values;
+  const int ni = count32(n, "sort");
   std::size_t tmp = 0;
-  check(gpulib::sort_pairs(nullptr, tmp, kcur, k2.data(), vcur, v2.data(), static_cast<int>(n)), "sort (size)");
+  check(gpulib::sort_pairs(nullptr, tmp, kcur, k2.data(), vcur, v2.data(), ni), "sort (size)");
   Array<unsigned char> scratch(tmp);
   kcur = keys;
   vcur = values;
-  check(gpulib::sort_pairs(scratch.data(), tmp, kcur, k2.data(), vcur, v2.data(), static_cast<int>(n)), "sort");
+  check(gpulib::sort_pairs(scratch.data(), tmp, kcur, k2.data(), vcur, v2.data(), ni), "sort");
   if (kcur != keys) {
     check(gpuMemcpy(keys, kcur, n * sizeof(std::uint64_t), gpuMemcpyDeviceToDevice), "sort (keys back)");
     check(gpuMemcpy(values, vcur, n * sizeof(std::uint32_t), gpuMemcpyDeviceToDevice), "sort (values back)");
@@ -79,12 +89,13 @@ void sort_pairs(std::uint64_t* keys, std::uint32_t* values, std::size_t n) {
 }
 
 void exclusive_scan(const std::uint32_t* in, std::uint64_t* out, std::size_t n) {
+  const int ni = count32(n + 1, "scan");
   Array<std::uint64_t> wide(n + 1);
   widen<<<static_cast<unsigned>((n + 1 + 255) / 256), 256>>>(in, wide.data(), n);
   std::size_t tmp = 0;
-  check(gpulib::exclusive_sum(nullptr, tmp, wide.data(), out, static_cast<int>(n + 1)), "scan (size)");
+  check(gpulib::exclusive_sum(nullptr, tmp, wide.data(), out, ni), "scan (size)");
   Array<unsigned char> scratch(tmp);
-  check(gpulib::exclusive_sum(scratch.data(), tmp, wide.data(), out, static_cast<int>(n + 1)), "scan");
+  check(gpulib::exclusive_sum(scratch.data(), tmp, wide.data(), out, ni), "scan");
   detail::check_launch("scan");
 }
 

@@ -358,6 +358,12 @@ CellGrid<D> NeighbourList<D>::make_grid(const ExecutionSpace& ex, const Real* co
 template <int D>
 CellGrid<D> NeighbourList<D>::grid_for(Real rmax, Real rmin, const Real* xlo, const Real* xhi, std::size_t n,
                                        const Box<D>& box) {
+  if (n > max_particles) {
+    std::ostringstream os;
+    os << "neighbour search: " << n << " particles in one list, more than its 32-bit particle and cell "
+       << "indices hold (at most " << max_particles << "): split the particles into domains";
+    throw std::runtime_error(os.str());
+  }
   CellGrid<D> g;
   // Where the radii differ by less than a factor of 2 (a box after the first steps, the MHD
   // slab), cells of the largest radius: every particle searches one cell each way (27 in 3D);

@@ -8,6 +8,7 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -97,7 +98,8 @@ template <int D>
 class NeighbourList {
  public:
   // Builds the grid from positions and search radii: cells >= max radius. Throws
-  // std::runtime_error when a radius reaches half a periodic box length.
+  // std::runtime_error when a radius reaches half a periodic box length, or when n exceeds
+  // max_particles.
   static CellGrid<D> make_grid(const ExecutionSpace& ex, const Real* const x[D], const Real* rad,
                                std::size_t n, const Box<D>& box);
   // The same from the reductions make_grid does: the largest and smallest radius and, per
@@ -105,6 +107,9 @@ class NeighbourList {
   // (device_neighbours.hpp) reduces on the device and shares this rule.
   static CellGrid<D> grid_for(Real rmax, Real rmin, const Real* lo, const Real* hi, std::size_t n,
                               const Box<D>& box);
+  // The most particles one list holds: particle indices are 32-bit (LocalIndex), and so are cell
+  // indices, of which the grid keeps at most 4 n + 64. A larger set is split into domains.
+  static constexpr std::size_t max_particles = (std::size_t(std::numeric_limits<LocalIndex>::max()) - 64) / 4;
   // Order of particles along a Morton (Z-order) curve through the cells: new index k holds old
   // index order[k]. Ties keep their current order.
   // With group (may be null), particles are ordered by group first, then along the curve: the
