@@ -70,11 +70,11 @@ double reduce(const T* v, std::size_t n) {
 
 void sort_pairs(std::uint64_t* keys, std::uint32_t* values, std::size_t n) {
   if (n < 2) return;
+  const int ni = count32(n, "sort");
   Array<std::uint64_t> k2(n);
   Array<std::uint32_t> v2(n);
   std::uint64_t* kcur = keys;
   std::uint32_t* vcur = values;
-  const int ni = count32(n, "sort");
   std::size_t tmp = 0;
   check(gpulib::sort_pairs(nullptr, tmp, kcur, k2.data(), vcur, v2.data(), ni), "sort (size)");
   Array<unsigned char> scratch(tmp);

@@ -42,11 +42,7 @@ struct CellGrid {
   // Clamped to the grid before the conversion to int, which is undefined outside int's range: a
   // position far outside the grid takes its edge cell, and a NaN cell 0 (the step's check of
   // finite values reports it).
-  MOTE_INLINE int coord(int d, Real x) const {
-    const Real s = (x - lo[d]) / cell[d];
-    if (!(s >= Real(0))) return 0;
-    return s < Real(ncell[d]) ? static_cast<int>(s) : ncell[d] - 1;
-  }
+  MOTE_INLINE int coord(int d, Real x) const { return floor_to_range((x - lo[d]) / cell[d], 0, ncell[d] - 1); }
 };
 
 // Morton (Z-order) key of a cell's integer coordinates (at most 21 bits each in 3D, 32 in 2D):
