@@ -10,7 +10,8 @@
 # no atomic orders, and the test that made them fails. The host's own code (the CPU solver the
 # tests compare with, the emulated sort, scan and reductions) runs on one thread. The order
 # check without threads (MOTE_EMULATION_LOOPS=reverse) is in scripts/device_emulation.sh.
-# About 8 minutes to build and 3 to run on 2 cores; CI runs it (.ci/run).
+# Clang, installed when missing with its sanitizer runtimes. About 7 minutes to build and 2.5 to
+# run on 2 cores; CI runs it (.ci/run).
 #
 #   bash scripts/device_race_check.sh        env: MOTE_RACE_BUILD_DIR (build-tsan), MOTE_JOBS
 set -euo pipefail
@@ -19,7 +20,9 @@ BUILD="${MOTE_RACE_BUILD_DIR:-$ROOT/build-tsan}"
 JOBS="${MOTE_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 TSAN=(-fsanitize=thread -fno-omit-frame-pointer)
 source "$ROOT/scripts/sanitized_emulation.sh"
-sanitized_emulation_build "$BUILD" "${TSAN[@]}"
+# clang: the build took 7 min 10 s here against GCC's 8 min 20 s, and the tests 143 s against 212 s
+need_clang device_race_check
+CC=clang CXX=clang++ sanitized_emulation_build "$BUILD" "${TSAN[@]}"
 # halt_on_error: the first report fails the test that showed it, with the two stacks;
 # allocator_may_return_null: the test of a 4 PiB request sees the refusal a GPU gives, not the
 # sanitizer's abort

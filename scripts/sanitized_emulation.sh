@@ -1,7 +1,24 @@
-# Shared by scripts/device_race_check.sh and scripts/device_memory_check.sh (sourced, not run):
-# the device emulation built with a sanitizer, and the probe that shows the sanitizer works here.
-# scripts/ub_check.sh, which builds the whole tree its own way, uses the probe functions only.
-# The caller sets ROOT and JOBS.
+# Shared by scripts/device_race_check.sh and scripts/memory_ub_check.sh (sourced, not run): clang
+# and its sanitizer runtimes, the device emulation built with a sanitizer, and the probes that show
+# a sanitizer works here. scripts/memory_ub_check.sh, which builds the whole tree its own way, uses
+# need_clang and the probe functions only. The caller sets ROOT and JOBS.
+
+# need_clang NAME: installs clang, its OpenMP runtime and its sanitizer runtimes when missing (as
+# root; otherwise says what to install and stops).
+need_clang() {
+  local name="$1" p
+  local missing=()
+  for p in clang libomp-dev libclang-rt-dev; do
+    [[ "$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)" == "install ok installed" ]] || missing+=("$p")
+  done
+  ((${#missing[@]})) || return 0
+  if [[ "$(id -u)" != 0 ]]; then
+    echo "$name: missing ${missing[*]}; install as root: apt-get install ${missing[*]}" >&2
+    exit 1
+  fi
+  DEBIAN_FRONTEND=noninteractive apt-get update
+  DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
+}
 
 # sanitized_emulation_build BUILD FLAG...: the emulation (MOTE_DEVICE_EMULATION, OpenMP off) with
 # FLAG... on every compile and link, in BUILD; builds the two device test programs only.

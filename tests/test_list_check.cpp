@@ -229,7 +229,8 @@ TEST_P(ListCheckTest, OpenAndMixed3D) {
 // dimension (a particle that went nowhere near the others, so that no Courant limit held it): the
 // reach of every particle's range of cells is then far outside the grid, and is clamped to its
 // edge cells before it becomes an int (the conversion of a value outside int's range is undefined
-// behaviour, caught by scripts/ub_check.sh). The check must still rebuild, and bound every pair.
+// behaviour, caught by scripts/memory_ub_check.sh). The check must still rebuild, and bound every
+// pair.
 TEST_P(ListCheckTest, ParticleThrownFarInAnOpenBox) {
   for (const Real fling : {Real(1e13), Real(-1e13)}) {
     const Outcome o1 = run<1>(test::cube_box<1>(1.0, false), 300, 0, Real(0.001), Real(0.3), 41, 2, fling);

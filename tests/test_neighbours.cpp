@@ -404,8 +404,9 @@ TEST(CellGrid, RefusesMoreParticlesThanItsIndicesHold) {
 }
 
 // A position far outside the grid, or not finite, takes an edge cell and never reaches the
-// conversion to int outside int's range (undefined behaviour, caught by scripts/ub_check.sh; on
-// x86 it gave INT_MIN and so cell 0 by accident, on a GPU it saturates): the cell search of a step
+// conversion to int outside int's range (undefined behaviour, caught by
+// scripts/memory_ub_check.sh; on x86 it gave INT_MIN and so cell 0 by accident, on a GPU it
+// saturates): the cell search of a step
 // whose positions went bad must still end, so that the step's check of finite values reports them.
 TEST(CellGrid, FarAndNonFinitePositionsTakeAnEdgeCell) {
   CellGrid<1> g;

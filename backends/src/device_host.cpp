@@ -31,7 +31,7 @@ std::string why() {
 }
 
 // Exactly the bytes asked for, aligned as a GPU's allocator aligns: no rounding up, so that an
-// AddressSanitizer build (scripts/device_memory_check.sh) reports a loop that reads or writes
+// AddressSanitizer build (scripts/memory_ub_check.sh) reports a loop that reads or writes
 // even one element past an array's end, where a rounded block would have hidden it.
 void* allocate(std::size_t bytes) {
   void* p = nullptr;

@@ -5,7 +5,8 @@
 #         [-DCONFIG=Release] [-DGENERATOR=...] [-DMAKE_PROGRAM=...] [-DCXX_COMPILER=...]
 #         [-DC_COMPILER=...] [-DCXX_FLAGS=...] [-DEXE_LINKER_FLAGS=...] -P run_consumer.cmake
 # CXX_FLAGS and EXE_LINKER_FLAGS are the build's own CMAKE_CXX_FLAGS and CMAKE_EXE_LINKER_FLAGS:
-# a consumer compiles and links as the libraries were (a sanitizer's runtime, scripts/ub_check.sh).
+# a consumer compiles and links as the libraries were (a sanitizer's runtime,
+# scripts/memory_ub_check.sh).
 cmake_minimum_required(VERSION 3.20)
 
 foreach(_var IN ITEMS MOTE_BINARY_DIR CONSUMER_SOURCE_DIR WORK_DIR)

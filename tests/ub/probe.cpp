@@ -1,10 +1,10 @@
-// The undefined-behaviour check's own check (scripts/ub_check.sh): that UndefinedBehaviorSanitizer
-// runs on this machine and stops an emulated device loop at three kinds of undefined
-// behaviour an SPH step can reach from a bad particle. With no argument, loops that stay defined
-// (no report, exit 0). With "overflow", a signed integer overflow, as a cell's linear index
-// multiplied out in int would give on a large grid. With "cast", a double outside int's range
-// converted to int, as a NaN or escaped position turned into a cell coordinate would give. With
-// "bounds", an index one past a fixed-size array, as a stencil's offset would give. Each is
+// The undefined-behaviour check's own check (scripts/memory_ub_check.sh): that
+// UndefinedBehaviorSanitizer runs on this machine and stops an emulated device loop at three kinds
+// of undefined behaviour an SPH step can reach from a bad particle. With no argument, loops that
+// stay defined (no report, exit 0). With "overflow", a signed integer overflow, as a cell's linear
+// index multiplied out in int would give on a large grid. With "cast", a double outside int's
+// range converted to int, as a NaN or escaped position turned into a cell coordinate would give.
+// With "bounds", an index one past a fixed-size array, as a stencil's offset would give. Each is
 // expected to stop the program with "runtime error" and exit code 66.
 #include <climits>
 #include <cstdio>
