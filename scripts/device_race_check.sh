@@ -10,7 +10,7 @@
 # no atomic orders, and the test that made them fails. The host's own code (the CPU solver the
 # tests compare with, the emulated sort, scan and reductions) runs on one thread. The order
 # check without threads (MOTE_EMULATION_LOOPS=reverse) is in scripts/device_emulation.sh.
-# Clang, installed when missing with its sanitizer runtimes. About 7 minutes to build and 2.5 to
+# Clang, installed when missing with its sanitizer runtimes. About 6 minutes to build and 1.5 to
 # run on 2 cores; CI runs it (.ci/run).
 #
 #   bash scripts/device_race_check.sh        env: MOTE_RACE_BUILD_DIR (build-tsan), MOTE_JOBS
@@ -20,7 +20,7 @@ BUILD="${MOTE_RACE_BUILD_DIR:-$ROOT/build-tsan}"
 JOBS="${MOTE_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 TSAN=(-fsanitize=thread -fno-omit-frame-pointer)
 source "$ROOT/scripts/sanitized_emulation.sh"
-# clang: the build took 7 min 10 s here against GCC's 8 min 20 s, and the tests 143 s against 212 s
+# clang: in CI this script took 463 s against 716 s with GCC (its tests 77 s against 212 s)
 need_clang device_race_check
 CC=clang CXX=clang++ sanitized_emulation_build "$BUILD" "${TSAN[@]}"
 # halt_on_error: the first report fails the test that showed it, with the two stacks;

@@ -19,9 +19,10 @@
 # Clang, because it builds this tree in about half GCC's time with a sanitizer
 # (physics/src/host_solver_3d.cpp at -O1 with UBSan: 139 s against 269 s, the two compiling side by
 # side), and with the stack checked: GCC 12 took 10 min 46 s on host_solver_1d.cpp with its stack
-# instrumentation. One build for both sanitizers: two separate builds took about 2 minutes longer
-# in all and ran AddressSanitizer on the device tests only. About 20 minutes to build from clean
-# and 11 to run on 2 cores; CI runs it (.ci/run). Installs clang, its OpenMP runtime and its
+# instrumentation. One build for both sanitizers: in CI on 2 cores this script took 25 min 11 s
+# (about 15 to build from clean and the probes, 9 min 36 s of tests), where a GCC AddressSanitizer
+# build of the device tests alone and a clang UndefinedBehaviorSanitizer build of the whole tree
+# took 14 and 19.7 min. CI runs it (.ci/run). Installs clang, its OpenMP runtime and its
 # sanitizer runtimes when missing.
 #
 #   bash scripts/memory_ub_check.sh [extra ctest arguments]
