@@ -20,7 +20,8 @@ BUILD="${MOTE_RACE_BUILD_DIR:-$ROOT/build-tsan}"
 JOBS="${MOTE_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 TSAN=(-fsanitize=thread -fno-omit-frame-pointer)
 source "$ROOT/scripts/sanitized_emulation.sh"
-# clang: in CI this script took 463 s against 716 s with GCC (its tests 77 s against 212 s)
+# clang: in a clean-clone run of .ci/run on 2 cores this script took 463 s, against 716 s with
+# GCC (its tests 77 s against 212 s)
 need_clang device_race_check
 CC=clang CXX=clang++ sanitized_emulation_build "$BUILD" "${TSAN[@]}"
 # halt_on_error: the first report fails the test that showed it, with the two stacks;

@@ -19,10 +19,10 @@
 # Clang, because it builds this tree in about half GCC's time with a sanitizer
 # (physics/src/host_solver_3d.cpp at -O1 with UBSan: 139 s against 269 s, the two compiling side by
 # side), and with the stack checked: GCC 12 took 10 min 46 s on host_solver_1d.cpp with its stack
-# instrumentation. One build for both sanitizers: in CI on 2 cores this script took 25 min 11 s
-# (about 15 to build from clean and the probes, 9 min 36 s of tests), where a GCC AddressSanitizer
-# build of the device tests alone and a clang UndefinedBehaviorSanitizer build of the whole tree
-# took 14 and 19.7 min. CI runs it (.ci/run). Installs clang, its OpenMP runtime and its
+# instrumentation, at -O0. One build for both sanitizers: in a clean-clone run of .ci/run on 2
+# cores this script took 25 min 11 s (about 15 to build from clean and the probes, 9 min 36 s of
+# tests), where a GCC AddressSanitizer build of the device tests alone and a clang
+# UndefinedBehaviorSanitizer build of the whole tree had taken 14 and 19.7 min. CI runs it (.ci/run). Installs clang, its OpenMP runtime and its
 # sanitizer runtimes when missing.
 #
 #   bash scripts/memory_ub_check.sh [extra ctest arguments]
@@ -41,9 +41,9 @@ SAN=(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-poin
 # 12 % longer on host_solver_3d.cpp), with file and line in every report's stack, and asserts on
 # (no NDEBUG)
 CC="$CC_SAN" CXX="$CXX_SAN" cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" -DMOTE_ENABLE_CUDA=OFF -DMOTE_ENABLE_CUDA_CHECK=OFF \
-  -DMOTE_DEVICE_EMULATION=ON "-DCMAKE_CXX_FLAGS=${SAN[*]}" "-DCMAKE_EXE_LINKER_FLAGS=${SAN[*]}" \
-  "-DCMAKE_SHARED_LINKER_FLAGS=${SAN[*]}" > /dev/null
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" -DMOTE_ENABLE_CUDA=OFF \
+  -DMOTE_ENABLE_CUDA_CHECK=OFF -DMOTE_DEVICE_EMULATION=ON "-DCMAKE_CXX_FLAGS=${SAN[*]}" \
+  "-DCMAKE_EXE_LINKER_FLAGS=${SAN[*]}" "-DCMAKE_SHARED_LINKER_FLAGS=${SAN[*]}" > /dev/null
 cmake --build "$BUILD" -j"$JOBS"
 # allocator_may_return_null: the test of a 4 PiB request sees the refusal a GPU gives, not the
 # sanitizer's abort
