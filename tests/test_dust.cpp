@@ -1,7 +1,8 @@
 // Tests of the one-fluid dust methods on every execution space: the dusty wave against the
 // four-mode exact solution (two-fluid; terminal-velocity approximation with s = sqrt(eps rho) and
 // with eps; the heavy fluid), the Laibe & Price (2012a) resolution finding, dust diffusion through fixed particles against the Barenblatt solution,
-// dust-mass conservation, eps >= 0, and the validity bookkeeping of the terminal-velocity method.
+// dust-mass conservation, eps >= 0, the validity bookkeeping of the terminal-velocity method, and
+// the total energy of every method with an adiabatic gas.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -360,6 +361,58 @@ TEST_P(DustTest, DustySettleAtTerminalVelocity) {
   const auto* ts = snap.find_real("tstop");
   ASSERT_TRUE(st && ts);
   for (std::size_t i = 0; i < snap.npart(); ++i) EXPECT_DOUBLE_EQ(st->data[i], ts->data[i]);
+}
+
+// The total energy of a scene with an adiabatic gas, E = etot (the kinetic energy of both phases,
+// the gas's (1 - eps) u), at t = 0 and at run.tmax, and the kinetic energy lost between them.
+struct EnergyChange {
+  double e0 = 0, de = 0, dekin = 0;
+  long long steps = 0;
+};
+EnergyChange energy_change(const app::AppSpec& spec, const std::vector<std::string>& overrides, const ExecutionSpace& ex) {
+  const auto sc = config::Scene::load(app::make_schema(spec), "", overrides);
+  auto s = make_solver(spec.configure(sc), ex);
+  spec.setup(*s, sc);
+  s->initialise();
+  const Diagnostics d0 = s->diagnostics();
+  const double tmax = sc.get_real("run.tmax");
+  while (s->time() < tmax * (1 - 1e-12)) s->step(tmax - s->time());
+  const Diagnostics d1 = s->diagnostics();
+  return {d0.etot, d1.etot - d0.etot, d1.ekin - d0.ekin, s->nsteps()};
+}
+
+// Energy conservation of every dust method with an adiabatic gas (PHYSICS.md sections 2-4): a 3D
+// periodic box of 8^3 gas particles, dust-to-gas 1 (eps = 0.5), random velocities of amplitude 0.5
+// (c_s = 1.05), constant t_s = 0.02, to t = 0.2, in which the drag and the artificial viscosity
+// turn 3/4 of the kinetic energy into heat. The total energy must then change only by the time
+// integration's error: |dE| / |dE_kin| at Courant factors 0.3 and 0.075 (with two-fluid dust
+// c_drag = 3 c_cour, since t_s sets its step), falling at least 2.5 times. Measured, 0.3 -> 0.075:
+// heavy 2.4e-3 -> 2.1e-4, terminal velocity 8.8e-4 -> 2.9e-5, full one fluid 3.8e-3 -> 6.8e-5,
+// two-fluid 1.3e-2 -> 3.6e-3. Before the one fluid's viscous heating was divided by the gas
+// fraction (u is the gas's alone) and, in the full one fluid, taken on the gas's velocity, a
+// fraction of it near eps was lost at every dt (measured in the same box at 12^3 to t = 0.3:
+// 0.48 for heavy and terminal velocity, 0.36 for the full one fluid, at c_cour 0.3 to 0.075).
+TEST_P(DustTest, AdiabaticBoxConservesEnergy) {
+  for (const char* method : {"heavy", "tva", "one_fluid", "two_fluid"}) {
+    double rel[2] = {0, 0};
+    int k = 0;
+    for (double c : {0.3, 0.075}) {
+      const std::string cs = std::to_string(c);
+      const EnergyChange e = energy_change(problems::box_spec(),
+                                           {"setup.nx=8", "setup.vrandom=0.5", "setup.dust_to_gas=1",
+                                            std::string("dust.method=") + method, "dust.ts=0.02", "run.tmax=0.2",
+                                            "timestep.c_cour=" + cs, "timestep.c_force=" + cs,
+                                            "dust.c_drag=" + std::to_string(3 * c)},
+                                           ex);
+      rel[k++] = std::fabs(e.de / e.dekin);
+      std::printf("adiabatic dusty box %s, c_cour %.3f: %lld steps, dE/E0 %.3e, dE_kin/E0 %.3f, |dE/dE_kin| %.3e\n",
+                  method, c, e.steps, e.de / e.e0, e.dekin / e.e0, rel[k - 1]);
+      EXPECT_LT(e.dekin, -0.1 * e.e0) << method;  // the test has dissipation to account for
+    }
+    EXPECT_LT(rel[0], 0.03) << method;
+    EXPECT_LT(rel[1], 6e-3) << method;
+    EXPECT_GT(rel[0], 2.5 * rel[1]) << method << ": the error must fall with the step";
+  }
 }
 
 MOTE_INSTANTIATE_EVERY_SPACE(DustTest);

@@ -33,6 +33,11 @@ struct DustValidityError : std::runtime_error {
 
 struct Diagnostics {
   double time = 0, dt = 0;
+  // ekin: kinetic energy of both phases (the full one fluid's includes m eps (1 - eps) Delta v^2 / 2);
+  // etherm: sum m (1 - eps) u, the gas's; etot = ekin + etherm + epot + emag. With an adiabatic gas,
+  // no accretion and no cleaning (epsi is not in it), every method conserves etot to the time
+  // integration's error (tests/test_dust.cpp, DustyBoxConservesEnergy); the terminal-velocity
+  // approximation leaves out the Delta v part of ekin, which is second order in t_s.
   double ekin = 0, etherm = 0, epot = 0, etot = 0;
   double mom[3] = {0, 0, 0};
   double totmom = 0;      // |sum m v|
@@ -42,7 +47,7 @@ struct Diagnostics {
   double alphamax = 0;
   double mass = 0;
   double dust_mass = 0;   // sum m eps (one-fluid dust) or sum of dust-particle masses (two-fluid)
-  double ekin_gas = 0, ekin_dust = 0;  // two-fluid: kinetic energy of each phase
+  double ekin_gas = 0, ekin_dust = 0;  // kinetic energy of each phase (two-fluid and one fluid)
   double eps_min = 0, eps_max = 0;
   // MHD: magnetic energy sum m B^2/(2 rho) (in etot), cleaning energy sum m (psi/c_h)^2/(2 rho),
   // and h |div B| / |B| (mean and max over particles with B != 0)

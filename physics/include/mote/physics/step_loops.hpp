@@ -613,7 +613,7 @@ template <int D>
 struct DiagnosticTerm {
   enum Kind : int {
     Mass,          // m
-    Ekin,          // m v^2 / 2
+    Ekin,          // m v^2 / 2, plus m eps (1 - eps) Delta v^2 / 2 in the full one fluid (both phases')
     Etherm,        // m (1 - eps) u
     TypeMass,      // m of the particles of type `type_of` (two-fluid)
     TypeEkin,      // m v^2 / 2 of the particles of type `type_of` (two-fluid)
@@ -666,7 +666,17 @@ struct DiagnosticTerm {
   MOTE_INLINE double value(std::size_t i) const {
     switch (kind) {
       case Mass: return double(m[i]);
-      case Ekin: return 0.5 * m[i] * v2(i);
+      case Ekin: {
+        // the full one fluid's kinetic energy is the two phases', (1 - eps) v_g^2 + eps v_d^2 =
+        // v^2 + eps (1 - eps) Delta v^2 per unit mass: the drag turns the second part into heat
+        double e = v2(i);
+        if (deltav[0]) {
+          double dv2 = 0;
+          for (int d = 0; d < D; ++d) dv2 += double(deltav[d][i]) * deltav[d][i];
+          e += double(eps[i]) * (1 - eps[i]) * dv2;
+        }
+        return 0.5 * m[i] * e;
+      }
       case Etherm: return double(m[i]) * (eps ? 1 - eps[i] : Real(1)) * u[i];
       case TypeMass: return type[i] == type_of ? double(m[i]) : 0.0;
       case TypeEkin: return type[i] == type_of ? 0.5 * m[i] * v2(i) : 0.0;

@@ -148,6 +148,7 @@ struct HydroForceFunctor {
       du_p += mb * vdotr * Fa;
       const Real cb = cs[b];
       Real vs_dt = Real(0.5) * (ca + cb + beta * std::fabs(vdotr));
+      Real vvisc = vdotr;  // the approach speed the viscosity sees: the gas's in the full one fluid
       if constexpr (full) {
         const Real eps_b = eps[b];
         const Real cb_f = eps_b * (1 - eps_b) / (omega[b] * rho[b]);
@@ -171,17 +172,21 @@ struct HydroForceFunctor {
           fdv[d] += mb * ((v[d][a] - v[d][b]) * dva_r * Fa + half_diff * Fa * dx[d] * rinv);
         du_g += mb * vg_r * Fa;
         if (u) du_e += mb * (u[a] - u[b]) * dva_r * Fa;
+        // The viscosity is the gas's (Delta v feels it, so the dust does not): it acts on the gas's
+        // approach speed, and its heating -1/2 visc v_g,ab . r_hat is then the work it takes from
+        // the gas, never negative, and the total energy with the dust's is conserved.
+        vvisc = vg_r;
         vs_dt += std::sqrt(dva2 + dvb2);
       }
       vsig_a = vs_dt > vsig_a ? vs_dt : vsig_a;
       const Real Fbar = Real(0.5) * (Fa + Fb);
       const Real rhobar = Real(0.5) * (rho[a] + rho[b]);
-      if (vdotr < 0) {
+      if (vvisc < 0) {
         const Real alpha_ab = Real(0.5) * (alpha_a + (alpha ? alpha[b] : alpha_const));
-        const Real vsig = hydro::signal_speed(ca, cb, beta, vdotr);
-        const Real visc = mb * alpha_ab * vsig * vdotr * Fbar / rhobar;
+        const Real vsig = hydro::signal_speed(ca, cb, beta, vvisc);
+        const Real visc = mb * alpha_ab * vsig * vvisc * Fbar / rhobar;
         fr += visc;
-        du_diss -= Real(0.5) * visc * vdotr;
+        du_diss -= Real(0.5) * visc * vvisc;
       }
       if (u && alpha_u > 0) {
         const Real vsigu = std::sqrt(std::fabs(P[a] - P[b]) / rhobar);
@@ -219,8 +224,9 @@ struct HydroForceFunctor {
       ddust[a] = dd;
       for (int d = 0; d < D; ++d) acc[d][a] = fa[d] + fstress[d];
       if (dudt) {
-        // pdV on v_g, advection of u by eps Delta v, and the drag heating eps Delta v^2 / t_s
-        dudt[a] = P[a] / (omega[a] * rho[a] * rho[a] * gas) * du_g - eps_a / rho[a] * du_e + du_diss +
+        // pdV on v_g, advection of u by eps Delta v, the drag heating eps Delta v^2 / t_s, and the
+        // viscous and conductive sums over the gas fraction (see finish_rest)
+        dudt[a] = P[a] / (omega[a] * rho[a] * rho[a] * gas) * du_g - eps_a / rho[a] * du_e + du_diss / gas +
                   eps_a * dva2 / tstop[a];
       }
       if (divv_out) divv_out[a] = -du_p / (omega[a] * rho[a]);
@@ -235,9 +241,13 @@ struct HydroForceFunctor {
     for (int d = 0; d < D; ++d) acc[d][a] = fa[d];
     if (divv_out) divv_out[a] = -du_p / (omega[a] * rho[a]);
     if constexpr (one_fluid) {
-      // pdV work on the gas: P_a/(Omega_a rho_a rho_g,a) sum_b m_b v_ab . grad W (rho_g = (1-eps) rho)
+      // pdV work on the gas: P_a/(Omega_a rho_a rho_g,a) sum_b m_b v_ab . grad W (rho_g = (1-eps) rho).
+      // The viscosity takes kinetic energy from the mixture and u is the gas's alone, so its heating
+      // (and the conductivity's exchange) is divided by the gas fraction too: then the mixture's
+      // total energy sum m [v^2/2 + (1 - eps) u] is conserved (without, a fraction eps of the
+      // viscous heating was lost).
       const Real gas = 1 - eps[a];
-      if (dudt) dudt[a] = pa * du_p / gas + du_diss + (diffuse ? Real(0.5) * du_dust / gas : Real(0));
+      if (dudt) dudt[a] = (pa * du_p + du_diss + (diffuse ? Real(0.5) * du_dust : Real(0))) / gas;
       if constexpr (Dust == DustTerms::DiffuseEps) ddust[a] = dd;
       if constexpr (Dust == DustTerms::DiffuseSqrt)
         ddust[a] = dd - Real(0.5) * sdust[a] * (divv_out ? divv_out[a] : divv[a]);
