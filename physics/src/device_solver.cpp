@@ -722,6 +722,7 @@ class DeviceSolver final : public Solver {
     fn.divB = dp(F().divB);
     fn.alpha_out = alpha_new_.data();
     fn.dudt = dp_or_null(F().dudt);
+    fn.dustfrac = dp_or_null(F().eps);
     if (cfg_.dust.full_one_fluid()) {
       fn.eps = dp(F().eps);
       for (int d = 0; d < D; ++d) {
@@ -761,6 +762,7 @@ class DeviceSolver final : public Solver {
       fn.hall = hall;
       fn.dudt = dudt;
       fn.assign = assign;
+      fn.dustfrac = dp_or_null(F().eps);
       launch("mhd::nonideal", fn);
     });
   }

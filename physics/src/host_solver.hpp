@@ -998,6 +998,7 @@ class HydroSolver final : public Solver {
     fn.divB = ps_.data(f_.divB);
     fn.alpha_out = alpha_new_.data();
     fn.dudt = f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr;
+    fn.dustfrac = f_.eps.valid() ? ps_.data(f_.eps) : nullptr;
     if (dust_.full_one_fluid()) {
       fn.eps = ps_.data(f_.eps);
       for (int d = 0; d < D; ++d) {
@@ -1070,6 +1071,7 @@ class HydroSolver final : public Solver {
       fill_pair_inputs(fn);
       fn.dudt = dudt;
       fn.assign = assign;
+      fn.dustfrac = f_.eps.valid() ? ps_.data(f_.eps) : nullptr;
       parallel_for(ex_, "mhd::nonideal", ps_.size(), fn);
     });
   }

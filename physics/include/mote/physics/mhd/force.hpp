@@ -109,7 +109,8 @@ struct CurlBFunctor {
 };
 
 // The non-ideal terms alone, dB_a/dt = rho_a sum_b m_b [E_a/(Omega_a rho_a^2) F_a + E_b/(Omega_b rho_b^2) F_b] x r_hat
-// (= -curl E in the symmetric form) and the heating du_a/dt = q_a / rho_a; written (not added) to
+// (= -curl E in the symmetric form) and the heating du_a/dt = q_a / rho_a (q_a / ((1 - eps_a) rho_a)
+// with one-fluid dust, whose u is the gas's alone); written (not added) to
 // dB and dudt when `assign`, added otherwise. Used inside the MHD loop and alone in the
 // super-time-stepping substeps (parabolic terms only).
 template <int D, class K>
@@ -132,6 +133,7 @@ struct NonIdealFunctor {
   Real* dB[3];
   Real* dudt = nullptr;
   bool assign = false;
+  const Real* dustfrac = nullptr;  // one-fluid dust (any form): eps, the heating is the gas's alone
 
   MOTE_INLINE void emf(std::size_t i, Real* E, Real& q) const {
     const Real Ji[3] = {J[0][i], J[1][i], J[2][i]}, Bi[3] = {B[0][i], B[1][i], B[2][i]};
@@ -164,7 +166,7 @@ struct NonIdealFunctor {
         s[2] += Ebar[0] * rh[1] - Ebar[1] * rh[0];
       }
       for (int i = 0; i < 3; ++i) s[i] *= rho[a];
-      qa /= rho[a];
+      qa /= dustfrac ? (1 - dustfrac[a]) * rho[a] : rho[a];
     }
     for (int i = 0; i < 3; ++i) dB[i][a] = assign ? s[i] : dB[i][a] + s[i];
     if (dudt) dudt[a] = assign ? qa : dudt[a] + qa;
@@ -201,6 +203,10 @@ struct MhdForceFunctor {
   Real* curlB[3];
   Real* alpha_out;    // the switch for the next evaluation
   Real* dudt = nullptr;  // resistive heating added
+  // one-fluid dust (any form): eps. The field's energy is the mixture's, u the gas's alone, so the
+  // resistive heating per unit mass of gas is the mixture's over the gas fraction; then the
+  // total energy is conserved (without, a fraction eps of it was lost).
+  const Real* dustfrac = nullptr;
   // full one-fluid dust: the field is frozen into the gas (v_g = v - eps Delta v in the induction
   // equation) and the Lorentz force acts on the gas (Delta v gets -a_L / (1 - eps))
   const Real* eps = nullptr;
@@ -312,10 +318,20 @@ struct MhdForceFunctor {
       dB[i][a] = -f * (s.ind1[i] - Ba[i] * s.ind2) - rhoa * s.gpsi[i] + rhoa * s.res[i];
       curlB[i][a] = f * s.curl[i];
     }
+    if (eps) {
+      // Frozen into the gas, the field moves with v_g while the particle moves with v: along the
+      // particle, dB/dt = curl(v_g x B) + (v . grad) B gains (eps Delta v . grad) B over the
+      // gas-velocity terms above, with grad B = -f sum_b m_b (B_a - B_b) grad W_a (s.grad)
+      for (int i = 0; i < 3; ++i) {
+        Real adv = 0;
+        for (int j = 0; j < D; ++j) adv += deltav[j][a] * s.grad[i][j];
+        dB[i][a] -= eps[a] * f * adv;
+      }
+    }
     const Real div = -f * s.divsum;
     divB[a] = div;
     dpsi[a] = p.cleaning ? -ch * div - psi[a] * p.sigma * ch * hainv - Real(0.5) * psi[a] * divv[a] : Real(0);
-    if (dudt) dudt[a] += s.du_res;
+    if (dudt) dudt[a] += dustfrac ? s.du_res / (1 - dustfrac[a]) : s.du_res;
     const bool resist = p.resistivity != Resistivity::None;
     if (p.resistivity == Resistivity::Switch) {
       Real g2 = 0;
