@@ -415,6 +415,36 @@ TEST_P(DustTest, AdiabaticBoxConservesEnergy) {
   }
 }
 
+// The implicit two-fluid drag heats the gas by exactly the kinetic energy it removes, at any
+// dt / t_s. The adiabatic dusty box (1D, 32 particles per unit length and phase, v_d0 = 1, the gas
+// cold, so that the drag alone sets the step) takes one step to t = 0.05, at K = 1, 100 and 1000
+// (dt / t_s = 0.1, 10 and 100), in which the drag turns 9 % to all of the kinetic energy of the
+// relative motion (half the total) into heat: |dE| below 1e-12 of that (measured 0 to 4.4e-16).
+// Before the heating was taken from the velocities before and after the operator, each pair was
+// heated as if it were alone and the gas gained up to 1.75 times the energy the drag removed
+// (dE/dE_kin -0.74 at K = 100 and -0.75 at K = 1000, over the same box run to t = 0.05 from the
+// app). Then the stirred box of AdiabaticBoxConservesEnergy at t_s = 2e-4 (dt / t_s about 100),
+// where the viscosity and pressure are integrated explicitly: |dE/dE_kin| below 1e-2 (measured
+// 4.7e-3).
+TEST_P(DustTest, ImplicitDragHeatsByTheKineticEnergyItRemoves) {
+  for (const char* K : {"1", "100", "1000"}) {
+    const EnergyChange e = energy_change(problems::dustybox_spec(),
+                                         {"hydro.eos=adiabatic", "dust.drag_integration=implicit", std::string("dust.K=") + K,
+                                          "run.tmax=0.05"},
+                                         ex);
+    std::printf("implicit drag, dusty box K=%s: %lld steps, dE_kin/E0 %.3f, |dE/dE_kin| %.3e\n", K, e.steps,
+                e.dekin / e.e0, std::fabs(e.de / e.dekin));
+    EXPECT_LT(e.dekin, -0.04 * e.e0) << K;
+    EXPECT_LT(std::fabs(e.de), 1e-12 * std::fabs(e.dekin)) << K;
+  }
+  const EnergyChange e = energy_change(problems::box_spec(),
+                                       {"setup.nx=8", "setup.vrandom=0.5", "setup.dust_to_gas=1", "dust.method=two_fluid",
+                                        "dust.drag_integration=implicit", "dust.ts=2e-4", "run.tmax=0.2"},
+                                       ex);
+  std::printf("implicit drag, stirred box t_s = 2e-4: %lld steps, |dE/dE_kin| %.3e\n", e.steps, std::fabs(e.de / e.dekin));
+  EXPECT_LT(std::fabs(e.de / e.dekin), 1e-2);
+}
+
 MOTE_INSTANTIATE_EVERY_SPACE(DustTest);
 
 // Drag laws (PHYSICS.md section 5): the linear limits, Epstein = Stokes at s = 9 lambda/4, the

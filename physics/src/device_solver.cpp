@@ -834,8 +834,8 @@ class DeviceSolver final : public Solver {
       launch("dust::drag", fn);
     });
   }
-  // Implicit two-fluid drag over tau (the host's implicit_drag): rates, then the new velocities
-  // into vpred (free during a kick), copied back into v.
+  // Implicit two-fluid drag over tau (the host's implicit_drag): rates, the new velocities into
+  // vpred (free during a kick), the heating from v and vpred, then vpred copied back into v.
   void drag_operator(Real tau) {
     with_kernel([&](auto kern) {
       ImplicitDragFunctor<D, decltype(kern)> fn;
@@ -844,10 +844,12 @@ class DeviceSolver final : public Solver {
       fn.tau = tau;
       fn.rate = dp(drag_rate_);
       fn.u = dp_or_null(F().u);
-      fn.rate_pass = true;
-      launch("dust::drag_implicit", fn);
-      fn.rate_pass = false;
-      launch("dust::drag_implicit", fn);
+      using Fn = decltype(fn);
+      for (auto pass : {Fn::Rate, Fn::Update, Fn::Heat}) {
+        if (pass == Fn::Heat && !fn.u) break;  // an isothermal gas has no heating
+        fn.pass = pass;
+        launch("dust::drag_implicit", fn);
+      }
     });
     for (int d = 0; d < D; ++d) launch("dust::drag_implicit", loops::Copy{dp(F().v, d), dp(F().vpred, d)});
   }

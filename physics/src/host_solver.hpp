@@ -872,8 +872,8 @@ class HydroSolver final : public Solver {
     fn.tsmin = ps_.data(f_.tstop);
   }
 
-  // Implicit two-fluid drag over tau (ImplicitDragFunctor): rates, then the update into vpred
-  // (free during a kick), copied back into v.
+  // Implicit two-fluid drag over tau (ImplicitDragFunctor): rates, the update into vpred (free
+  // during a kick), the heating from v and vpred, then vpred copied back into v.
   void implicit_drag(Real tau) {
     const std::size_t n = ps_.size();
     visit_kernel(p_.kernel, [&](auto kern) {
@@ -883,10 +883,12 @@ class HydroSolver final : public Solver {
       fn.tau = tau;
       fn.rate = ps_.data(drag_rate_);
       fn.u = f_.u.valid() ? ps_.data(f_.u) : nullptr;
-      fn.rate_pass = true;
-      parallel_for(ex_, "dust::drag_implicit", n, fn);
-      fn.rate_pass = false;
-      parallel_for(ex_, "dust::drag_implicit", n, fn);
+      using Fn = decltype(fn);
+      for (auto pass : {Fn::Rate, Fn::Update, Fn::Heat}) {
+        if (pass == Fn::Heat && !fn.u) break;  // an isothermal gas has no heating
+        fn.pass = pass;
+        parallel_for(ex_, "dust::drag_implicit", n, fn);
+      }
     });
     for (int d = 0; d < D; ++d) std::copy(ps_.data(f_.vpred, d), ps_.data(f_.vpred, d) + n, ps_.data(f_.v, d));
   }

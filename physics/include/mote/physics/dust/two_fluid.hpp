@@ -278,7 +278,12 @@ MOTE_INLINE Real max_eigenvalue(const Real* m) {
 // particles' relaxation rates (the largest eigenvalue of sum_b w_ab (m_a + m_b) r r^T). The
 // factor is symmetric in the pair, so momentum is conserved pairwise; the relative velocity of a
 // uniform mixture decays exactly as e^{-tau/t_s}; and no pair can overshoot, so any tau >> t_s is
-// stable. Pass 1 (rate) computes Lambda_a, pass 2 (update) the new velocities and the heating.
+// stable. Pass Rate computes Lambda_a, pass Update the new velocities, and pass Heat the gas's
+// heating from the velocities before and after: a pair's drag changes the kinetic energy by
+// -tau w f m_a m_b (v_ab . r)(vbar_ab . r), vbar the mean of the two, and exactly that goes into the
+// gas particle's u, so the total energy is conserved to round-off at any tau. (The heating of a
+// pair alone, (v_ab . r)^2 (1 - s/2), counted each pair as if it were the only one: with many
+// neighbours at tau >> t_s it gave up to twice the kinetic energy the drag removed.)
 template <int D, class K>
 struct ImplicitDragFunctor {
   const Real* x[D];
@@ -295,9 +300,10 @@ struct ImplicitDragFunctor {
   DustParams dust;
   Real sigma_d;
   Real tau;
-  bool rate_pass;              // true: write rate[a]; false: write vnew, add to u
-  Real* rate;                  // Lambda_a (written in pass 1, read in pass 2)
-  Real* vnew[D];
+  enum Pass : int { Rate, Update, Heat };
+  Pass pass = Rate;            // Rate: write rate[a]; Update: write vnew; Heat: add to u (gas)
+  Real* rate;                  // Lambda_a (written in pass Rate, read by the others)
+  Real* vnew[D];               // written in pass Update, read in pass Heat
   Real* u;                     // gas energy, may be null
   Real* tsmin;
 
@@ -336,6 +342,8 @@ struct ImplicitDragFunctor {
 
   MOTE_INLINE void operator()(std::size_t a) const {
     const bool gas_a = type[a] == 1;
+    if (pass == Heat && (!gas_a || !u)) return;
+    const bool rate_pass = pass == Rate;
     Real mat[D * (D + 1) / 2] = {};
     Real dva[D] = {};
     Real heat = 0, tmin = kNoStoppingTime;
@@ -355,20 +363,23 @@ struct ImplicitDragFunctor {
       } else {
         const Real lam = rate[a] > rate[b] ? rate[a] : rate[b];
         const Real f = phi(lam * tau);
-        const Real dv = -tau * w * m[b] * vdotr * f;
-        for (int d = 0; d < D; ++d) dva[d] += dv * rhat[d];
-        if (gas_a) {
-          const Real s = tau * w * (m[a] + m[b]) * f;  // fraction of the pair's relative speed removed
-          heat += tau * w * m[b] * vdotr * vdotr * f * (1 - Real(0.5) * s);
+        if (pass == Update) {
+          const Real dv = -tau * w * m[b] * vdotr * f;
+          for (int d = 0; d < D; ++d) dva[d] += dv * rhat[d];
+        } else {
+          Real vbar = 0;  // (v_ab + vnew_ab) . r / 2
+          for (int d = 0; d < D; ++d) vbar += (v[d][a] - v[d][b] + vnew[d][a] - vnew[d][b]) * rhat[d];
+          heat += tau * w * m[b] * f * vdotr * (Real(0.5) * vbar);
         }
       }
     }
     if (rate_pass) {
       rate[a] = detail::max_eigenvalue<D>(mat);
       tsmin[a] = tmin;
-    } else {
+    } else if (pass == Update) {
       for (int d = 0; d < D; ++d) vnew[d][a] = v[d][a] + dva[d];
-      if (u && gas_a) u[a] += heat;
+    } else {
+      u[a] += heat;
     }
   }
 };
