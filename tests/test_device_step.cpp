@@ -779,6 +779,31 @@ TEST(DeviceStep, TwoFluidMatchesTheCpu) {
                     3, 1e-10);
 }
 
+// The heating of dusty adiabatic gas, on the device as on the CPU: the stirred box of
+// DustTest.AdiabaticBoxConservesEnergy (3D, 8^3, eps = 0.5, random velocities 0.5, t_s = 0.02),
+// where viscosity and drag heat the gas over the gas fraction, with every dust method and the
+// implicit drag's three passes; and the dusty field profile of
+// MhdTest.OhmicHeatingOfDustyGasConservesEnergy (resistive and Ohmic heating over the gas
+// fraction, the full one fluid's advection of B with the gas). Measured in the emulation over 3
+// steps: the box within 4.7e-15 for every method; the field profile 4.0e-13 (heavy) and 1.2e-13
+// (full), in div v, which in the 1.5D profile is a remainder of the magnetic and gas pressures,
+// hence a bound of 1e-10 (NonIdealMhdMatchesTheCpu allows 1e-9 for the same reason).
+TEST(DeviceStep, AdiabaticDustyGasMatchesTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  const std::vector<std::string> box = {"setup.nx=8", "setup.vrandom=0.5", "setup.dust_to_gas=1", "dust.ts=0.02", "run.tmax=1e30"};
+  auto with = [](std::vector<std::string> ov, std::initializer_list<const char*> more) {
+    ov.insert(ov.end(), more.begin(), more.end());
+    return ov;
+  };
+  for (const char* m : {"dust.method=heavy", "dust.method=tva", "dust.method=one_fluid", "dust.method=two_fluid"})
+    expect_same_steps(problems::box_spec(), with(box, {m}), 3, 1e-12);
+  expect_same_steps(problems::box_spec(), with(box, {"dust.method=two_fluid", "dust.drag_integration=implicit"}), 3, 1e-12);
+  const std::vector<std::string> field = {"hydro.eos=adiabatic", "mhd.eta_ohm=0.2", "setup.Bx=0", "setup.amplitude=0.5",
+                                          "setup.dust_to_gas=1", "run.tmax=1e30"};
+  for (const char* m : {"dust.method=heavy", "dust.method=one_fluid"})
+    expect_same_steps(problems::mhdwave_spec(), with(field, {m}), 3, 1e-10);
+}
+
 // Without the list cache (neighbours.cache = false) every step builds its list, on the device as
 // on the CPU: the list of initialise() serves only the implicit drag's first kick, then each
 // step rebuilds, and, with no skin, again wherever the density iteration grows an h beyond its

@@ -387,9 +387,10 @@ EnergyChange energy_change(const app::AppSpec& spec, const std::vector<std::stri
 // turn 3/4 of the kinetic energy into heat. The total energy must then change only by the time
 // integration's error: |dE| / |dE_kin| at Courant factors 0.3 and 0.075 (with two-fluid dust
 // c_drag = 3 c_cour, since t_s sets its step), falling at least 2.5 times. Measured, 0.3 -> 0.075:
-// heavy 2.4e-3 -> 2.1e-4, terminal velocity 8.8e-4 -> 2.9e-5, full one fluid 3.8e-3 -> 6.8e-5,
+// heavy 2.4e-3 -> 2.1e-4, terminal velocity 8.8e-4 -> 2.9e-5, full one fluid 4.0e-3 -> 2.3e-4,
 // two-fluid 1.3e-2 -> 3.6e-3. Before the one fluid's viscous heating was divided by the gas
-// fraction (u is the gas's alone) and, in the full one fluid, taken on the gas's velocity, a
+// fraction (u is the gas's alone) and, in the full one fluid, taken on the gas's velocity (and
+// the full one fluid's Delta v and u advection sums given the grad-h factor Omega_a), a
 // fraction of it near eps was lost at every dt (measured in the same box at 12^3 to t = 0.3:
 // 0.48 for heavy and terminal velocity, 0.36 for the full one fluid, at c_cour 0.3 to 0.075).
 TEST_P(DustTest, AdiabaticBoxConservesEnergy) {
