@@ -848,7 +848,7 @@ class DeviceSolver final : public Solver {
       for (auto pass : {Fn::Rate, Fn::Update, Fn::Heat}) {
         if (pass == Fn::Heat && !fn.u) break;  // an isothermal gas has no heating
         fn.pass = pass;
-        launch("dust::drag_implicit", fn);
+        launch(pass == Fn::Heat ? "dust::drag_heat" : "dust::drag_implicit", fn);
       }
     });
     for (int d = 0; d < D; ++d) launch("dust::drag_implicit", loops::Copy{dp(F().v, d), dp(F().vpred, d)});

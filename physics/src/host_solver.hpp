@@ -887,7 +887,7 @@ class HydroSolver final : public Solver {
       for (auto pass : {Fn::Rate, Fn::Update, Fn::Heat}) {
         if (pass == Fn::Heat && !fn.u) break;  // an isothermal gas has no heating
         fn.pass = pass;
-        parallel_for(ex_, "dust::drag_implicit", n, fn);
+        parallel_for(ex_, pass == Fn::Heat ? "dust::drag_heat" : "dust::drag_implicit", n, fn);
       }
     });
     for (int d = 0; d < D; ++d) std::copy(ps_.data(f_.vpred, d), ps_.data(f_.vpred, d) + n, ps_.data(f_.v, d));
