@@ -327,9 +327,13 @@ TEST(DeviceStep, RestoredRunMatchesTheCpu) {
   // dust with accretion, and super-time-stepped ambipolar diffusion
   expect_same_restored_steps(problems::dustydiffuse_spec(), {"setup.nx=12", "kernel.type=M4"}, 2, 1e-12);
   // (the one fluid at amplitude 0.03, as in its one-step test; three steps differ by 1.1e-12 with
-  // and without FMA contraction, 5.5e-10 at the default amplitude)
+  // and without FMA contraction, 5.5e-10 at the default amplitude. Since the Delta v sums carry
+  // the grad-h factor 1/(Omega rho) (2026-12-24, for exact energy conservation) the emulation
+  // built by g++ still gives 1.25e-12, but the one built by clang (scripts/device_race_check.sh)
+  // 2.3e-11 in d eps/dt, a remainder, against 1.35e-12 before: rounding, since the same functor
+  // runs on both sides and only the contraction differs, so the bound is 1e-10.)
   expect_same_restored_steps(problems::dustywave_spec(), {"dust.method=one_fluid", "dust.K=1", "setup.amplitude=0.03"}, 3,
-                             1e-11);
+                             1e-10);
   expect_same_restored_steps(problems::dustydisc_spec(),
                              {"setup.n=3000", "setup.r_in=10", "setup.r_out=60", "dust.method=heavy",
                               "external.accretion_radius=12", "run.tmax=1e30"},

@@ -283,7 +283,7 @@ MOTE_INLINE Real max_eigenvalue(const Real* m) {
 // -tau w f m_a m_b (v_ab . r)(vbar_ab . r), vbar the mean of the two, and exactly that goes into the
 // gas particle's u, so the total energy is conserved to round-off at any tau. (The heating of a
 // pair alone, (v_ab . r)^2 (1 - s/2), counted each pair as if it were the only one: with many
-// neighbours at tau >> t_s it gave up to twice the kinetic energy the drag removed.)
+// neighbours at tau >> t_s the gas gained up to 1.75 times the energy the drag removed.)
 template <int D, class K>
 struct ImplicitDragFunctor {
   const Real* x[D];
