@@ -369,16 +369,12 @@ struct EnergyChange {
   double e0 = 0, de = 0, dekin = 0;
   long long steps = 0;
 };
-EnergyChange energy_change(const app::AppSpec& spec, const std::vector<std::string>& overrides, const ExecutionSpace& ex) {
-  const auto sc = config::Scene::load(app::make_schema(spec), "", overrides);
-  auto s = make_solver(spec.configure(sc), ex);
-  spec.setup(*s, sc);
-  s->initialise();
-  const Diagnostics d0 = s->diagnostics();
-  const double tmax = sc.get_real("run.tmax");
-  while (s->time() < tmax * (1 - 1e-12)) s->step(tmax - s->time());
-  const Diagnostics d1 = s->diagnostics();
-  return {d0.etot, d1.etot - d0.etot, d1.ekin - d0.ekin, s->nsteps()};
+// The initial state is the same run stopped at t = 0 (the set-up and initialise() are deterministic).
+EnergyChange energy_change(const app::AppSpec& spec, std::vector<std::string> overrides, const ExecutionSpace& ex) {
+  const auto run = app::run_in_memory(spec, overrides, ex);
+  overrides.push_back("run.tmax=0");
+  const Diagnostics d0 = app::run_in_memory(spec, overrides, ex).solver->diagnostics(), d1 = run.solver->diagnostics();
+  return {d0.etot, d1.etot - d0.etot, d1.ekin - d0.ekin, run.solver->nsteps()};
 }
 
 // Energy conservation of every dust method with an adiabatic gas (PHYSICS.md sections 2-4): a 3D

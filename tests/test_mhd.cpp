@@ -231,23 +231,22 @@ TEST_P(MhdTest, DustyAlfvenWaveSlowsToTheMixtureSpeed) {
 
 // Ohmic and artificial-resistivity heating in a dusty adiabatic gas: the field profile (B_x = 0,
 // B_y of amplitude 0.5, eta_O = 0.2, to t = 0.05) loses half its magnetic energy to heat, and its
-// magnetic pressure drives the mixture. The total energy kinetic + thermal + magnetic must stay within 1e-4 of the
-// magnetic energy lost. Measured: no dust 8.4e-8; dust-to-gas 1, heavy fluid 7.7e-8, full one
-// fluid 3.8e-6. Before u, the gas's, took the heating over the gas fraction, heavy and full lost
-// 0.50 of it; before the full one fluid's induction carried the field with the gas, (eps Delta v
-// . grad) B, it lost 1.8e-3.
+// magnetic pressure drives the mixture. The total energy kinetic + thermal + magnetic must stay
+// within 1e-4 of the magnetic energy lost. Measured: no dust 8.3e-8; dust-to-gas 1, heavy fluid
+// 7.8e-8, full one fluid 4.6e-6 (the app, whose steps also stop at the output times: 8.4e-8,
+// 7.7e-8, 3.8e-6). Before u, the gas's, took the heating over the gas fraction, heavy and full
+// lost 0.50 of it; before the full one fluid's induction carried the field with the gas,
+// (eps Delta v . grad) B, it lost 1.8e-3.
 TEST_P(MhdTest, OhmicHeatingOfDustyGasConservesEnergy) {
   for (const char* method : {"none", "heavy", "one_fluid"}) {
     const std::vector<std::string> ov = {"hydro.eos=adiabatic", "mhd.eta_ohm=0.2", "setup.Bx=0",
                                          "setup.amplitude=0.5", "run.tmax=0.05", "setup.dust_to_gas=1",
                                          std::string("dust.method=") + method};
-    const auto spec = problems::mhdwave_spec();
-    const auto sc = config::Scene::load(app::make_schema(spec), "", ov);
-    auto s = make_solver(spec.configure(sc), ex);
-    spec.setup(*s, sc);
-    s->initialise();
-    const Diagnostics d0 = s->diagnostics();
-    while (s->time() < 0.05 * (1 - 1e-12)) s->step(0.05 - s->time());
+    auto at_zero = ov;
+    at_zero.push_back("run.tmax=0");  // the initial state: the same set-up, stopped at t = 0
+    const auto run = app::run_in_memory(problems::mhdwave_spec(), ov, ex);
+    const auto& s = run.solver;
+    const Diagnostics d0 = app::run_in_memory(problems::mhdwave_spec(), at_zero, ex).solver->diagnostics();
     const Diagnostics d1 = s->diagnostics();
     const double demag = d1.emag - d0.emag, de = d1.etot - d0.etot;
     std::printf("ohmic heating, dust %s: %lld steps, emag %.4e -> %.4e, etherm %+.4e, ekin %.3e, |dE/dE_mag| %.3e\n", method,

@@ -722,9 +722,8 @@ class DeviceSolver final : public Solver {
     fn.divB = dp(F().divB);
     fn.alpha_out = alpha_new_.data();
     fn.dudt = dp_or_null(F().dudt);
-    fn.dustfrac = dp_or_null(F().eps);
+    fn.eps = dp_or_null(F().eps);
     if (cfg_.dust.full_one_fluid()) {
-      fn.eps = dp(F().eps);
       for (int d = 0; d < D; ++d) {
         fn.deltav[d] = dp(F().deltavpred, d);
         fn.ddeltav[d] = dp(F().ddeltav, d);
@@ -762,7 +761,7 @@ class DeviceSolver final : public Solver {
       fn.hall = hall;
       fn.dudt = dudt;
       fn.assign = assign;
-      fn.dustfrac = dp_or_null(F().eps);
+      fn.eps = dp_or_null(F().eps);
       launch("mhd::nonideal", fn);
     });
   }

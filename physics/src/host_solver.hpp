@@ -1000,9 +1000,8 @@ class HydroSolver final : public Solver {
     fn.divB = ps_.data(f_.divB);
     fn.alpha_out = alpha_new_.data();
     fn.dudt = f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr;
-    fn.dustfrac = f_.eps.valid() ? ps_.data(f_.eps) : nullptr;
+    fn.eps = f_.eps.valid() ? ps_.data(f_.eps) : nullptr;
     if (dust_.full_one_fluid()) {
-      fn.eps = ps_.data(f_.eps);
       for (int d = 0; d < D; ++d) {
         fn.deltav[d] = ps_.data(f_.deltavpred, d);
         fn.ddeltav[d] = ps_.data(f_.ddeltav, d);
@@ -1073,7 +1072,7 @@ class HydroSolver final : public Solver {
       fill_pair_inputs(fn);
       fn.dudt = dudt;
       fn.assign = assign;
-      fn.dustfrac = f_.eps.valid() ? ps_.data(f_.eps) : nullptr;
+      fn.eps = f_.eps.valid() ? ps_.data(f_.eps) : nullptr;
       parallel_for(ex_, "mhd::nonideal", ps_.size(), fn);
     });
   }

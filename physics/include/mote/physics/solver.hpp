@@ -36,7 +36,7 @@ struct Diagnostics {
   // ekin: kinetic energy of both phases (the full one fluid's includes m eps (1 - eps) Delta v^2 / 2);
   // etherm: sum m (1 - eps) u, the gas's; etot = ekin + etherm + epot + emag. With an adiabatic gas,
   // no accretion and no cleaning (epsi is not in it), every method conserves etot to the time
-  // integration's error (tests/test_dust.cpp, DustyBoxConservesEnergy); the terminal-velocity
+  // integration's error (tests/test_dust.cpp, AdiabaticBoxConservesEnergy); the terminal-velocity
   // approximation leaves out the Delta v part of ekin, which is second order in t_s.
   double ekin = 0, etherm = 0, epot = 0, etot = 0;
   double mom[3] = {0, 0, 0};

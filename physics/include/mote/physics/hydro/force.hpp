@@ -222,14 +222,14 @@ struct HydroForceFunctor {
       // The Delta v sums and u's advection carry 1/(Omega_a rho_a), as the eps equation's and the
       // stress's do (c_a): with the same grad-h factor on both sides of each exchange the pair
       // terms conserve the total energy exactly, not only as Omega -> 1.
-      const Real gas = 1 - eps_a, orho = omega[a] * rho[a];
-      for (int d = 0; d < D; ++d) ddv[d][a] = fdv[d] / orho - fa[d] / gas;
+      const Real gas = 1 - eps_a, omrho = omega[a] * rho[a];
+      for (int d = 0; d < D; ++d) ddv[d][a] = fdv[d] / omrho - fa[d] / gas;
       ddust[a] = dd;
       for (int d = 0; d < D; ++d) acc[d][a] = fa[d] + fstress[d];
       if (dudt) {
         // pdV on v_g, advection of u by eps Delta v, the drag heating eps Delta v^2 / t_s, and the
         // viscous and conductive sums over the gas fraction (see finish_rest)
-        dudt[a] = P[a] / (omega[a] * rho[a] * rho[a] * gas) * du_g - eps_a / orho * du_e + du_diss / gas +
+        dudt[a] = P[a] / (omega[a] * rho[a] * rho[a] * gas) * du_g - eps_a / omrho * du_e + du_diss / gas +
                   eps_a * dva2 / tstop[a];
       }
       if (divv_out) divv_out[a] = -du_p / (omega[a] * rho[a]);

@@ -133,7 +133,7 @@ struct NonIdealFunctor {
   Real* dB[3];
   Real* dudt = nullptr;
   bool assign = false;
-  const Real* dustfrac = nullptr;  // one-fluid dust (any form): eps, the heating is the gas's alone
+  const Real* eps = nullptr;  // one-fluid dust (any form): the heating is the gas's alone
 
   MOTE_INLINE void emf(std::size_t i, Real* E, Real& q) const {
     const Real Ji[3] = {J[0][i], J[1][i], J[2][i]}, Bi[3] = {B[0][i], B[1][i], B[2][i]};
@@ -166,7 +166,7 @@ struct NonIdealFunctor {
         s[2] += Ebar[0] * rh[1] - Ebar[1] * rh[0];
       }
       for (int i = 0; i < 3; ++i) s[i] *= rho[a];
-      qa /= dustfrac ? (1 - dustfrac[a]) * rho[a] : rho[a];
+      qa /= eps ? (1 - eps[a]) * rho[a] : rho[a];
     }
     for (int i = 0; i < 3; ++i) dB[i][a] = assign ? s[i] : dB[i][a] + s[i];
     if (dudt) dudt[a] = assign ? qa : dudt[a] + qa;
@@ -206,10 +206,9 @@ struct MhdForceFunctor {
   // one-fluid dust (any form): eps. The field's energy is the mixture's, u the gas's alone, so the
   // resistive heating per unit mass of gas is the mixture's over the gas fraction; then the
   // total energy is conserved (without, a fraction eps of it was lost).
-  const Real* dustfrac = nullptr;
-  // full one-fluid dust: the field is frozen into the gas (v_g = v - eps Delta v in the induction
-  // equation) and the Lorentz force acts on the gas (Delta v gets -a_L / (1 - eps))
   const Real* eps = nullptr;
+  // full one fluid (null otherwise): the field is frozen into the gas (v_g = v - eps Delta v in the
+  // induction equation) and the Lorentz force acts on the gas (Delta v gets -a_L / (1 - eps))
   const Real* deltav[D] = {};
   Real* ddeltav[D] = {};
 
@@ -248,7 +247,7 @@ struct MhdForceFunctor {
     Real Ba[3], va[3];
     for (int i = 0; i < 3; ++i) {
       Ba[i] = B[i][a];
-      va[i] = v[i][a] - (eps && i < D ? eps[a] * deltav[i][a] : Real(0));
+      va[i] = v[i][a] - (i < D && deltav[0] ? eps[a] * deltav[i][a] : Real(0));
     }
     const Real B2a = Ba[0] * Ba[0] + Ba[1] * Ba[1] + Ba[2] * Ba[2];
     const Real psia = ch * psi[a];
@@ -267,7 +266,7 @@ struct MhdForceFunctor {
       Real Bb[3], vab[3], dBab[3];
       for (int i = 0; i < 3; ++i) {
         Bb[i] = B[i][b];
-        vab[i] = va[i] - (v[i][b] - (eps && i < D ? eps[b] * deltav[i][b] : Real(0)));
+        vab[i] = va[i] - (v[i][b] - (i < D && deltav[0] ? eps[b] * deltav[i][b] : Real(0)));
         dBab[i] = Ba[i] - Bb[i];
       }
       const Real B2b = Bb[0] * Bb[0] + Bb[1] * Bb[1] + Bb[2] * Bb[2];
@@ -311,14 +310,14 @@ struct MhdForceFunctor {
       const Real ai = s.fm[i] - (p.tensile_correction ? Ba[i] * s.fdiv : Real(0));
       if (i < D) {
         acc[i][a] += ai;
-        if (eps) ddeltav[i][a] -= ai / (1 - eps[a]);
+        if (ddeltav[0]) ddeltav[i][a] -= ai / (1 - eps[a]);
       } else {
         acc[i][a] = ai;
       }
       dB[i][a] = -f * (s.ind1[i] - Ba[i] * s.ind2) - rhoa * s.gpsi[i] + rhoa * s.res[i];
       curlB[i][a] = f * s.curl[i];
     }
-    if (eps) {
+    if (deltav[0]) {
       // Frozen into the gas, the field moves with v_g while the particle moves with v: along the
       // particle, dB/dt = curl(v_g x B) + (v . grad) B gains (eps Delta v . grad) B over the
       // gas-velocity terms above, with grad B = -f sum_b m_b (B_a - B_b) grad W_a (s.grad)
@@ -331,7 +330,7 @@ struct MhdForceFunctor {
     const Real div = -f * s.divsum;
     divB[a] = div;
     dpsi[a] = p.cleaning ? -ch * div - psi[a] * p.sigma * ch * hainv - Real(0.5) * psi[a] * divv[a] : Real(0);
-    if (dudt) dudt[a] += dustfrac ? s.du_res / (1 - dustfrac[a]) : s.du_res;
+    if (dudt) dudt[a] += eps ? s.du_res / (1 - eps[a]) : s.du_res;
     const bool resist = p.resistivity != Resistivity::None;
     if (p.resistivity == Resistivity::Switch) {
       Real g2 = 0;
