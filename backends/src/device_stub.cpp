@@ -40,7 +40,7 @@ CellGrid<D> NeighbourList<D>::make_grid(const Real* const*, const Real*, std::si
   none("neighbour grid");
 }
 template <int D>
-void NeighbourList<D>::build(const Real* const*, const Real*, std::size_t, const Box<D>&, Profiler*) {
+void NeighbourList<D>::build(const Real* const*, const Real*, std::size_t, const Box<D>&, Profiler*, const Grid*) {
   none("neighbour list");
 }
 template class NeighbourList<1>;
