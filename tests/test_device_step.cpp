@@ -785,8 +785,11 @@ TEST(DeviceStep, TwoFluidMatchesTheCpu) {
 
 // The heating of dusty adiabatic gas, on the device as on the CPU: the stirred box of
 // DustTest.AdiabaticBoxConservesEnergy (3D, 8^3, eps = 0.5, random velocities 0.5, t_s = 0.02),
-// where viscosity and drag heat the gas over the gas fraction, with every dust method and the
-// implicit drag's three passes; and the dusty field profile of
+// where viscosity and drag heat the gas over the gas fraction, with every dust method, the
+// explicit drag's work pass and the implicit drag's three passes; the same box at t_s = 0.002,
+// where the explicit drag sets the step (dt = 0.9 t_s) and does most of the heating, and that at
+// dust.drag_heating = rate (the dusty box itself is a lattice at rest, whose div v is round-off
+// and compares to nothing); and the dusty field profile of
 // MhdTest.OhmicHeatingOfDustyGasConservesEnergy (resistive and Ohmic heating over the gas
 // fraction, the full one fluid's advection of B with the gas). Measured in the emulation over 3
 // steps: the box within 4.7e-15 for every method; the field profile 4.0e-13 (heavy) and 1.2e-13
@@ -802,6 +805,9 @@ TEST(DeviceStep, AdiabaticDustyGasMatchesTheCpu) {
   for (const char* m : {"dust.method=heavy", "dust.method=tva", "dust.method=one_fluid", "dust.method=two_fluid"})
     expect_same_steps(problems::box_spec(), with(box, {m}), 3, 1e-12);
   expect_same_steps(problems::box_spec(), with(box, {"dust.method=two_fluid", "dust.drag_integration=implicit"}), 3, 1e-12);
+  expect_same_steps(problems::box_spec(), with(box, {"dust.method=two_fluid", "dust.ts=0.002"}), 3, 1e-12);
+  expect_same_steps(problems::box_spec(), with(box, {"dust.method=two_fluid", "dust.ts=0.002", "dust.drag_heating=rate"}), 3,
+                    1e-12);
   const std::vector<std::string> field = {"hydro.eos=adiabatic", "mhd.eta_ohm=0.2", "setup.Bx=0", "setup.amplitude=0.5",
                                           "setup.dust_to_gas=1", "run.tmax=1e30"};
   for (const char* m : {"dust.method=heavy", "dust.method=one_fluid"})

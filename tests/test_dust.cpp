@@ -384,10 +384,11 @@ EnergyChange energy_change(const app::AppSpec& spec, std::vector<std::string> ov
 // integration's error: |dE| / |dE_kin| at Courant factors 0.3 and 0.075 (with two-fluid dust
 // c_drag = 3 c_cour, since t_s sets its step), falling at least 2.5 times. Measured, 0.3 -> 0.075:
 // heavy 2.4e-3 -> 2.1e-4, terminal velocity 8.8e-4 -> 2.9e-5, full one fluid 4.0e-3 -> 2.3e-4,
-// two-fluid 1.3e-2 -> 3.6e-3. Before the one fluid's viscous heating was divided by the gas
-// fraction (u is the gas's alone) and, in the full one fluid, taken on the gas's velocity (and
-// the full one fluid's Delta v and u advection sums given the grad-h factor Omega_a), a
-// fraction of it near eps was lost at every dt (measured in the same box at 12^3 to t = 0.3:
+// two-fluid 3.0e-3 -> 4.2e-4 (1.3e-2 -> 3.6e-3 while the explicit drag heated from v* alone;
+// see ExplicitDragHeatsByTheKineticEnergyItRemoves). Before the one fluid's viscous heating was
+// divided by the gas fraction (u is the gas's alone) and, in the full one fluid, taken on the
+// gas's velocity (and the full one fluid's Delta v and u advection sums given the grad-h factor
+// Omega_a), a fraction of it near eps was lost at every dt (measured in the same box at 12^3 to t = 0.3:
 // 0.48 for heavy and terminal velocity, 0.36 for the full one fluid, at c_cour 0.3 to 0.075).
 TEST_P(DustTest, AdiabaticBoxConservesEnergy) {
   for (const char* method : {"heavy", "tva", "one_fluid", "two_fluid"}) {
@@ -440,6 +441,52 @@ TEST_P(DustTest, ImplicitDragHeatsByTheKineticEnergyItRemoves) {
                                        ex);
   std::printf("implicit drag, stirred box t_s = 2e-4: %lld steps, |dE/dE_kin| %.3e\n", e.steps, std::fabs(e.de / e.dekin));
   EXPECT_LT(std::fabs(e.de / e.dekin), 1e-2);
+}
+
+// The explicit two-fluid drag heats the gas by exactly the kinetic energy it removes, whatever
+// dt / t_s within its limit: the heating is integrated over each kick with the force fixed and the
+// velocities moving (TwoFluidDragFunctor's work pass). The adiabatic dusty box (cold gas, the
+// drag sets the step at the default dust.c_drag = 0.9): 1D at K = 1, 100 and 1000 (2, 12 and 111
+// steps to t = 0.05), 1D at c_drag 0.45, 2D (16^2 per phase) and 3D (8^3 per phase) at K = 100, and the
+// velocity-dependent power law K |dv| (t_s from the force evaluation's velocities): |dE| below
+// 1e-12 of the kinetic energy removed (measured 8.9e-16 to 1.8e-14). Before, the heating came
+// from the force evaluation's velocities alone, (v*_ab . r)^2, which is exact only as
+// dt / t_s -> 0, as dust.drag_heating = rate still does: in the 1D box at K = 100 the error was
+// 49 % of the energy the drag removed at c_drag 0.9 and 2.4 % at 0.45.
+TEST_P(DustTest, ExplicitDragHeatsByTheKineticEnergyItRemoves) {
+  const std::vector<std::vector<std::string>> cases = {
+      {"dust.K=1"},
+      {"dust.K=100"},
+      {"dust.K=1000"},
+      {"dust.K=100", "dust.c_drag=0.45"},
+      {"dust.K=100", "setup.dim=2", "setup.nx=16"},
+      {"dust.K=100", "setup.dim=3", "setup.nx=8"},
+      {"dust.K=100", "dust.drag=power_law"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> o = {"hydro.eos=adiabatic", "run.tmax=0.05"};
+    o.insert(o.end(), c.begin(), c.end());
+    std::string name;
+    for (const auto& k : c) name += k + " ";
+    const EnergyChange e = energy_change(problems::dustybox_spec(), o, ex);
+    std::printf("explicit drag, dusty box %s: %lld steps, dE_kin/E0 %.3f, |dE/dE_kin| %.3e\n", name.c_str(), e.steps,
+                e.dekin / e.e0, std::fabs(e.de / e.dekin));
+    EXPECT_LT(e.dekin, -0.04 * e.e0) << name;
+    EXPECT_LT(std::fabs(e.de), 1e-12 * std::fabs(e.dekin)) << name;
+  }
+  // dust.drag_heating = rate keeps the cheaper heating at v*: the 1D box at K = 100 as above
+  // (measured 0.49 of the energy removed at c_drag 0.9, 2.4e-2 at 0.45, 9.8e-3 at 0.225).
+  double prev = 1;
+  for (const char* c : {"0.9", "0.45", "0.225"}) {
+    const EnergyChange e = energy_change(
+        problems::dustybox_spec(),
+        {"hydro.eos=adiabatic", "run.tmax=0.05", "dust.K=100", "dust.drag_heating=rate", std::string("dust.c_drag=") + c}, ex);
+    const double rel = std::fabs(e.de / e.dekin);
+    std::printf("explicit drag, heating rate at v*, dusty box K=100 c_drag %s: |dE/dE_kin| %.3e\n", c, rel);
+    EXPECT_GT(rel, 5e-3) << c;  // the error the exact heating removes
+    EXPECT_LT(rel, prev) << c;  // and it falls with dt / t_s
+    prev = rel;
+  }
 }
 
 MOTE_INSTANTIATE_EVERY_SPACE(DustTest);

@@ -71,6 +71,7 @@ class DeviceSolver final : public Solver {
     if (cfg.dust.two_fluid())
       sigma_drag_ = visit_kernel(cfg.hydro.kernel, [](auto kern) { return Real(double_hump_norm<decltype(kern)>(D)); });
     drag_rate_ = host_->particles().find("dragrate");  // registered by the host solver (implicit drag)
+    drag_slope_ = host_->particles().find("dragheat_slope");  // (explicit drag with u)
     force_records_ = force_records_from_env();
   }
 
@@ -128,7 +129,7 @@ class DeviceSolver final : public Solver {
     double dt = dt_next_;
     if (dt_max > 0 && dt > dt_max) dt = dt_max;
     const Real hdt = Real(0.5 * dt);
-    kick(hdt);
+    kick(hdt, false);
     if (!cfg_.fixed_particles) {
       loops::Drift<D> dr;
       for (int d = 0; d < D; ++d) {
@@ -143,7 +144,7 @@ class DeviceSolver final : public Solver {
     }
     copy_predictor(hdt);
     derivs(dt);
-    kick(hdt);
+    kick(hdt, true);
     if (cfg_.mhd.enabled && cfg_.mhd.sts && cfg_.mhd.parabolic()) super_time_step(dt);  // operator split
     time_ += dt;
     ++nsteps_;
@@ -362,13 +363,16 @@ class DeviceSolver final : public Solver {
 
   void axpy(const char* label, FieldRef y, FieldRef dy, int c, Real k) { launch(label, loops::Axpy{dp(y, c), dp(dy, c), k}); }
 
-  void kick(Real hdt) {
+  // The host's kick: the one that opens a step (closing = false) or closes it.
+  void kick(Real hdt, bool closing) {
     const bool fixed = cfg_.fixed_particles;
     if (!fixed) {
       for (int d = 0; d < D; ++d) axpy("step::kick", F().v, F().a, d, hdt);
       if (implicit_drag()) drag_operator(hdt);
+      if (drag_slope_.valid() && closing) drag_work();
     }
     if (F().u.valid()) axpy("step::kick", F().u, F().dudt, 0, hdt);
+    if (drag_slope_.valid()) axpy("step::kick", F().u, drag_slope_, 0, (closing ? -hdt : hdt) * hdt / 2);
     if (cfg_.mhd.enabled) {
       for (int c = 0; c < 3; ++c) axpy("mhd::kick", F().B, F().dB, c, hdt);
       axpy("mhd::kick", F().psi, F().dpsi, 0, hdt);
@@ -823,14 +827,30 @@ class DeviceSolver final : public Solver {
     fn.sigma_d = sigma_drag_;
     fn.tsmin = dp(F().tstop);
   }
-  // Explicit two-fluid drag between gas and dust particles, added to the accelerations.
+  // Explicit two-fluid drag between gas and dust particles, added to the accelerations (its heating
+  // rate at v* into du/dt only where drag_work does not heat: dust.drag_heating = rate, fixed particles).
   void drag_loop() {
     with_kernel([&](auto kern) {
       TwoFluidDragFunctor<D, decltype(kern)> fn;
       drag_inputs(fn, F().vpred);
       for (int d = 0; d < D; ++d) fn.acc[d] = dp(F().a, d);
-      fn.dudt = dp_or_null(F().dudt);
+      fn.dudt = drag_slope_.valid() ? nullptr : dp_or_null(F().dudt);
       launch("dust::drag", fn);
+    });
+  }
+  // The explicit drag's heating over the kicks around the force evaluation (the host's drag_work).
+  void drag_work() {
+    with_kernel([&](auto kern) {
+      TwoFluidDragFunctor<D, decltype(kern)> fn;
+      drag_inputs(fn, F().vpred);
+      for (int d = 0; d < D; ++d) {
+        fn.acc[d] = dp(F().a, d);
+        fn.v1[d] = dp(F().v, d);
+      }
+      fn.dudt = dp(F().dudt);
+      fn.work = true;
+      fn.q1 = dp(drag_slope_);
+      launch("dust::drag_heat", fn);
     });
   }
   // Implicit two-fluid drag over tau (the host's implicit_drag): rates, the new velocities into
@@ -960,6 +980,7 @@ class DeviceSolver final : public Solver {
   Real ch_ = 0;
   Real sigma_drag_ = 0;  // two-fluid: the double-hump normalisation
   FieldRef drag_rate_;   // implicit two-fluid drag: the relaxation rate per particle
+  FieldRef drag_slope_;  // explicit two-fluid drag with u: the heating's change along a kick
   LocalIndex ngas_ = 0;  // two-fluid: particles [0, ngas_) are gas after each rebuild (0: no phases)
   Real skin_ = Real(0.1);
   long long steps_on_list_ = 0;

@@ -101,6 +101,9 @@ class HydroSolver final : public Solver {
     if (dust_.two_fluid()) {
       f_.tstop = ps_.add_field({"tstop", 1, true, false});  // smallest pair stopping time
       if (dust_.implicit_drag) drag_rate_ = ps_.add_field({"dragrate", 1, false, false});
+      // explicit drag with an energy equation: the drag heating's change along a kick (two_fluid.hpp)
+      else if (p_.evolve_u() && !fixed_ && dust_.exact_drag_heating)
+        drag_slope_ = ps_.add_field({"dragheat_slope", 1, false, true});
       sigma_drag_ = visit_kernel(p_.kernel, [](auto kern) { return Real(double_hump_norm<decltype(kern)>(D)); });
     }
   }
@@ -166,6 +169,7 @@ class HydroSolver final : public Solver {
     copy_predictor(0);
     rebuild_next_ = true;
     derivs(0);
+    if (drag_slope_.valid()) drag_work();  // v* = v here: no kick to close
     dt_next_ = timestep();
     check_dust_validity(dt_next_);
     if (dust_.full_one_fluid()) {
@@ -301,7 +305,7 @@ class HydroSolver final : public Solver {
     if (dt_max > 0 && dt > dt_max) dt = dt_max;
     const Real hdt = Real(0.5 * dt);
     const std::size_t n = ps_.size();
-    kick(hdt);
+    kick(hdt, false);
     if (!fixed_) {
       // drift, with the smoothing length predicted from dh/dt = h div v / d
       loops::Drift<D> dr;
@@ -317,7 +321,7 @@ class HydroSolver final : public Solver {
     }
     copy_predictor(hdt);
     derivs(dt);
-    kick(hdt);
+    kick(hdt, true);
     if (mhd_.enabled && mhd_.sts && mhd_.parabolic()) super_time_step(dt);  // operator split
     time_ += dt;
     ++nsteps_;
@@ -399,7 +403,9 @@ class HydroSolver final : public Solver {
   // Particle types for the loops that must tell the phases apart (two-fluid only).
   const std::int8_t* types() const { return dust_.two_fluid() ? ps_.itype.data() : nullptr; }
 
-  void kick(Real hdt) {
+  // A half kick: the one that opens a step (closing = false) or the one that closes it, after the
+  // force evaluation.
+  void kick(Real hdt, bool closing) {
     const std::size_t n = ps_.size();
     if (!fixed_) {
       Real* v[D];
@@ -412,11 +418,22 @@ class HydroSolver final : public Solver {
         for (int d = 0; d < D; ++d) v[d][i] += hdt * a[d][i];
       });
       if (drag_rate_.valid()) implicit_drag(hdt);
+      if (drag_slope_.valid() && closing) drag_work();
     }
     if (f_.u.valid()) {
       Real* u = ps_.data(f_.u);
       const Real* du = ps_.data(f_.dudt);
-      parallel_for(ex_, "step::kick", n, [=](std::size_t i) { u[i] += hdt * du[i]; });
+      if (drag_slope_.valid()) {
+        // the explicit drag's heating grows along the kick as the velocities move (TwoFluidDragFunctor)
+        const Real* q1 = ps_.data(drag_slope_);
+        const Real c = (closing ? -hdt : hdt) * hdt / 2;
+        parallel_for(ex_, "step::kick", n, [=](std::size_t i) {
+          u[i] += hdt * du[i];
+          u[i] += c * q1[i];
+        });
+      } else {
+        parallel_for(ex_, "step::kick", n, [=](std::size_t i) { u[i] += hdt * du[i]; });
+      }
     }
     if (mhd_.enabled) {
       auto kick1 = [&](FieldRef y, FieldRef dy, int c) {
@@ -893,13 +910,36 @@ class HydroSolver final : public Solver {
     for (int d = 0; d < D; ++d) std::copy(ps_.data(f_.vpred, d), ps_.data(f_.vpred, d) + n, ps_.data(f_.v, d));
   }
 
-  // Two-fluid drag between gas and dust particles, added to the hydro accelerations.
+  // The explicit drag's heating over the kicks around the force evaluation just made: the drag
+  // functor's work pass, from v* (vpred, the records), the velocities after the closing kick and the
+  // accelerations.
+  void drag_work() {
+    visit_kernel(p_.kernel, [&](auto kern) {
+      TwoFluidDragFunctor<D, decltype(kern)> fn;
+      fill_drag_inputs(fn, f_.vpred);
+      for (int d = 0; d < D; ++d) {
+        fn.acc[d] = ps_.data(f_.a, d);
+        fn.v1[d] = ps_.data(f_.v, d);
+      }
+      fn.dudt = ps_.data(f_.dudt);
+      fn.work = true;
+      fn.q1 = ps_.data(drag_slope_);
+#if MOTE_HAVE_SIMD
+      using Rec = HydroForceFunctor<D, decltype(kern), DustTerms::None>;
+      if (pack_.size() == ps_.size() * Rec::stride) fn.rec = pack_.data();  // the force loop's (x, v*, h, rho, c_s)
+#endif
+      parallel_for(ex_, "dust::drag_heat", ps_.size(), fn);
+    });
+  }
+
+  // Two-fluid drag between gas and dust particles, added to the hydro accelerations (and its heating
+  // rate at v* to du/dt where drag_work does not heat: dust.drag_heating = rate, fixed particles).
   void drag_loop() {
     visit_kernel(p_.kernel, [&](auto kern) {
       TwoFluidDragFunctor<D, decltype(kern)> fn;
       fill_drag_inputs(fn, f_.vpred);
       for (int d = 0; d < D; ++d) fn.acc[d] = ps_.data(f_.a, d);
-      fn.dudt = f_.dudt.valid() ? ps_.data(f_.dudt) : nullptr;
+      fn.dudt = f_.dudt.valid() && !drag_slope_.valid() ? ps_.data(f_.dudt) : nullptr;
 #if MOTE_HAVE_SIMD
       // the records the force loop has just packed (same x, v*, h, rho, c_s)
       using Rec = HydroForceFunctor<D, decltype(kern), DustTerms::None>;
@@ -1230,6 +1270,7 @@ class HydroSolver final : public Solver {
   DustParams dust_;
   Real sigma_drag_ = 0;  // double-hump normalisation (two-fluid)
   FieldRef drag_rate_;   // implicit two-fluid drag: relaxation rate per particle
+  FieldRef drag_slope_;  // explicit two-fluid drag with u: the heating's change along a kick (q1)
   ExternalForces ext_;
   MhdParams mhd_;
   Real ch_ = 0;  // cleaning speed of the last evaluation

@@ -60,6 +60,9 @@ void add_common_keys(config::Schema& s, const CommonDefaults& df) {
   s.add_string("dust.drag_integration", "explicit", "two_fluid: explicit drag (dt < c_drag t_s) or implicit (any dt)",
                {"explicit", "implicit"});
   s.add_real("dust.c_drag", 0.9, "", "two_fluid explicit drag time step: dt < c_drag min t_s", above(0.0), at_most(1.0));
+  s.add_string("dust.drag_heating", "exact",
+               "two_fluid explicit drag with an energy equation: heat the gas by exactly the kinetic energy the drag removes (exact: integrated over the kicks, one more pass over the gas-dust pairs a step) or by its rate at the force evaluation's velocities (rate: cheaper, off by up to half of it at dt near t_s)",
+               {"exact", "rate"});
   s.add_string("dust.variable", "sqrt_rho_eps", "tva: evolve s = sqrt(eps rho) (eps >= 0 by construction) or eps", {"sqrt_rho_eps", "eps"});
   s.add_string("dust.drag", df.drag, "drag law", {"constant_K", "constant_ts", "epstein", "stokes", "power_law"});
   s.add_bool("dust.kwok", true, "epstein: supersonic correction sqrt(1 + 9 pi dv^2/(128 c_s^2)) (Kwok 1975)");
@@ -136,6 +139,7 @@ SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
   c.dust.run_time = sc.get_real("run.tmax");
   c.dust.run_steps = sc.get_int("run.nmax");
   c.dust.implicit_drag = sc.get_string("dust.drag_integration") == "implicit";
+  c.dust.exact_drag_heating = sc.get_string("dust.drag_heating") == "exact";
   c.dust.sqrt_rho_eps = sc.get_string("dust.variable") == "sqrt_rho_eps";
   const std::string dl = sc.get_string("dust.drag");
   c.dust.drag = dl == "constant_K"  ? DragLaw::ConstantK

@@ -23,6 +23,8 @@ struct DustParams {
   bool sqrt_rho_eps = true;   // TVA: evolve s = sqrt(eps rho) (eps >= 0 by construction), else eps
   Real c_drag = Real(0.9);    // two-fluid explicit drag: dt < c_drag min t_s
   bool implicit_drag = false; // two-fluid: drag as an implicit operator in the kicks (no dt < t_s)
+  bool exact_drag_heating = true;  // two-fluid explicit drag with u: heating integrated over the kicks
+                                   // (two_fluid.hpp), else its rate at the force evaluation's velocities
   double run_time = 0;        // full one fluid: the planned run length (run.tmax), for the stream-crossing
                               // refusal before the first step; 0: not checked
   long long run_steps = -1;   // and its step limit (run.nmax; -1: none): t_run = min(run_time, run_steps dt)

@@ -4,6 +4,18 @@
 //   dv_a/dt = -nu sum_j m_j (v_aj . r_aj) r_aj D_aj / ((rho_a + rho_j) t_s,aj)
 // so momentum and energy are conserved pairwise; the gas also gains the drag heating
 // nu sum_j m_j (v_aj . r_aj)^2 D_aj / ((rho_a + rho_j) t_s,aj). Gather form.
+//
+// With an energy equation that rate, taken at the force evaluation's velocities v*, is exact only
+// as dt / t_s -> 0 (at dt = 0.9 t_s it was 49 % off the energy the drag removed in a drag-dominated
+// box). The heating is then integrated over the kicks instead, by the same functor's work pass. A
+// pair's drag force, w m_a m_b (v*_ab . r) r with w = nu D / ((rho_a + rho_b) t_s), stays fixed
+// over the two half kicks around its evaluation (the closing kick of this step and the opening
+// kick of the next) while the velocities move linearly, v(t) = v1 + t a, v1 those after the
+// closing kick. The kinetic energy the pair loses from t0 to t1 is then exactly
+// int w m_a m_b (v*_ab . r)(v_ab(t) . r) dt, and that goes into the gas particle's u: per unit mass
+//   q0_a = sum_b w m_b (v*_ab . r)(v1_ab . r),    q1_a = sum_b w m_b (v*_ab . r)(a_ab . r),
+// and a kick of tau heats by tau (q0 -+ tau q1 / 2) (closing: -, opening: +). The work pass runs
+// after the closing kick of v (work = true): it adds q0 to du/dt and writes q1 (0 on dust).
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -54,11 +66,15 @@ struct TwoFluidDragFunctor {
   Box<D> box;
   DustParams dust;
   Real sigma_d;                // double-hump normalisation for D dimensions
-  Real* acc[D];                // added to
+  Real* acc[D];                // added to (the work pass: read, the accelerations of the kicks)
   Real* dudt;                  // added to (gas only), may be null
-  Real* tsmin;                 // smallest pair stopping time of a (drag time step)
+  Real* tsmin;                 // smallest pair stopping time of a (drag time step; not the work pass)
   // CPU SIMD path: the force loop's packed records (HydroForceFunctor<D, K, None> layout), or null
   const Real* rec = nullptr;
+  // the work pass (v: still the force evaluation's v*): the velocities after the closing kick, and q1
+  bool work = false;
+  const Real* v1[D] = {};
+  Real* q1 = nullptr;
 
   // The laws whose stopping time the SIMD path evaluates (Stokes and the power law stay scalar).
   bool simd_law() const {
@@ -71,14 +87,24 @@ struct TwoFluidDragFunctor {
 
   MOTE_INLINE void operator()(std::size_t a) const {
     const bool gas_a = type[a] == 1;
+    if (work && !gas_a) {
+      q1[a] = 0;
+      return;
+    }
     Real fa[D];
     for (int d = 0; d < D; ++d) fa[d] = 0;
-    Real heat = 0, tmin = kNoStoppingTime;
+    Real heat = 0, tmin = kNoStoppingTime, s0 = 0, s1 = 0;
 #if MOTE_HAVE_SIMD && !defined(__CUDACC__) && !defined(__HIPCC__)
     if (rec && simd_law()) {
       std::uint64_t kb, ke;
       phase_range(off, nbr, a, ngas, !gas_a, kb, ke);
-      simd_pairs(a, kb, ke, gas_a, fa, heat, tmin);
+      if (work) {
+        simd_pairs<true>(a, kb, ke, gas_a, fa, heat, tmin, s0, s1);
+        dudt[a] += s0;
+        q1[a] = s1;
+        return;
+      }
+      simd_pairs<false>(a, kb, ke, gas_a, fa, heat, tmin, s0, s1);
       for (int d = 0; d < D; ++d) acc[d][a] += fa[d];
       if (dudt && gas_a) dudt[a] += heat;
       tsmin[a] = tmin;
@@ -122,8 +148,24 @@ struct TwoFluidDragFunctor {
       tmin = ts < tmin ? ts : tmin;
       vdotr *= rinv;
       const Real coef = Real(D) * m[b] * Dk / (rhomix * ts);
+      if (work) {
+        Real v1r = 0, ar = 0;
+        for (int d = 0; d < D; ++d) {
+          v1r += (v1[d][a] - v1[d][b]) * dx[d];
+          ar += (acc[d][a] - acc[d][b]) * dx[d];
+        }
+        const Real c = coef * vdotr * rinv;
+        s0 += c * v1r;
+        s1 += c * ar;
+        continue;
+      }
       for (int d = 0; d < D; ++d) fa[d] -= coef * vdotr * dx[d] * rinv;
       if (gas_a) heat += coef * vdotr * vdotr;
+    }
+    if (work) {
+      dudt[a] += s0;
+      q1[a] = s1;
+      return;
     }
     for (int d = 0; d < D; ++d) acc[d][a] += fa[d];
     if (dudt && gas_a) dudt[a] += heat;
@@ -134,26 +176,33 @@ struct TwoFluidDragFunctor {
   // The pair sums across neighbours of the other phase, from the packed records: neighbours are
   // gathered into short aligned buffers, the double-hump kernel, t_s and the projected drag are
   // evaluated a vector at a time (pairs outside the gas particle's support, and padding, get
-  // m_b = 0), lanes are summed in a fixed order.
+  // m_b = 0), lanes are summed in a fixed order. Work: the work pass's sums q0 and q1 instead of the
+  // force, heating and t_s (a gas), with the neighbours' v1 and a gathered from the arrays.
+  template <bool Work>
   MOTE_INLINE void simd_pairs(std::size_t a, std::uint64_t kb, std::uint64_t ke, bool gas_a, Real* fa, Real& heat,
-                              Real& tmin) const {
+                              Real& tmin, Real& q0, Real& q1s) const {
     using Rec = HydroForceFunctor<D, K, DustTerms::None>;
     constexpr int S = Rec::stride, chunk = 32;
     // the neighbours' records in slot-major rows (only the slots read below are filled; the raw
     // mass row holds m_b for the other phase, 0 for the own phase and padding)
     alignas(64) Real buf[S][chunk];
+    alignas(64) Real wbuf[Work ? 2 * D : 1][chunk];  // (work) v1_b then a_b, slot-major
     Real* const bhinv = buf[Rec::shinv];
     Real* const brho = buf[Rec::srho];
     Real* const bcs = buf[Rec::scs];
     const Real* ra = rec + a * S;
     const Real hinv_a = ra[Rec::shinv], rho_a = ra[Rec::srho], cs_a = ra[Rec::scs];
     const Real rad2 = K::radius * K::radius;
-    RealV vfa[D], vheat(Real(0)), vtmin(std::numeric_limits<Real>::max());
-    RealV xa[D], va[D], Lv[D], halfL[D];
+    RealV vfa[D], vheat(Real(0)), vtmin(std::numeric_limits<Real>::max()), vs0(Real(0)), vs1(Real(0));
+    RealV xa[D], va[D], Lv[D], halfL[D], v1a[D], aa[D];
     for (int d = 0; d < D; ++d) {
       vfa[d] = RealV(Real(0));
       xa[d] = RealV(ra[Rec::sx + d]);
       va[d] = RealV(ra[Rec::sv + d]);
+      if constexpr (Work) {
+        v1a[d] = RealV(v1[d][a]);
+        aa[d] = RealV(acc[d][a]);
+      }
       Lv[d] = RealV(box.hi[d] - box.lo[d]);
       halfL[d] = Real(0.5) * Lv[d];
     }
@@ -183,6 +232,15 @@ struct TwoFluidDragFunctor {
         bcs[k] = rb[Rec::scs];
       }
       const int npad = (nk + simd_width - 1) / simd_width * simd_width;
+      if constexpr (Work)
+        for (int k = 0; k < npad; ++k) {
+          const bool real = k < nk;
+          const LocalIndex b = real ? nbr[k0 + k] : 0;
+          for (int d = 0; d < D; ++d) {
+            wbuf[d][k] = real ? v1[d][b] : Real(0);
+            wbuf[D + d][k] = real ? acc[d][b] : Real(0);
+          }
+        }
       for (int k = nk; k < npad; ++k) {
         for (int d = 0; d < D; ++d) {
           buf[Rec::sx + d][k] = ra[Rec::sx + d];
@@ -230,9 +288,27 @@ struct TwoFluidDragFunctor {
         stdx::where(in, vtmin) = stdx::min(vtmin, ts);
         vdotr *= rinv;
         const RealV coef = Real(D) * mb * Dk / (rhomix * ts);
-        for (int d = 0; d < D; ++d) vfa[d] -= coef * vdotr * dx[d] * rinv;
-        vheat += coef * vdotr * vdotr;
+        if constexpr (Work) {
+          RealV v1r(Real(0)), ar(Real(0));
+          for (int d = 0; d < D; ++d) {
+            v1r += (v1a[d] - load_aligned(wbuf[d] + k)) * dx[d];
+            ar += (aa[d] - load_aligned(wbuf[D + d] + k)) * dx[d];
+          }
+          const RealV c = coef * vdotr * rinv;
+          vs0 += c * v1r;
+          vs1 += c * ar;
+        } else {
+          for (int d = 0; d < D; ++d) vfa[d] -= coef * vdotr * dx[d] * rinv;
+          vheat += coef * vdotr * vdotr;
+        }
       }
+    }
+    if constexpr (Work) {
+      for (int l = 0; l < simd_width; ++l) {
+        q0 += vs0[l];
+        q1s += vs1[l];
+      }
+      return;
     }
     for (int l = 0; l < simd_width; ++l) {
       for (int d = 0; d < D; ++d) fa[d] += vfa[d][l];
