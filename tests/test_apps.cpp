@@ -219,6 +219,29 @@ TEST_F(AppTest, MissingRestartFile) {
   expect_untouched(out, {"scene_used.toml"});
 }
 
+// A restart needs every restart field of its scene. A two-fluid snapshot written with
+// dust.drag_heating = rate lacks the exact heating's q1 (dragheat_slope): the restart with the
+// default is refused, naming the array and how to restart it, and the same restart with rate runs.
+TEST_F(AppTest, RestartWithoutTheDragHeatingSlopeSaysHow) {
+  const fs::path first = dir_ / "first", again = dir_ / "again";
+  const std::vector<std::string> scene = {"setup.nx=6", "setup.dust_to_gas=1", "dust.method=two_fluid", "dust.ts=0.01",
+                                          "run.dtout=0.01", "--backend", "serial"};
+  auto with = [&](std::initializer_list<std::string> more) {
+    std::vector<std::string> a = scene;
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  Result r = run(box, with({"run.tmax=0.01", "dust.drag_heating=rate", "--out", first.string()}), "first");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string snap = (first / "snap_00001.h5").string();
+  r = run(box, with({"run.tmax=0.02", "--out", again.string(), "--restart", snap}), "exact");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, snap + ": snapshot lacks particle array 'dragheat_slope'");
+  EXPECT_HAS(r.output, "restart it with dust.drag_heating = rate");
+  r = run(box, with({"run.tmax=0.02", "dust.drag_heating=rate", "--out", again.string(), "--restart", snap}), "rate");
+  EXPECT_EQ(r.status, 0) << r.output;
+}
+
 TEST_F(AppTest, MissingRestartFileLeavesOutputDirUntouched) {
   const fs::path out = populated_out_dir();
   const Result r = run(sod, {"--restart", (dir_ / "no_such_snap.h5").string(), "--out", out.string(),
