@@ -447,9 +447,10 @@ TEST_P(DustTest, ImplicitDragHeatsByTheKineticEnergyItRemoves) {
 // dt / t_s within its limit: the heating is integrated over each kick with the force fixed and the
 // velocities moving (TwoFluidDragFunctor's work pass). The adiabatic dusty box (cold gas, the
 // drag sets the step at the default dust.c_drag = 0.9): 1D at K = 1, 100 and 1000 (2, 12 and 111
-// steps to t = 0.05), 1D at c_drag 0.45, 2D (16^2 per phase) and 3D (8^3 per phase) at K = 100, and the
-// velocity-dependent power law K |dv| (t_s from the force evaluation's velocities): |dE| below
-// 1e-12 of the kinetic energy removed (measured 8.9e-16 to 1.8e-14). Before, the heating came
+// steps to t = 0.05), 1D at c_drag 0.45, 2D (16^2 per phase) and 3D (8^3 per phase) at K = 100,
+// and the velocity-dependent laws, the power law K |dv| and Epstein with Kwok from a cold gas (t_s
+// from the force evaluation's velocities and sound speeds): |dE| below 1e-12 of the kinetic
+// energy removed (measured 0 to 1.8e-14). Before, the heating came
 // from the force evaluation's velocities alone, (v*_ab . r)^2, which is exact only as
 // dt / t_s -> 0, as dust.drag_heating = rate still does: in the 1D box at K = 100 the error was
 // 49 % of the energy the drag removed at c_drag 0.9 and 2.4 % at 0.45.
@@ -462,6 +463,7 @@ TEST_P(DustTest, ExplicitDragHeatsByTheKineticEnergyItRemoves) {
       {"dust.K=100", "setup.dim=2", "setup.nx=16"},
       {"dust.K=100", "setup.dim=3", "setup.nx=8"},
       {"dust.K=100", "dust.drag=power_law"},
+      {"dust.drag=epstein", "dust.grain_size=0.01"},  // Kwok's, from a cold gas
   };
   for (const auto& c : cases) {
     std::vector<std::string> o = {"hydro.eos=adiabatic", "run.tmax=0.05"};
@@ -508,6 +510,8 @@ TEST(DragLaws, StoppingTimes) {
   p.kwok = true;
   EXPECT_NEAR(dust::stopping_time(p, rho, eps, cs, 2 * cs),
               3 * 0.1 / (rho * vth) / std::sqrt(1 + 9 * 3.14159265358979323846 * 4 / 128), 1e-14);
+  // in a cold gas the Kwok law's limit, 4 rho_grain s / (3 rho |dv|), not 0/0
+  EXPECT_NEAR(dust::stopping_time(p, rho, eps, 0, 2), 4 * 3 * 0.1 / (3 * rho * 2), 1e-15);
   // Stokes in the linear regime equals Epstein at s = 9 lambda / 4
   DustParams st = p;
   st.drag = DragLaw::Stokes;

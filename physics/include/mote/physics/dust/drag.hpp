@@ -18,11 +18,15 @@ MOTE_INLINE T epstein_stopping_time(Real grain_density, Real grain_size, const T
   const T vth = std::sqrt(Real(8) / Real(3.14159265358979323846)) * cs;
   return grain_density * grain_size / (rho * vth);
 }
-// Kwok (1975): K grows as sqrt(1 + 9 pi dv^2 / (128 c_s^2)) for supersonic grains.
+// With the Kwok (1975) correction for supersonic grains K grows as sqrt(1 + 9 pi dv^2 / (128 c_s^2)),
+// so v_th becomes sqrt(v_th^2 + 9 dv^2 / 16): written so, t_s stays finite in a cold gas (c_s = 0,
+// where the factor and 1 / v_th are both infinite and their ratio was NaN) and tends to
+// 4 rho_grain s / (3 rho |dv|) there.
 template <class T>
-MOTE_INLINE T kwok_factor(const T& dv2, const T& cs) {
+MOTE_INLINE T epstein_kwok_stopping_time(Real grain_density, Real grain_size, const T& rho, const T& cs, const T& dv2) {
   using std::sqrt;  // and the SIMD overload by argument-dependent lookup
-  return sqrt(Real(1) + Real(9) * Real(3.14159265358979323846) * dv2 / (Real(128) * cs * cs));
+  return grain_density * grain_size /
+         (rho * sqrt(Real(8) / Real(3.14159265358979323846) * cs * cs + Real(9) / Real(16) * dv2));
 }
 
 // Stopping time of the mixture at total density rho, dust fraction eps, gas sound speed cs and
@@ -33,8 +37,8 @@ MOTE_INLINE Real stopping_time(const DustParams& p, Real rho, Real eps, Real cs,
     case DragLaw::ConstantK: return eps * (1 - eps) * rho / p.K;
     case DragLaw::PowerLaw: return eps * (1 - eps) * rho / (p.K * std::pow(dv, p.power));
     case DragLaw::Epstein: {
-      const Real ts = epstein_stopping_time(p.grain_density, p.grain_size, rho, cs);
-      return p.kwok ? ts / kwok_factor(dv * dv, cs) : ts;
+      return p.kwok ? epstein_kwok_stopping_time(p.grain_density, p.grain_size, rho, cs, dv * dv)
+                    : epstein_stopping_time(p.grain_density, p.grain_size, rho, cs);
     }
     case DragLaw::Stokes: {
       // F = -1/2 C_D pi s^2 rho_g |dv| dv with C_D = 24/Re, 24 Re^-0.6, 24 * 800^-0.6 (continuous),

@@ -282,8 +282,8 @@ struct TwoFluidDragFunctor {
         } else if (dust.drag == DragLaw::ConstantK) {
           ts = rhog * rhod / (dust.K * rhomix);
         } else {  // Epstein, with the Kwok (1975) supersonic correction
-          ts = dust::epstein_stopping_time(dust.grain_density, dust.grain_size, rhomix, csg);
-          if (dust.kwok) ts /= dust::kwok_factor(dv2, csg);
+          ts = dust.kwok ? dust::epstein_kwok_stopping_time(dust.grain_density, dust.grain_size, rhomix, csg, dv2)
+                         : dust::epstein_stopping_time(dust.grain_density, dust.grain_size, rhomix, csg);
         }
         stdx::where(in, vtmin) = stdx::min(vtmin, ts);
         vdotr *= rinv;
