@@ -103,7 +103,10 @@ class HydroSolver final : public Solver {
       if (dust_.implicit_drag) drag_rate_ = ps_.add_field({"dragrate", 1, false, false});
       // explicit drag with an energy equation: the drag heating's change along a kick (two_fluid.hpp)
       else if (p_.evolve_u() && !fixed_ && dust_.exact_drag_heating)
-        drag_slope_ = ps_.add_field({"dragheat_slope", 1, false, true});
+        drag_slope_ = ps_.add_field({"dragheat_slope", 1, false, true,
+                                     "with dust.drag_heating = exact (the snapshot was written with dust.drag_heating "
+                                     "= rate, or by a Mote before the exact heating): restart it with "
+                                     "dust.drag_heating = rate"});
       sigma_drag_ = visit_kernel(p_.kernel, [](auto kern) { return Real(double_hump_norm<decltype(kern)>(D)); });
     }
   }

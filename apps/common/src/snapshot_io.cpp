@@ -151,13 +151,9 @@ void restore_snapshot(Solver& solver, const io::Snapshot& snap, const std::strin
     const FieldInfo& info = ps.info(h);
     if (!info.restart) continue;
     const io::Snapshot::RealArray* arr = snap.find_real(info.name);
-    if (!arr) {
-      std::string msg = path + ": snapshot lacks particle array '" + info.name + "' needed to restart";
-      if (info.name == "dragheat_slope")  // the explicit drag's exact heating (two_fluid.hpp)
-        msg += " with dust.drag_heating = exact (the snapshot was written with dust.drag_heating = rate, or by a "
-               "Mote before the exact heating): restart it with dust.drag_heating = rate";
-      throw io::IoError(msg);
-    }
+    if (!arr)
+      throw io::IoError(path + ": snapshot lacks particle array '" + info.name + "' needed to restart" +
+                        (info.missing_hint.empty() ? "" : " " + info.missing_hint));
     if (arr->ncomp < h.ncomp) throw io::IoError(path + ": array '" + info.name + "' has too few components");
     for (int c = 0; c < h.ncomp; ++c) {
       Real* a = ps.data(h, c);

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mote/core/aligned.hpp"
@@ -22,10 +23,14 @@ struct FieldRef {
 
 // What a field is for: written to snapshots (with its Phantom name), and/or needed to restart.
 struct FieldInfo {
+  FieldInfo(std::string name_, int ncomp_ = 1, bool output_ = true, bool restart_ = true, std::string missing_hint_ = {})
+      : name(std::move(name_)), ncomp(ncomp_), output(output_), restart(restart_), missing_hint(std::move(missing_hint_)) {}
   std::string name;      // Phantom HDF5 name: "xyz", "vxyz", "h", "u", "alpha", ...
   int ncomp = 1;
   bool output = true;    // written to every snapshot
   bool restart = true;   // needed to continue bit-identically (always written)
+  // a restart field only: what the refusal of a snapshot without it adds (how to restart it), or empty
+  std::string missing_hint;
 };
 
 class ParticleSet {
