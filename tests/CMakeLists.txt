@@ -6,13 +6,21 @@ include(GoogleTest)
 
 include(unit.cmake)
 
+# mote_gtest(name label [RUN_SERIAL] sources...): RUN_SERIAL for a suite whose assertions compare
+# CPU times (test_study), so that ctest -j runs nothing beside it
 function(mote_gtest name label)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 2 MG "RUN_SERIAL" "" "")
+  add_executable(${name} ${MG_UNPARSED_ARGUMENTS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main mote_flags)
+  set(serial)
+  if(MG_RUN_SERIAL)
+    set(serial RUN_SERIAL TRUE)
+  endif()
   # passive OpenMP waits: the x4 spaces oversubscribe CI's two cores (busy-waiting threads slow
   # tiny problems by 10-100x); results are the same bits either way
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=passive)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=passive
+                       ${serial})
 endfunction()
 
 mote_gtest(test_config unit test_config.cpp)
@@ -35,7 +43,7 @@ if(MOTE_BUILD_APPS)
   target_link_libraries(test_dust_auto PRIVATE mote_problems)
   mote_gtest(test_dust_extremes validation test_dust_extremes.cpp)
   target_link_libraries(test_dust_extremes PRIVATE mote_problems)
-  mote_gtest(test_study validation test_study.cpp)
+  mote_gtest(test_study validation RUN_SERIAL test_study.cpp)
   target_link_libraries(test_study PRIVATE mote_study)
   mote_gtest(test_disc validation test_disc.cpp)
   target_link_libraries(test_disc PRIVATE mote_problems)

@@ -4,7 +4,11 @@
 // the measured Pareto front: no configuration auto could have chosen (another dust method, any
 // resolution, the scene's kernel and precision) is at least as accurate for less than 1/1.5 of
 // auto's cost. The studies run in their --quick form; costs are CPU seconds of the steps on the
-// serial space (the fastest of repeated runs), which a loaded machine disturbs least.
+// serial space, the fastest of repeated runs, which a loaded machine disturbs least. The repeats are
+// made in interleaved rounds over all configurations, so that a slow spell of the machine (a burst
+// of another process, the VM's host) cannot inflate every repeat of one configuration and none of
+// another's; and ctest runs these tests alone (RUN_SERIAL in tests/CMakeLists.txt), not beside
+// another test on CI's two cores.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -121,10 +125,27 @@ TEST_P(ShippedStudy, AutoLiesOnTheParetoFront) {
   const ExecutionSpace ex = ExecutionSpace::serial();
   const study::Study& st = study::find_study(GetParam());
   const std::string prec = study::build_precision();
-  std::vector<Result> rs;
+  std::vector<Config> cs;
   for (const std::string& m : st.methods)
     for (const std::string& k : st.quick_kernels)
-      for (int nx : st.quick_sizes) rs.push_back(study::run_config(st, {m, k, prec, nx}, ex, {}, 3));
+      for (int nx : st.quick_sizes) cs.push_back({m, k, prec, nx});
+  // round 0 gives each result; later rounds only lower its CPU cost (a run's error and steps are the
+  // same bits every time: the serial space is deterministic)
+  constexpr int rounds = 3;
+  std::vector<Result> rs;
+  for (int round = 0; round < rounds; ++round)
+    for (std::size_t k = 0; k < cs.size(); ++k) {
+      if (round > 0 && !rs[k].ok()) continue;
+      const Result r = study::run_config(st, cs[k], ex, {}, 3);
+      if (round == 0) {
+        rs.push_back(r);
+        continue;
+      }
+      ASSERT_TRUE(r.ok()) << cs[k].label() << " ran in round 0 but not in round " << round << ": " << r.note;
+      ASSERT_EQ(r.error, rs[k].error) << cs[k].label() << ": the serial space gave another error in round " << round;
+      rs[k].cpu_s = std::min(rs[k].cpu_s, r.cpu_s);
+      rs[k].wall_s = std::min(rs[k].wall_s, r.wall_s);
+    }
   study::mark_pareto(rs, true);
   int checked = 0;
   for (int nx : st.quick_sizes) {
