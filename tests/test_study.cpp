@@ -129,8 +129,8 @@ TEST_P(ShippedStudy, AutoLiesOnTheParetoFront) {
   for (const std::string& m : st.methods)
     for (const std::string& k : st.quick_kernels)
       for (int nx : st.quick_sizes) cs.push_back({m, k, prec, nx});
-  // round 0 gives each result; later rounds only lower its CPU cost (a run's error and steps are the
-  // same bits every time: the serial space is deterministic)
+  // round 0 gives each result; later rounds only lower its CPU cost (the serial space is
+  // deterministic: a rerun's error is the same bits, which the loop asserts)
   constexpr int rounds = 3;
   std::vector<Result> rs;
   for (int round = 0; round < rounds; ++round)
