@@ -18,6 +18,11 @@ endif()
 option(MOTE_ENABLE_CUDA_CHECK "Compile the device loop bodies with nvcc (compile only)" ${_mote_cuda_default})
 # The device backend (memory space, patterns, the loop bodies of physics/cuda/loops.cu) built with
 # nvcc; without a GPU its tests skip. Architectures: CMAKE_CUDA_ARCHITECTURES (default 90, H100).
+# It is written for double precision (its neighbour list and reductions), so a float build
+# (MOTE_USE_FLOAT) has it off by default and refuses it below.
+if(MOTE_USE_FLOAT)
+  set(_mote_cuda_default OFF)
+endif()
 option(MOTE_ENABLE_CUDA "Build the CUDA device backend" ${_mote_cuda_default})
 # The device API emulated on the host (backends/src/device_host.cpp): runs the device step and the
 # device tests without a GPU, to check their logic (serial, measures nothing). Needs CUDA off.
@@ -36,6 +41,10 @@ if(MOTE_ENABLE_HIP AND (MOTE_ENABLE_CUDA OR MOTE_DEVICE_EMULATION))
 endif()
 if(MOTE_ENABLE_HIP AND NOT EXISTS "${MOTE_HIP_COMPILER}")
   message(FATAL_ERROR "MOTE_ENABLE_HIP: MOTE_HIP_COMPILER '${MOTE_HIP_COMPILER}' does not exist (apt-get install hipcc libamdhip64-dev librocprim-dev)")
+endif()
+if(MOTE_USE_FLOAT AND (MOTE_ENABLE_CUDA OR MOTE_ENABLE_HIP OR MOTE_DEVICE_EMULATION))
+  message(FATAL_ERROR "MOTE_USE_FLOAT=ON needs MOTE_ENABLE_CUDA, MOTE_ENABLE_HIP and MOTE_DEVICE_EMULATION OFF "
+                      "(the device backend is written for double precision; a float build runs on the CPU backends)")
 endif()
 if(MOTE_ENABLE_CUDA)
   if(NOT CMAKE_CUDA_COMPILER)

@@ -85,11 +85,12 @@ std::string float_twin(std::string& why) {
   const std::string exe = dir + "/apps/mote-study";
   const std::string log = dir + "-build.log";
   std::cout << "float candidates: building the float twin in " << dir << " (log " << log << ") ..." << std::flush;
-  std::string cmd;
-  if (!std::filesystem::exists(dir + "/CMakeCache.txt"))
-    cmd = "cmake -S " + quote(MOTE_SOURCE_DIR) + " -B " + quote(dir) +
-          " -DCMAKE_BUILD_TYPE=Release -DMOTE_USE_FLOAT=ON -DMOTE_BUILD_TESTS=OFF -DMOTE_BUILD_BENCH=OFF"
-          " -DMOTE_ENABLE_CUDA_CHECK=OFF > " + quote(log) + " 2>&1 && ";
+  // configured every time (cheap once configured), so that a folder configured by an older
+  // version gets these options too; the device backend is double precision, so it is off
+  std::string cmd = "cmake -S " + quote(MOTE_SOURCE_DIR) + " -B " + quote(dir) +
+                    " -DCMAKE_BUILD_TYPE=Release -DMOTE_USE_FLOAT=ON -DMOTE_BUILD_TESTS=OFF -DMOTE_BUILD_BENCH=OFF"
+                    " -DMOTE_ENABLE_CUDA_CHECK=OFF -DMOTE_ENABLE_CUDA=OFF -DMOTE_ENABLE_HIP=OFF"
+                    " -DMOTE_DEVICE_EMULATION=OFF > " + quote(log) + " 2>&1 && ";
   cmd += "cmake --build " + quote(dir) + " --target mote-study -j " + std::to_string(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN))) +
          " >> " + quote(log) + " 2>&1";
   if (std::system(cmd.c_str()) != 0 || !std::filesystem::exists(exe)) {

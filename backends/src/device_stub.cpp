@@ -1,5 +1,6 @@
-// The device API in a build without the device backend (no nvcc, or MOTE_ENABLE_CUDA=OFF): no
-// device is usable, and anything that would touch one says so.
+// The device API in a build without the device backend (no nvcc, MOTE_ENABLE_CUDA=OFF, or a float
+// build, which the double-precision device backend does not serve): no device is usable, and
+// anything that would touch one says so.
 #include <stdexcept>
 
 #include "mote/backends/device.hpp"
@@ -9,14 +10,17 @@
 namespace mote::device {
 
 namespace {
-[[noreturn]] void none(const char* what) {
-  throw std::runtime_error(std::string("device: ") + what + ": Mote was built without the device backend (MOTE_ENABLE_CUDA=OFF)");
-}
+#ifdef MOTE_USE_FLOAT
+constexpr const char* kWhy = "built without the device backend (a float build, MOTE_USE_FLOAT=ON: the device backend is double precision)";
+#else
+constexpr const char* kWhy = "built without the device backend (MOTE_ENABLE_CUDA=OFF)";
+#endif
+[[noreturn]] void none(const char* what) { throw std::runtime_error(std::string("device: ") + what + ": Mote was " + kWhy); }
 }  // namespace
 
 bool built() { return false; }
 int count() { return 0; }
-std::string why() { return "built without the device backend (MOTE_ENABLE_CUDA=OFF)"; }
+std::string why() { return kWhy; }
 void* allocate(std::size_t) { none("allocate"); }
 void release(void*, std::size_t) noexcept {}
 bool pooled() { return false; }

@@ -18,6 +18,10 @@
 // cleaning and resistivity, and the non-ideal terms (Ohmic, Hall, ambipolar; the parabolic ones
 // explicit or super-time-stepped); two-fluid dust (explicit or implicit drag); external forces and
 // accretion.
+//
+// It is written for double precision (the device API's reductions, the device neighbour list); a
+// float build (MOTE_USE_FLOAT) has no device backend (cmake/MoteOptions.cmake) and compiles only
+// make_device_solver's refusal.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -45,6 +49,12 @@
 
 namespace mote {
 
+#ifdef MOTE_USE_FLOAT
+std::unique_ptr<Solver> make_device_solver(const SolverConfig&, const ExecutionSpace&) {
+  throw std::runtime_error(
+      "backend cuda: this is a float build (MOTE_USE_FLOAT=ON), and the device solver is double precision");
+}
+#else
 namespace {
 
 // MOTE_DEVICE_FORCE_RECORDS: unset, "0" or "1" (DeviceSolver::force_records_).
@@ -1005,5 +1015,6 @@ std::unique_ptr<Solver> make_device_solver(const SolverConfig& config, const Exe
   }
   throw std::invalid_argument("dimension must be 1, 2 or 3");
 }
+#endif  // MOTE_USE_FLOAT
 
 }  // namespace mote
