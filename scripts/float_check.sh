@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The float build (MOTE_USE_FLOAT=ON) as mote-study makes and uses it: the study configures and
 # builds its float twin (BUILD/float: the CPU backends only, since the device backend is double
-# precision) and runs the quick dusty-wave study's float candidates in it through --worker. Every
-# float candidate must run (status ok, a finite error); and a float build asked for the device
-# backend must stop at configure time, saying why.
+# precision) and runs the quick dusty-wave study's float candidates in it through --worker, in
+# interleaved rounds like the double ones. Every float candidate must run (status ok, a finite
+# error); and a float build asked for the device backend must stop at configure time, saying why.
 # Needs the main build (scripts/run_tests.sh makes it).
 #
 #   bash scripts/float_check.sh      env: MOTE_BUILD_DIR (build), MOTE_JOBS
@@ -27,6 +27,11 @@ if ((total == 0 || ok != total)); then
   echo "float_check: $ok of $total float candidates ran (build log: $BUILD/float-build.log)" >&2
   exit 1
 fi
+grep -q "round 3 of 3: $total configurations again" <<< "$log" || {
+  echo "$log"
+  echo "float_check: the float candidates were not measured again in rounds 2 and 3" >&2
+  exit 1
+}
 echo "$log" | grep -E '^\[ *[0-9]+/' | tail -n 3
 
 refused="$(mktemp -d)"

@@ -595,10 +595,16 @@ TEST_F(AppTest, StudyRefusesUnknownStudyAndOption) {
   r = run(study, {"dustywave_K100", "--bogus"});
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_HAS(r.output, "unknown option --bogus");
+  for (const char* bad : {"0", "two", "2x"}) {
+    r = run(study, {"dustywave_K100", "--rounds", bad});
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_HAS(r.output, std::string("--rounds '") + bad + "': expected a whole number >= 1");
+  }
 }
 
 // The quick dusty-wave study at K = 1000 in double: a table of 15 configurations, the cheapest one
-// meeting the tolerance and auto's choices named; a second run comes from the cache.
+// meeting the tolerance and auto's choices named, measured in three interleaved rounds (the
+// default); a second run comes from the cache and measures nothing again.
 TEST_F(AppTest, StudyWritesTableAndRerunsFromCache) {
   const std::vector<std::string> args = {"dustywave_K1000", "--quick", "--precision", "double", "--backend", "serial",
                                          "--out", "st"};
@@ -607,16 +613,20 @@ TEST_F(AppTest, StudyWritesTableAndRerunsFromCache) {
   EXPECT_HAS(r.output, "cheapest meeting error <= 0.05");
   EXPECT_HAS(r.output, "nx = 64: tva");
   EXPECT_HAS(r.output, "(0 of 15 from the cache)");
+  EXPECT_HAS(r.output, "round 3 of 3: 15 configurations again");
+  EXPECT_HAS(r.output, "the rounds' summed step times: ");
   const std::string csv = read_text(dir_ / "st" / "results.csv");
   EXPECT_HAS(csv, "method,kernel,precision,nx,status,error");
   EXPECT_HAS(csv, "two_fluid_implicit,M4,double,64,ok,");
   EXPECT_HAS(read_text(dir_ / "st" / "results.md"), "| tva | M4 | double | 64 |");
+  EXPECT_HAS(read_text(dir_ / "st" / "results.md"), "the fastest of 3 interleaved rounds");
   if (have_matplotlib()) {
     EXPECT_TRUE(fs::exists(dir_ / "st" / "study.png"));
   }
   r = run(study, args, "rerun");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_HAS(r.output, "(15 of 15 from the cache)");
+  EXPECT_EQ(r.output.find("round 2 of"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -48,6 +48,39 @@ TEST(Study, ParetoFrontAndCheapestOnConstructedResults) {
   EXPECT_EQ(study::cheapest_meeting(rs, 0.001), -1);
 }
 
+// keep_fastest: the lower wall time (with its rate) and the lower CPU time, each on its own; a
+// rerun that does not give the first run's error and steps exactly turns the result into failed.
+TEST(Study, KeepFastestTakesEachLowerCostAndRefusesAnotherAnswer) {
+  Result r = made("tva", 32, 0.125, 2.0);
+  r.cpu_s = 3.0;
+  r.nsteps = 10;
+  r.npart = 32;
+  r.updates_per_s = 160;
+  Result again = r;
+  again.wall_s = 1.0;
+  again.updates_per_s = 320;
+  again.cpu_s = 4.0;
+  ASSERT_TRUE(study::keep_fastest(r, again));
+  EXPECT_TRUE(r.ok());
+  EXPECT_EQ(r.wall_s, 1.0);
+  EXPECT_EQ(r.updates_per_s, 320);
+  EXPECT_EQ(r.cpu_s, 3.0);
+  again = r;
+  again.error = std::nextafter(r.error, 1.0);  // one ulp off
+  Result bad = r;
+  EXPECT_FALSE(study::keep_fastest(bad, again));
+  EXPECT_EQ(bad.status, "failed");
+  EXPECT_NE(bad.note.find("not reproducible"), std::string::npos) << bad.note;
+  again = r;
+  again.nsteps = 11;
+  bad = r;
+  EXPECT_FALSE(study::keep_fastest(bad, again));
+  again = r;
+  again.status = "skipped";
+  bad = r;
+  EXPECT_FALSE(study::keep_fastest(bad, again));
+}
+
 TEST(Study, LabelsAndCacheLinesRoundTrip) {
   const Config c{"two_fluid_implicit", "WendlandC4", "float", 128};
   EXPECT_EQ(c.label(), "two_fluid_implicit/WendlandC4/float/128");
@@ -129,23 +162,11 @@ TEST_P(ShippedStudy, AutoLiesOnTheParetoFront) {
   for (const std::string& m : st.methods)
     for (const std::string& k : st.quick_kernels)
       for (int nx : st.quick_sizes) cs.push_back({m, k, prec, nx});
-  // round 0 gives each result; later rounds only lower its CPU cost (the serial space is
-  // deterministic: a rerun's error is the same bits, which the loop asserts)
-  constexpr int rounds = 3;
-  std::vector<Result> rs;
-  for (int round = 0; round < rounds; ++round)
-    for (std::size_t k = 0; k < cs.size(); ++k) {
-      if (round > 0 && !rs[k].ok()) continue;
-      const Result r = study::run_config(st, cs[k], ex, {}, 3);
-      if (round == 0) {
-        rs.push_back(r);
-        continue;
-      }
-      ASSERT_TRUE(r.ok()) << cs[k].label() << " ran in round 0 but not in round " << round << ": " << r.note;
-      ASSERT_EQ(r.error, rs[k].error) << cs[k].label() << ": the serial space gave another error in round " << round;
-      rs[k].cpu_s = std::min(rs[k].cpu_s, r.cpu_s);
-      rs[k].wall_s = std::min(rs[k].wall_s, r.wall_s);
-    }
+  // three interleaved rounds, the fastest of each configuration kept (run_rounds); a rerun that
+  // does not give the first run's error to the bit would turn its result into "failed"
+  std::vector<Result> rs = study::run_rounds(st, cs, ex, {}, 3, 3);
+  for (const Result& r : rs)
+    ASSERT_EQ(r.note.find("not reproducible"), std::string::npos) << r.config.label() << ": " << r.note;
   study::mark_pareto(rs, true);
   int checked = 0;
   for (int nx : st.quick_sizes) {

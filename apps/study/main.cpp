@@ -5,6 +5,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -31,6 +33,8 @@ const char* kUsage =
     "  --kernels a,b       kernels (M4, M5, M6, WendlandC2, WendlandC4, WendlandC6)\n"
     "  --sizes a,b         resolutions (the scene's setup.nx)\n"
     "  --precision a,b     double, float (float runs in a float build, made on first use)\n"
+    "  --rounds N          measure in N interleaved rounds over the configurations, keeping each\n"
+    "                      one's fastest (default 3; cached results keep their measurement)\n"
     "  --fresh             ignore the cache\n"
     "  --out DIR           output folder (default out/study/STUDY)\n"
     "  --backend B, --threads N   execution space of the runs (default openmp, all cores)\n"
@@ -173,7 +177,7 @@ int main(int argc, char** argv) {
     }
   }
   std::string name, out, backend = "openmp";
-  int threads = 0;
+  int threads = 0, rounds = 3;
   double tol = -1;
   bool quick = false, fresh = false;
   std::vector<std::string> methods, kernels, sizes_s, precisions, extra;
@@ -193,6 +197,17 @@ int main(int argc, char** argv) {
       } else if (a == "--tol") tol = std::stod(value());
       else if (a == "--quick") quick = true;
       else if (a == "--fresh") fresh = true;
+      else if (a == "--rounds") {
+        const std::string v = value();
+        std::size_t used = 0;
+        try {
+          rounds = std::stoi(v, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != v.size() || rounds < 1)
+          throw std::invalid_argument("--rounds '" + v + "': expected a whole number >= 1");
+      }
       else if (a == "--methods") methods = split_list(value());
       else if (a == "--kernels") kernels = split_list(value());
       else if (a == "--sizes") sizes_s = split_list(value());
@@ -272,20 +287,11 @@ int main(int argc, char** argv) {
     std::cout << "mote-study " << st.name << ": " << st.title << "\n  error: " << st.error_name << ", tolerance "
               << tol << "; " << cands.size() << " configurations on " << backend_name(ex.backend()) << " x"
               << ex.concurrency() << "\n";
-    std::vector<Result> results;
-    int k = 0, cached = 0;
-    for (const Config& c : cands) {
-      ++k;
-      const bool is_float = c.precision != build_precision();
-      const std::string key = cache_key(st, c, extra, is_float ? twin : self) + "|" + backend + "x" +
-                              std::to_string(ex.concurrency());
+    // one measurement of a configuration, in this process or in the float twin
+    auto measure = [&](const Config& c) {
       Result r;
       r.config = c;
-      bool hit = false;
-      if (auto it = cache.find(key); it != cache.end() && result_from_line(it->second, r)) {
-        hit = true;
-        ++cached;
-      } else if (is_float) {
+      if (c.precision != build_precision()) {
         if (twin.empty()) {
           r.status = "unavailable";
           r.note = twin_why;
@@ -298,6 +304,29 @@ int main(int argc, char** argv) {
         std::cout.rdbuf(old);
       }
       r.config = c;
+      return r;
+    };
+    std::vector<Result> results;
+    std::vector<std::string> keys;
+    std::vector<bool> measured;  // run now (not from the cache) and ok: measured again in later rounds
+    int k = 0, cached = 0;
+    for (const Config& c : cands) {
+      ++k;
+      const bool is_float = c.precision != build_precision();
+      const std::string key = cache_key(st, c, extra, is_float ? twin : self) + "|" + backend + "x" +
+                              std::to_string(ex.concurrency());
+      Result r;
+      r.config = c;
+      bool hit = false;
+      if (auto it = cache.find(key); it != cache.end() && result_from_line(it->second, r)) {
+        hit = true;
+        ++cached;
+        r.config = c;
+      } else {
+        r = measure(c);
+      }
+      keys.push_back(key);
+      measured.push_back(!hit && r.ok());
       if (!hit && r.status != "unavailable") cache_out << key << "," << result_to_line(r) << std::endl;
       std::cout << "[" << std::setw(3) << k << "/" << cands.size() << "] " << std::left << std::setw(34) << c.label()
                 << std::right;
@@ -309,6 +338,48 @@ int main(int argc, char** argv) {
       std::cout << (hit ? "  (cached)" : "") << "\n" << std::flush;
       results.push_back(r);
     }
+    // later rounds: the configurations run now, again in the same order, each keeping its fastest;
+    // the cache gets the final line (a later line of a key replaces an earlier one)
+    const int again = int(std::count(measured.begin(), measured.end(), true));
+    std::vector<std::vector<double>> round_wall(again > 0 ? rounds : 1, std::vector<double>(cands.size(), 0.0));
+    for (std::size_t i = 0; i < cands.size(); ++i) round_wall[0][i] = results[i].wall_s;
+    for (int round = 1; round < rounds && again > 0; ++round) {
+      std::cout << "round " << round + 1 << " of " << rounds << ": " << again << " configuration"
+                << (again == 1 ? "" : "s") << " again ..." << std::flush;
+      const auto t0 = std::chrono::steady_clock::now();
+      std::string trouble;
+      for (std::size_t i = 0; i < cands.size(); ++i) {
+        if (!measured[i] || !results[i].ok()) continue;
+        const Result r = measure(cands[i]);
+        round_wall[round][i] = r.wall_s;
+        if (!keep_fastest(results[i], r)) trouble += "  " + cands[i].label() + ": " + results[i].note + "\n";
+        if (round + 1 == rounds || !results[i].ok())
+          cache_out << keys[i] << "," << result_to_line(results[i]) << std::endl;
+      }
+      std::cout << " " << fmt(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) << " s\n"
+                << trouble << std::flush;
+    }
+    // the rounds' summed step times over the configurations measured in every round. A slow spell
+    // within one round is undone by the others (each configuration keeps its fastest); when no two
+    // rounds agree on the machine's speed, a spell may have covered a configuration in every round,
+    // which the summary says
+    std::string drift;
+    if (again > 0 && rounds > 1) {
+      std::vector<double> sums(rounds, 0.0);
+      for (std::size_t i = 0; i < cands.size(); ++i)
+        if (measured[i] && results[i].ok())
+          for (int round = 0; round < rounds; ++round) sums[round] += round_wall[round][i];
+      std::string list;
+      for (double v : sums) list += (list.empty() ? "" : ", ") + fmt(v);
+      std::cout << "the rounds' summed step times: " << list << " s\n";
+      std::vector<double> sorted = sums;
+      std::sort(sorted.begin(), sorted.end());
+      if (sorted[0] > 0 && sorted[1] > 1.2 * sorted[0])
+        drift = "costs: no two rounds agree on the machine's speed (summed step times " + list +
+                " s; the two fastest differ by " + fmt(sorted[1] / sorted[0]) +
+                "x): a slow spell may have covered some configurations in every round and skewed the comparison "
+                "of costs; rerun with --fresh, or more --rounds, on a quieter machine\n";
+    }
     mark_pareto(results);
     const int best = cheapest_meeting(results, tol);
 
@@ -319,9 +390,12 @@ int main(int argc, char** argv) {
     // table
     std::ostringstream csv, md;
     csv << "# mote-study " << st.name << ": " << st.title << "\n# error: " << st.error_name << "; tolerance " << tol
-        << "\nmethod,kernel,precision,nx,status,error,wall_s,cpu_s,npart,nsteps,updates_per_s,pareto,auto,meets_tol,note\n";
+        << "\n# cost: seconds of the steps on " << backend_name(ex.backend()) << " x" << ex.concurrency()
+        << ", the fastest of " << rounds << " interleaved round" << (rounds == 1 ? "" : "s")
+        << " (a cached result keeps its own)\nmethod,kernel,precision,nx,status,error,wall_s,cpu_s,npart,nsteps,updates_per_s,pareto,auto,meets_tol,note\n";
     md << "# " << st.name << ": " << st.title << "\n\nError: " << st.error_name << ". Tolerance " << tol << ". Wall time of the steps on "
-       << backend_name(ex.backend()) << " x" << ex.concurrency() << ". ★ Pareto front, A = dust.method auto's choice.\n\n"
+       << backend_name(ex.backend()) << " x" << ex.concurrency() << ", the fastest of " << rounds
+       << " interleaved round" << (rounds == 1 ? "" : "s") << " (a cached result keeps its own). ★ Pareto front, A = dust.method auto's choice.\n\n"
        << "| method | kernel | precision | nx | error | wall (s) | particle updates/s | steps | |\n|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
       const Result& r = results[i];
@@ -341,6 +415,7 @@ int main(int argc, char** argv) {
            << " | " << r.status << " | | | | " << r.note.substr(0, 80) << " |\n";
     }
     std::ostringstream summary;
+    summary << drift;
     if (best >= 0)
       summary << "cheapest meeting error <= " << tol << ": " << results[best].config.label() << " (error "
               << fmt(results[best].error) << ", " << fmt(results[best].wall_s) << " s)\n";

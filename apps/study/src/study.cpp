@@ -328,6 +328,37 @@ Result run_config(const Study& study, const Config& c, const ExecutionSpace& ex,
   return best;
 }
 
+bool keep_fastest(Result& r, const Result& again) {
+  if (again.status != r.status || again.nsteps != r.nsteps || again.npart != r.npart ||
+      !(again.error == r.error)) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "not reproducible: a rerun gave " << again.status << " (error " << again.error << ", " << again.nsteps
+       << " steps" << (again.ok() ? "" : ": " + again.note) << "), the first run " << r.status << " (error "
+       << r.error << ", " << r.nsteps << " steps)";
+    r.status = "failed";
+    r.note = os.str();
+    return false;
+  }
+  if (again.wall_s < r.wall_s) {
+    r.wall_s = again.wall_s;
+    r.updates_per_s = again.updates_per_s;
+  }
+  r.cpu_s = std::min(r.cpu_s, again.cpu_s);
+  return true;
+}
+
+std::vector<Result> run_rounds(const Study& study, const std::vector<Config>& cs, const ExecutionSpace& ex,
+                               const std::vector<std::string>& extra, int repeats, int rounds) {
+  std::vector<Result> rs;
+  rs.reserve(cs.size());
+  for (const Config& c : cs) rs.push_back(run_config(study, c, ex, extra, repeats));
+  for (int round = 1; round < rounds; ++round)
+    for (std::size_t k = 0; k < cs.size(); ++k)
+      if (rs[k].ok()) keep_fastest(rs[k], run_config(study, cs[k], ex, extra, repeats));
+  return rs;
+}
+
 std::vector<double> make_reference(const Study& study, const ExecutionSpace& ex, const std::vector<std::string>& extra) {
   if (!study.profile) return {};
   const std::vector<std::string> ov = scene_overrides(study, study.reference.overrides(), extra);

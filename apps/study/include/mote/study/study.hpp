@@ -76,6 +76,19 @@ const Study& find_study(const std::string& name);  // throws std::invalid_argume
 Result run_config(const Study& study, const Config& c, const ExecutionSpace& ex,
                   const std::vector<std::string>& extra = {}, int repeats = 1);
 
+// Keeps the faster of r and a rerun `again` of the same configuration: the lower wall time (with
+// its updates_per_s) and the lower CPU time, each on its own. Runs are bit-reproducible on every
+// backend and thread count, so the rerun must give r's status, steps and error exactly; one that
+// does not turns r into "failed", with a note giving both, and returns false.
+bool keep_fastest(Result& r, const Result& again);
+
+// Runs configurations in `rounds` interleaved rounds: the first runs each (run_config with
+// `repeats`), each later one runs the ok ones again in the same order and keep_fastest keeps the
+// faster. A slow spell of the machine then slows one round of every configuration instead of
+// every run of one, so it does not skew their comparison.
+std::vector<Result> run_rounds(const Study& study, const std::vector<Config>& cs, const ExecutionSpace& ex,
+                               const std::vector<std::string>& extra = {}, int repeats = 1, int rounds = 3);
+
 // The reference run of a study with a profile (in this process): its profile. Throws
 // std::runtime_error naming the reference when it does not run.
 std::vector<double> make_reference(const Study& study, const ExecutionSpace& ex,
