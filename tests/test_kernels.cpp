@@ -185,7 +185,8 @@ void check_support() {
   using KN = KernelND<K, D>;
   for (double h : {1.0, 0.3}) {
     const double hinv = 1 / h;
-    for (double q : {double(K::radius), K::radius * (1 + 1e-12), K::radius + 0.25, K::radius * 2, 1e3}) {
+    const double r = K::radius;
+    for (double q : {r, r * (1 + 1e-12), r + 0.25, r * 2, 1e3}) {
       EXPECT_EQ(double(KN::w(Real(q * h), Real(hinv))), 0.0) << "q = " << q;
       EXPECT_EQ(double(KN::grad(Real(q * h), Real(hinv))), 0.0) << "q = " << q;
       EXPECT_EQ(double(KN::dwdh(Real(q * h), Real(hinv))), 0.0) << "q = " << q;
