@@ -388,14 +388,14 @@ int main(int argc, char** argv) {
     for (int nx : sizes) autos.push_back(locate_auto(st, results, nx, default_kernel, "double", ex, extra));
 
     // table
+    const std::string cost_how = "the fastest of " + std::to_string(rounds) + " interleaved round" +
+                                 (rounds == 1 ? "" : "s") + " (a cached result keeps its own)";
     std::ostringstream csv, md;
     csv << "# mote-study " << st.name << ": " << st.title << "\n# error: " << st.error_name << "; tolerance " << tol
-        << "\n# cost: seconds of the steps on " << backend_name(ex.backend()) << " x" << ex.concurrency()
-        << ", the fastest of " << rounds << " interleaved round" << (rounds == 1 ? "" : "s")
-        << " (a cached result keeps its own)\nmethod,kernel,precision,nx,status,error,wall_s,cpu_s,npart,nsteps,updates_per_s,pareto,auto,meets_tol,note\n";
+        << "\n# cost: seconds of the steps on " << backend_name(ex.backend()) << " x" << ex.concurrency() << ", "
+        << cost_how << "\nmethod,kernel,precision,nx,status,error,wall_s,cpu_s,npart,nsteps,updates_per_s,pareto,auto,meets_tol,note\n";
     md << "# " << st.name << ": " << st.title << "\n\nError: " << st.error_name << ". Tolerance " << tol << ". Wall time of the steps on "
-       << backend_name(ex.backend()) << " x" << ex.concurrency() << ", the fastest of " << rounds
-       << " interleaved round" << (rounds == 1 ? "" : "s") << " (a cached result keeps its own). ★ Pareto front, A = dust.method auto's choice.\n\n"
+       << backend_name(ex.backend()) << " x" << ex.concurrency() << ", " << cost_how << ". ★ Pareto front, A = dust.method auto's choice.\n\n"
        << "| method | kernel | precision | nx | error | wall (s) | particle updates/s | steps | |\n|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
       const Result& r = results[i];

@@ -47,10 +47,11 @@ void parallel_for(std::size_t n, const F& f) {
 template <class F>
 void parallel_for(std::size_t n, const F& f);
 #else
-// A build without the device backend: the call says so (device::count() is 0 there).
+// A build without the device backend: the call says so, with the stub's reason (device::why()),
+// and device::count() is 0 there.
 template <class F>
 void parallel_for(std::size_t, const F&) {
-  throw std::runtime_error("device: parallel_for: Mote was built without the device backend (MOTE_ENABLE_CUDA=OFF)");
+  throw std::runtime_error("device: parallel_for: Mote was " + why());
 }
 #endif
 
