@@ -198,6 +198,59 @@ TEST_P(NeighbourTest, PairsOnTheSearchBoundaryStaySymmetric) {
   EXPECT_EQ(std::memcmp(ser.indices(), list.indices(), list.total() * sizeof(LocalIndex)), 0);
 }
 
+// Periodic lattices whose spacing is the search radius, where the pair across the boundary rounds
+// to either side of it depending on which side shifts the other's image: in double, with np points
+// on [0, 1) and rad = 1/np, the last and first points are r^2 < rad^2 apart seen from the first
+// (x_0 - (x_last - 1)) and r^2 >= rad^2 seen from the last (x_last - (x_0 + 1)) for np = 5, 6,
+// 13, 15 and others (in float for other np and boxes). The list must hold the pair on both sides
+// (it did not before the extras' test kept a rounding margin: the first listed the last, the last
+// did not list the first), in 1D and as the rows of a 3D lattice, with boxes not starting at zero.
+TEST_P(NeighbourTest, PeriodicPairSeenInsideFromOneSideOnlyIsListedOnBoth) {
+  std::size_t asymmetric_rounding = 0;  // cases where the two sides do round apart (the test bites)
+  for (const double lo : {0.0, -0.5, 3.0})
+    for (const int np : {5, 6, 7, 9, 12, 13, 14, 15, 20, 26}) {
+      SCOPED_TRACE("lo " + std::to_string(lo) + " np " + std::to_string(np));
+      {
+        const Box<1> box = test::make_box<1>({lo}, {lo + 1.0}, {true});
+        const auto p = test::lattice<1>(np, box);
+        const Real spacing = Real(1.0 / np);
+        const Real a = p.x[0][np - 1], b = p.x[0][0];
+        const Real from_last = a - (b + box.length(0)), from_first = b - (a - box.length(0));
+        if ((from_last * from_last < spacing * spacing) != (from_first * from_first < spacing * spacing))
+          ++asymmetric_rounding;
+        const std::vector<Real> rad(p.size(), spacing);
+        NeighbourList<1> list;
+        const auto xp = p.ptrs();
+        list.build(ex, xp.data(), rad.data(), p.size(), box);
+        std::set<std::pair<LocalIndex, LocalIndex>> pairs;
+        for (std::size_t i = 0; i < p.size(); ++i)
+          for (auto k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k)
+            EXPECT_TRUE(pairs.insert({LocalIndex(i), list.indices()[k]}).second) << "duplicate in the list of " << i;
+        for (const auto& ij : pairs) EXPECT_TRUE(pairs.count({ij.second, ij.first})) << ij.first << " lists " << ij.second;
+      }
+      {
+        const Box<3> box = test::make_box<3>({lo, lo, lo}, {lo + 1.0, lo + 1.0, lo + 1.0}, {true, true, true});
+        const auto p = test::lattice<3>(np, box);
+        const std::vector<Real> rad(p.size(), Real(1.0 / np));
+        NeighbourList<3> list;
+        const auto xp = p.ptrs();
+        list.build(ex, xp.data(), rad.data(), p.size(), box);
+        std::set<std::pair<LocalIndex, LocalIndex>> pairs;
+        for (std::size_t i = 0; i < p.size(); ++i)
+          for (auto k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k)
+            EXPECT_TRUE(pairs.insert({LocalIndex(i), list.indices()[k]}).second) << "duplicate in the list of " << i;
+        std::size_t missing = 0;
+        for (const auto& ij : pairs) missing += pairs.count({ij.second, ij.first}) ? 0 : 1;
+        EXPECT_EQ(missing, 0u) << "pairs listed on one side only";
+        NeighbourList<3> ser;
+        ser.build(reference(), xp.data(), rad.data(), p.size(), box);
+        ASSERT_EQ(ser.total(), list.total());
+        EXPECT_EQ(std::memcmp(ser.indices(), list.indices(), list.total() * sizeof(LocalIndex)), 0);
+      }
+    }
+  EXPECT_GT(asymmetric_rounding, 0u) << "no lattice here rounds apart from the two sides: the test tests nothing";
+}
+
 // Sparse open domain (two distant clusters): the grid is coarsened to keep cells ~ n.
 TEST_P(NeighbourTest, SparseOpenDomain) {
   const Box<3> box = test::cube_box<3>(1.0, false);

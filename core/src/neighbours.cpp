@@ -116,7 +116,8 @@ inline void radix_sort_keys(std::pair<std::uint64_t, LocalIndex>* a, std::pair<s
 
 // One particle's pass over a cell's candidate buffer: for block b (candidates b W .. b W + W),
 // inb[b] gets the bits inside r2max (the particle itself, at buffer slot `self`, excluded) and
-// exb[b] those also at or beyond the candidate's own radius. Returns the number inside. A
+// exb[b] those also at or beyond the candidate's far2 (just below its squared radius: see the
+// bin pass). Returns the number inside. A
 // function of its own taking everything by value, so the pointers and counters stay in
 // registers (byte stores may alias anything reached through a reference).
 template <int D, int W>
@@ -175,12 +176,12 @@ inline unsigned scan_blocks(const Real* xi_in, const Real* const* bx_in, const R
 
 // One span of candidate cells [m0, m1) of the cell-ordered arrays, shifted by its periodic image:
 // the candidates closer than sqrt(cut2) to the box [blo, bhi] (every one where `own`, no cut in a
-// `whole` dimension) are written to bx, brad2 (squared radii) and bj (particle indices) from slot
+// `whole` dimension) are written to bx, brad2 (their far2 thresholds) and bj (particle indices) from slot
 // nb, branch-free (every candidate is written, and the slot advances only past the kept ones).
 // Returns the new nb. The plain form; compact_span and compact_span4 below do the same
 // operations in the same order in SIMD registers.
 template <int D>
-inline std::size_t compact_span_scalar(const Real* const* xs, const Real* rs, const LocalIndex* cparts, LocalIndex m0,
+inline std::size_t compact_span_scalar(const Real* const* xs, const Real* far2, const LocalIndex* cparts, LocalIndex m0,
                                        LocalIndex m1, const Real* shift, const Real* blo, const Real* bhi,
                                        const bool* whole, bool own, Real cut2, Real* const* bx, Real* brad2,
                                        LocalIndex* bj, std::size_t nb) {
@@ -194,7 +195,7 @@ inline std::size_t compact_span_scalar(const Real* const* xs, const Real* rs, co
       t2 += t * t;
     }
     for (int d = 0; d < D; ++d) bx[d][nb] = q[d];
-    brad2[nb] = rs[m] * rs[m];
+    brad2[nb] = far2[m];
     bj[nb] = cparts[m];
     nb += (own || t2 < cut2) ? 1 : 0;
   }
@@ -207,7 +208,7 @@ inline std::size_t compact_span_scalar(const Real* const* xs, const Real* rs, co
 // value: the intrinsic stores may alias anything, so pointers reached through references or
 // thread-locals were reloaded after every store.
 template <int D>
-inline std::size_t compact_span(const Real* const* xs_in, const Real* rs, const LocalIndex* cparts, LocalIndex m0,
+inline std::size_t compact_span(const Real* const* xs_in, const Real* far2, const LocalIndex* cparts, LocalIndex m0,
                                 LocalIndex m1, const Real* shift, const Real* blo, const Real* bhi,
                                 const bool* whole_in, bool own, Real cut2, Real* const* bx_in, Real* brad2,
                                 LocalIndex* bj, std::size_t nb) {
@@ -237,8 +238,7 @@ inline std::size_t compact_span(const Real* const* xs_in, const Real* rs, const 
     }
     const __mmask8 keep = own ? live : static_cast<__mmask8>(live & _mm512_cmp_pd_mask(t2, vcut, _CMP_LT_OQ));
     for (int d = 0; d < D; ++d) _mm512_storeu_pd(bx[d] + nb, _mm512_maskz_compress_pd(keep, q[d]));
-    const __m512d r = _mm512_maskz_loadu_pd(live, rs + m);
-    _mm512_storeu_pd(brad2 + nb, _mm512_maskz_compress_pd(keep, _mm512_mul_pd(r, r)));
+    _mm512_storeu_pd(brad2 + nb, _mm512_maskz_compress_pd(keep, _mm512_maskz_loadu_pd(live, far2 + m)));
     const __m256i j = _mm256_maskz_loadu_epi32(live, cparts + m);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(bj + nb), _mm256_maskz_compress_epi32(keep, j));
     nb += static_cast<std::size_t>(__builtin_popcount(keep));
@@ -288,7 +288,7 @@ const Compress4 compress4;
 // stored whole (the rows have W >= 4 slots of room past the last candidate), the tail of fewer
 // than four by compact_span_scalar itself. Everything by value, as compact_span.
 template <int D>
-inline std::size_t compact_span4(const Real* const* xs_in, const Real* rs, const LocalIndex* cparts, LocalIndex m0,
+inline std::size_t compact_span4(const Real* const* xs_in, const Real* far2, const LocalIndex* cparts, LocalIndex m0,
                                  LocalIndex m1, const Real* shift, const Real* blo, const Real* bhi,
                                  const bool* whole_in, bool own, Real cut2, Real* const* bx_in, Real* brad2,
                                  LocalIndex* bj, std::size_t nb) {
@@ -319,14 +319,14 @@ inline std::size_t compact_span4(const Real* const* xs_in, const Real* rs, const
     const __m256i ppd = _mm256_load_si256(reinterpret_cast<const __m256i*>(compress4.pd[keep]));
     for (int d = 0; d < D; ++d)
       _mm256_storeu_pd(bx[d] + nb, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(q[d]), ppd)));
-    const __m256d r = _mm256_loadu_pd(rs + m);
-    _mm256_storeu_pd(brad2 + nb, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(_mm256_mul_pd(r, r)), ppd)));
+    const __m256d r2 = _mm256_loadu_pd(far2 + m);
+    _mm256_storeu_pd(brad2 + nb, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(r2), ppd)));
     const __m256i j = _mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cparts + m)));
     const __m256i pw = _mm256_load_si256(reinterpret_cast<const __m256i*>(compress4.w[keep]));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(bj + nb), _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(j, pw)));
     nb += static_cast<std::size_t>(__builtin_popcount(keep));
   }
-  return compact_span_scalar<D>(xs, rs, cparts, m, m1, shift, blo, bhi, whole, own, cut2, bx, brad2, bj, nb);
+  return compact_span_scalar<D>(xs, far2, cparts, m, m1, shift, blo, bhi, whole, own, cut2, bx, brad2, bj, nb);
 }
 #define MOTE_HAVE_COMPACT_SPAN4 1
 #endif
@@ -492,19 +492,38 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
       }
 
   // Cell-ordered copies of positions and radii, so candidate cells are contiguous in memory.
+  //
+  // far2[k] is the threshold of the extras' test (below): i hands itself to candidate j when
+  // r_ij^2, as i's side computes it, is at least far2[j]. Across a periodic boundary the two sides
+  // compute r_ij^2 differently (x_i - (x_j + L) and x_j - (x_i - L) round differently, and a cell
+  // whose search spans the whole box takes the minimum image instead), so a threshold of exactly
+  // rad_j^2 would miss the pair seen inside rad_j from i and outside it from j: listed by i, not
+  // by j. far2 lies below rad_j^2 by more than the two sides can differ: per dimension the images'
+  // |dx| differ by at most 2u(X + r) (u the unit roundoff, X >= |x| + |x + shift| for every image),
+  // so the squares by 4u r (X + r), and the roundings of the squares and the sum add 2 D u r^2;
+  // 8 D eps (X + r) r is more than twice the sum of those (eps = 2u). A pair so handed over that j
+  // lists from its own side as well is kept once by the fill, so the list is exactly
+  // {j : r_ij < rad_i seen from i, or r_ij < rad_j seen from j}, the device list's rule. Without
+  // a periodic dimension both sides round alike and far2 is rad_j^2.
+  Real X = 0;
+  for (int d = 0; d < D; ++d)
+    if (box.periodic[d]) X = std::max(X, 2 * std::max(std::fabs(box.lo[d]), std::fabs(box.hi[d])) + box.length(d));
+  const Real tol = X > 0 ? 8 * D * std::numeric_limits<Real>::epsilon() : Real(0);
   std::vector<Real> xs[D];
-  std::vector<Real> rs(n);
+  std::vector<Real> rs(n), far2(n);
   for (int d = 0; d < D; ++d) xs[d].resize(n);
   parallel_for(ex, "neigh::bin", n, [&](std::size_t k) {
     for (int d = 0; d < D; ++d) xs[d][k] = x[d][cparts[k]];
-    rs[k] = rad[cparts[k]];
+    const Real r = rad[cparts[k]];
+    rs[k] = r;
+    far2[k] = r * r - tol * (X + r) * r;
   });
 
   // Gather pass over one cell: for each particle i of cell c, calls emit(i, k, cand, nbp, scan),
   // where scan(inb, exb) writes a byte per block of W candidates of the cell's buffer (particle
   // indices cand[b W .. b W + W)) and returns the number inside: bit l of inb[b] says r_ij < rad_i
   // (j != i) for candidate b W + l, bit l of exb[b] that it is also at or beyond the candidate's
-  // own radius (so i belongs to E_cand). Candidates of all cells within ceil(max rad in c / cell),
+  // far2 (so i is handed to E_cand). Candidates of all cells within ceil(max rad in c / cell),
   // less those out of reach of the cell's particles (below), are copied with their periodic image
   // shift into a contiguous buffer (their indices also into `kept`), padded to a whole block
   // with far-away points, so the distance loop needs no wrapping (minimum image is used only in a
@@ -520,7 +539,7 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
     if (cb == ce) return;
     thread_local std::vector<Span> spans;
     thread_local std::vector<Real> bx[3];
-    thread_local std::vector<Real> brad2;  // candidates' own squared radii
+    thread_local std::vector<Real> brad2;  // candidates' far2 (their squared radii, less the rounding margin)
     Real rc = 0;
     for (LocalIndex k = cb; k < ce; ++k) rc = rs[k] > rc ? rs[k] : rc;
     int cc[3] = {0, 0, 0};
@@ -609,13 +628,13 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
         bxp[d] = bx[d].data();
       }
 #if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(MOTE_USE_FLOAT)
-      nb = compact_span<D>(xsp, rs.data(), cparts, sp.begin, sp.end, sp.shift, blo, bhi, whole, own, cut2, bxp,
+      nb = compact_span<D>(xsp, far2.data(), cparts, sp.begin, sp.end, sp.shift, blo, bhi, whole, own, cut2, bxp,
                            brad2.data(), bj, nb);
 #elif defined(MOTE_HAVE_COMPACT_SPAN4)
-      nb = compact_span4<D>(xsp, rs.data(), cparts, sp.begin, sp.end, sp.shift, blo, bhi, whole, own, cut2, bxp,
+      nb = compact_span4<D>(xsp, far2.data(), cparts, sp.begin, sp.end, sp.shift, blo, bhi, whole, own, cut2, bxp,
                             brad2.data(), bj, nb);
 #else
-      nb = compact_span_scalar<D>(xsp, rs.data(), cparts, sp.begin, sp.end, sp.shift, blo, bhi, whole, own, cut2,
+      nb = compact_span_scalar<D>(xsp, far2.data(), cparts, sp.begin, sp.end, sp.shift, blo, bhi, whole, own, cut2,
                                   bxp, brad2.data(), bj, nb);
 #endif
     }
@@ -643,9 +662,12 @@ void NeighbourList<D>::build(const ExecutionSpace& ex, const Real* const x[D], c
 
   // The symmetric list L_i = {j : r_ij < max(rad_i, rad_j)} is the gather list
   // G_i = {j : r_ij < rad_i} plus the extras E_i = {j : i in G_j, r_ij >= rad_i}, the pairs that
-  // only the larger radius reaches. Extras are found while gathering (j's radius is known there),
-  // so no transposed copy of the whole list is needed: the gather lists are written straight
-  // into the final array and the (usually few) extras are merged in place afterwards.
+  // only the larger radius reaches (each side's r_ij as that side rounds it: j hands itself to i
+  // when r_ij^2 >= far2_i, and a j that is in G_i as well is kept once, so E_i is never short of
+  // a pair that rounding puts in G_j and out of G_i). Extras are found while gathering (j's
+  // radius is known there), so no transposed copy of the whole list is needed: the gather
+  // lists are written straight into the final array and the (usually few) extras are merged in
+  // place afterwards.
 
   // 1. Count |G_i| per particle and the extras each cell's particles hand to others.
   counts_.assign(n, 0);
