@@ -4,20 +4,10 @@ option(MOTE_ENABLE_THREADS "Build the std::thread pool CPU backend" ON)
 option(MOTE_ENABLE_SIMD    "Use std::experimental::simd in CPU pair loops (scalar path otherwise)" ON)
 option(MOTE_USE_FLOAT      "Single precision particle fields (double by default)" OFF)
 option(MOTE_NATIVE         "Compile for the build machine's CPU (-march=native)" ON)
-# The test suite's bounds are set for double precision: a float build compiles it, but about a
-# quarter of its tests fail against them there (exact equalities, 1e-15 tolerances, a 1D sound
-# wave of amplitude 1e-4 with a relative L2 velocity error of 4.7 at 256 particles), so it is off
-# by default in one.
-if(MOTE_USE_FLOAT)
-  set(_mote_tests_default OFF)
-else()
-  set(_mote_tests_default ON)
-endif()
-option(MOTE_BUILD_TESTS    "Build the test suite" ${_mote_tests_default})
-if(MOTE_USE_FLOAT AND MOTE_BUILD_TESTS)
-  message(WARNING "MOTE_USE_FLOAT=ON with MOTE_BUILD_TESTS=ON: the test suite's bounds are for double precision, "
-                  "and about a quarter of its tests fail against them in a float build")
-endif()
+# The test suite runs in a float build too: a bound float cannot meet is given for each precision
+# (test::by_precision in tests/harness.hpp), and a problem float cannot resolve (linear waves of
+# amplitude 1e-4) skips there with the reason.
+option(MOTE_BUILD_TESTS    "Build the test suite" ON)
 option(MOTE_BUILD_APPS     "Build the apps" ON)
 option(MOTE_BUILD_BENCH    "Build mote-bench" ON)
 

@@ -4,7 +4,10 @@
 # precision) and runs the quick dusty-wave study's float candidates in it through --worker, in
 # interleaved rounds like the double ones. Every float candidate must run (status ok, a finite
 # error); and a float build asked for the device backend must stop at configure time, saying why.
-# Needs the main build (scripts/run_tests.sh makes it).
+# Then the test suite in a float build of its own (BUILD/float-tests), on the serial space (every
+# test body the same once; the parallel spaces' instances are the double run's), label "long"
+# excluded: it must pass, with the float bounds the tests state and the skips they give reasons
+# for. Needs the main build (scripts/run_tests.sh makes it).
 #
 #   bash scripts/float_check.sh      env: MOTE_BUILD_DIR (build), MOTE_JOBS
 set -euo pipefail
@@ -46,4 +49,23 @@ grep -q "the device backend is written for double precision" <<< "$(tr -s ' \n' 
   echo "float_check: the refusal of a float device build does not say why" >&2
   exit 1
 }
-echo "float_check: the float twin builds and its $total candidates run; a float device build is refused"
+
+TESTS="$BUILD/float-tests"
+if [[ ! -f "$TESTS/CMakeCache.txt" ]]; then
+  cmake -S "$ROOT" -B "$TESTS" -DCMAKE_BUILD_TYPE=Release -DMOTE_USE_FLOAT=ON -DMOTE_BUILD_TESTS=ON \
+    -DMOTE_BUILD_BENCH=OFF > "$TESTS.log" 2>&1 || { cat "$TESTS.log"; echo "float_check: configure failed" >&2; exit 1; }
+fi
+cmake --build "$TESTS" -j"$JOBS" >> "$TESTS.log" 2>&1 || {
+  tail -n 60 "$TESTS.log"
+  echo "float_check: the float test build failed (log: $TESTS.log)" >&2
+  exit 1
+}
+ctest --test-dir "$TESTS" --output-on-failure -j"$JOBS" -LE long -E '/(threads|openmp)_x[0-9]' > "$TESTS/ctest.log" 2>&1 || {
+  grep -E -B2 -A30 'Failure|\(Failed\)' "$TESTS/ctest.log" | tail -n 200
+  echo "float_check: the test suite fails in the float build (log: $TESTS/ctest.log)" >&2
+  exit 1
+}
+grep -E '^[0-9]+% tests passed|Total Test time' "$TESTS/ctest.log"
+echo "float_check: $(grep -c '(Skipped)' "$TESTS/ctest.log" || true) skipped (the device tests; in float, the waves that it does not resolve)"
+echo "float_check: the float twin builds and its $total candidates run; a float device build is refused;"
+echo "float_check: the test suite passes in a float build (serial space)"

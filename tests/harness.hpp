@@ -12,6 +12,7 @@
 #include <ostream>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "mote/core/box.hpp"
@@ -19,6 +20,21 @@
 #include "mote/core/types.hpp"
 
 namespace mote::test {
+
+// Precision of the particle fields (MOTE_USE_FLOAT makes Real float). The suite's bounds are
+// stated for double; where float cannot meet one, a test gives both, and a test whose problem
+// float cannot resolve at all (a linear wave whose amplitude is near float's resolution of the
+// positions) skips there, saying why.
+inline constexpr bool single_precision = std::is_same_v<Real, float>;
+
+// The bound that applies to this build: `dbl` where Real is double, `flt` where it is float.
+constexpr double by_precision(double dbl, double flt) { return single_precision ? flt : dbl; }
+
+// Skips the rest of a test in a float build, with the reason (a linear wave of amplitude 1e-4
+// displaces a particle near x ~ 1 by some 130 float spacings: float's errors there are 0.07 to
+// 1.5 of the amplitude, against bounds of 0.012 to 0.05).
+#define MOTE_DOUBLE_PRECISION_ONLY(reason) \
+  if (::mote::test::single_precision) GTEST_SKIP() << "float build: " << reason
 
 // One execution space to run a test body on.
 struct SpaceSpec {

@@ -610,6 +610,10 @@ TEST_F(AppTest, StudyWritesTableAndRerunsFromCache) {
                                          "--out", "st"};
   Result r = run(study, args);
   ASSERT_EQ(r.status, 0) << r.output;
+  if (test::single_precision) {  // a float build has no double configurations to run
+    EXPECT_HAS(read_text(dir_ / "st" / "results.csv"), "two_fluid,M4,double,16,unavailable,");
+    GTEST_SKIP() << "float build: the study's double configurations are unavailable here (checked)";
+  }
   EXPECT_HAS(r.output, "cheapest meeting error <= 0.05");
   EXPECT_HAS(r.output, "nx = 64: tva");
   EXPECT_HAS(r.output, "(0 of 15 from the cache)");

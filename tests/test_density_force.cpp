@@ -333,13 +333,13 @@ TEST_P(DensityForceTest, UniformLatticeDensity) {
   for (std::size_t i = 0; i < st.size(); ++i) {
     EXPECT_NEAR(st.rho[i], 1.0, 1e-3) << "particle " << st.id[i];
     EXPECT_NEAR(st.omega[i], 1.0, 3e-2) << "particle " << st.id[i];
-    EXPECT_NEAR(st.rho[i], st.rho[0], 1e-12) << "lattice symmetry, particle " << st.id[i];
+    EXPECT_NEAR(st.rho[i], st.rho[0], test::by_precision(1e-12, 1e-6)) << "lattice symmetry, particle " << st.id[i];
     // h = hfact (m/rho)^(1/d) to the Newton-Raphson tolerance
     EXPECT_NEAR(st.h[i], 1.2 * std::cbrt(st.m[i] / st.rho[i]), 1e-5 * st.h[i]);
     for (int d = 0; d < 3; ++d) amax = std::max(amax, std::fabs(st.a[d][i]));
   }
-  // uniform pressure: the forces cancel (scale P/(rho h) ~ 9)
-  EXPECT_LT(amax, 1e-10);
+  // uniform pressure: the forces cancel (scale P/(rho h) ~ 9; float measured 1.7e-6)
+  EXPECT_LT(amax, test::by_precision(1e-10, 1e-5));
 }
 
 // (b) density and force loops against the direct O(N^2) sum.
@@ -360,9 +360,10 @@ TEST_P(DensityForceTest, MatchesBruteForceSum) {
     for (int k : seen) ASSERT_EQ(k, 1);
 
     const Reference ref = brute_force(st, c);
-    EXPECT_LT(rel_err(st.rho, ref.rho), 1e-12) << "rho";
-    EXPECT_LT(rel_err(st.omega, ref.omega), 1e-12) << "Omega";
-    for (int d = 0; d < c.dim; ++d) EXPECT_LT(rel_err(st.a[d], ref.a[d]), 1e-12) << "a[" << d << "]";
+    const double tol = test::by_precision(1e-12, 1e-5);  // float: measured <= 1.1e-6 (a), 3.1e-7 (rest)
+    EXPECT_LT(rel_err(st.rho, ref.rho), tol) << "rho";
+    EXPECT_LT(rel_err(st.omega, ref.omega), tol) << "Omega";
+    for (int d = 0; d < c.dim; ++d) EXPECT_LT(rel_err(st.a[d], ref.a[d]), tol) << "a[" << d << "]";
     std::vector<double> amag(n);
     for (std::size_t i = 0; i < n; ++i) {
       double r = 0;
@@ -371,10 +372,10 @@ TEST_P(DensityForceTest, MatchesBruteForceSum) {
     }
     EXPECT_GT(test::max_abs(amag), 0.1) << "degenerate test: no forces";
     if (c.eos == Eos::Adiabatic) {
-      EXPECT_LT(rel_err(st.dudt, ref.dudt), 1e-12) << "du/dt";
+      EXPECT_LT(rel_err(st.dudt, ref.dudt), tol) << "du/dt";
       EXPECT_GT(test::max_abs(ref.dudt), 0.01) << "degenerate test: no heating";
     }
-    EXPECT_LT(rel_err(st.vsig, ref.vsig), 1e-12) << "vsigmax";
+    EXPECT_LT(rel_err(st.vsig, ref.vsig), tol) << "vsigmax";
     // the converged h satisfies h = hfact (m/rho)^(1/d)
     for (std::size_t i = 0; i < n; ++i)
       EXPECT_NEAR(st.h[i], c.hfact * std::pow(st.m[i] / st.rho[i], 1.0 / c.dim), 2e-5 * st.h[i]);
@@ -390,6 +391,7 @@ TEST_P(DensityForceTest, ConservesMomentumAndEnergy) {
     s->initialise();
     const State st = read_state(*s);
     const std::size_t n = st.size();
+    const double tol = test::by_precision(1e-13, 1e-6);  // float: measured <= 4.9e-8
     for (int d = 0; d < c.dim; ++d) {
       double mom = 0, scale = 0;
       for (std::size_t i = 0; i < n; ++i) {
@@ -397,7 +399,7 @@ TEST_P(DensityForceTest, ConservesMomentumAndEnergy) {
         scale += st.m[i] * std::fabs(st.a[d][i]);
       }
       ASSERT_GT(scale, 0);
-      EXPECT_LT(std::fabs(mom), 1e-13 * scale) << "sum m a[" << d << "]";
+      EXPECT_LT(std::fabs(mom), tol * scale) << "sum m a[" << d << "]";
     }
     if (c.eos == Eos::Adiabatic) {
       double de = 0, scale = 0;
@@ -407,7 +409,7 @@ TEST_P(DensityForceTest, ConservesMomentumAndEnergy) {
         de += st.m[i] * (va + st.dudt[i]);
         scale += st.m[i] * (std::fabs(va) + std::fabs(st.dudt[i]));
       }
-      EXPECT_LT(std::fabs(de), 1e-13 * scale) << "dE/dt";
+      EXPECT_LT(std::fabs(de), tol * scale) << "dE/dt";
     }
   }
 }

@@ -348,10 +348,11 @@ TEST(HydroForceRecords, ScalarRecordPathMatchesTheArrayPath) {
     for (std::size_t a = 0; a < s.n; ++a) g.pack(a, rec.data());
     g.rec = rec.data();
     parallel_for(ExecutionSpace::serial(), "force", s.n, ForceFromRecords<ForceM4>{g});
-    for (int d = 0; d < 3; ++d) expect_close(got.a[d], ref.a[d], 1e-12, "a");
-    expect_close(got.dudt, ref.dudt, 1e-12, "du/dt");
-    expect_close(got.vsig, ref.vsig, 1e-12, "v_sig");
-    expect_close(got.divv, ref.divv, 1e-12, "div v");
+    const double tol = test::by_precision(1e-12, 1e-5);  // float: measured <= 2.7e-7
+    for (int d = 0; d < 3; ++d) expect_close(got.a[d], ref.a[d], tol, "a");
+    expect_close(got.dudt, ref.dudt, tol, "du/dt");
+    expect_close(got.vsig, ref.vsig, tol, "v_sig");
+    expect_close(got.divv, ref.divv, tol, "div v");
     double amax = 0;
     for (std::size_t i = 0; i < s.n; ++i) amax = std::max(amax, double(std::fabs(ref.a[0][i])));
     EXPECT_GT(amax, 0) << "the force is not trivially zero";

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "harness.hpp"
 #include "mote/app/dust_auto.hpp"
 #include "mote/problems/problems.hpp"
 
@@ -129,7 +130,7 @@ TEST(DustyDisc, AccretionRemovesAndCountsMass) {
     EXPECT_GT(s.naccreted(), 0);
     EXPECT_EQ(static_cast<long long>(s.particles().size()) + s.naccreted(), 3000);
     const double m = run.solver->diagnostics().mass;
-    EXPECT_NEAR(m + s.accreted_mass(), 0.05 * 1.01, 1e-12);
+    EXPECT_NEAR(m + s.accreted_mass(), 0.05 * 1.01, test::by_precision(1e-12, 1e-8));  // float: 7.3e-10 off
     double rmin = 1e30;
     const ParticleSet& ps = run.solver->particles();
     for (std::size_t i = 0; i < ps.size(); ++i)

@@ -35,10 +35,14 @@ TEST_P(DustAutoTest, DustyWaveChoosesByCoupling) {
     const problems::DustyWaveNorms e = problems::dustywave_errors(*run.solver, run.scene);
     std::printf("dustywave auto K=%s -> %s: v_gas %.4f rho_gas %.4f rho_dust %.4f\n", c.K, method_of(*run.solver),
                 e.v_gas, e.rho_gas, e.rho_dust);
+    if (test::single_precision) continue;  // the choice holds in float; the errors do not (below)
     EXPECT_LT(e.v_gas, 0.012) << "K = " << c.K;
     EXPECT_LT(e.rho_gas, 0.012) << "K = " << c.K;
     EXPECT_LT(e.rho_dust, 0.012) << "K = " << c.K;
   }
+  if (test::single_precision)
+    GTEST_SKIP() << "float build: the choices are checked; the errors are not (the dusty wave's amplitude, 1e-4, "
+                    "is not resolved by float positions and forces)";
 }
 
 // Dusty shock at K = 0.01 (t_s = 25-50, St > 1): the pressure jump drives dust and gas apart by

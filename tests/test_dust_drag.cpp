@@ -168,18 +168,19 @@ TEST_P(DragTest, MatchesBruteForceSum) {
         const DragOut ref = brute_force(mx, *dp, sigma_d);
         const DragOut got = run_functor(ex, mx, *dp, sigma_d, simd, ordered ? LocalIndex(300) : LocalIndex(0));
         double scale = 0, worst = 0, worst_heat = 0, heat_scale = 0;
+        const double tol = test::by_precision(1e-12, 1e-5);  // float: measured <= 3.7e-7
         for (std::size_t a = 0; a < mx.n; ++a)
           for (int d = 0; d < 3; ++d) scale = std::max(scale, std::fabs(double(ref.a[d][a])));
         for (std::size_t a = 0; a < mx.n; ++a) heat_scale = std::max(heat_scale, double(ref.heat[a]));
         for (std::size_t a = 0; a < mx.n; ++a) {
           for (int d = 0; d < 3; ++d) worst = std::max(worst, std::fabs(double(got.a[d][a]) - ref.a[d][a]));
           worst_heat = std::max(worst_heat, std::fabs(double(got.heat[a]) - ref.heat[a]));
-          ASSERT_NEAR(got.tsmin[a], ref.tsmin[a], 1e-12 * std::fabs(ref.tsmin[a])) << "particle " << a;
+          ASSERT_NEAR(got.tsmin[a], ref.tsmin[a], tol * std::fabs(ref.tsmin[a])) << "particle " << a;
         }
         ASSERT_GT(scale, 0);
-        EXPECT_LT(worst, 1e-12 * scale) << "law " << int(dp->drag) << (simd ? " simd" : " scalar")
+        EXPECT_LT(worst, tol * scale) << "law " << int(dp->drag) << (simd ? " simd" : " scalar")
                                         << (ordered ? " ordered" : " interleaved");
-        EXPECT_LT(worst_heat, 1e-12 * heat_scale) << "law " << int(dp->drag) << (simd ? " simd" : " scalar");
+        EXPECT_LT(worst_heat, tol * heat_scale) << "law " << int(dp->drag) << (simd ? " simd" : " scalar");
       }
 }
 

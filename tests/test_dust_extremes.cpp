@@ -42,9 +42,9 @@ TEST_P(DustExtremesTest, DustyBox) {
       const Diagnostics d = run.solver->diagnostics();
       EXPECT_NO_THROW(run.solver->check_finite());
       const double p0 = eps * 1.0;  // initial momentum per unit length: rho_d v_d0
-      EXPECT_NEAR(d.mom[0], p0, 1e-13 * std::max(d.mom_scale, d.mass * 1.0));
+      EXPECT_NEAR(d.mom[0], p0, test::by_precision(1e-13, 1e-5) * std::max(d.mom_scale, d.mass * 1.0));
       // kinetic energy never above the initial one (drag only dissipates)
-      EXPECT_LE(d.ekin, 0.5 * eps * (1 + 1e-12));
+      EXPECT_LE(d.ekin, 0.5 * eps * (1 + test::by_precision(1e-12, 1e-6)));
     }
 }
 
@@ -69,8 +69,8 @@ TEST_P(DustExtremesTest, OneFluidDustyWave) {
           const Diagnostics d = run.solver->diagnostics();
           EXPECT_GE(d.eps_min, 0.0);
           EXPECT_LE(d.eps_max, 1.0);
-          EXPECT_NEAR(d.mom[0], d0.mom[0], 1e-13 * std::max(d0.mom_scale, d0.mass * 1.0));
-          const double tol = std::string(var) == "eps" ? 1e-13 : 1e-6;
+          EXPECT_NEAR(d.mom[0], d0.mom[0], test::by_precision(1e-13, 1e-5) * std::max(d0.mom_scale, d0.mass * 1.0));
+          const double tol = std::string(var) == "eps" ? test::by_precision(1e-13, 1e-5) : test::by_precision(1e-6, 1e-5);
           EXPECT_NEAR(d.dust_mass, d0.dust_mass, tol * d0.dust_mass);
         }
 }
@@ -119,8 +119,8 @@ TEST_P(DustExtremesTest, Mach50DustyShock) {
       const Diagnostics d = run.solver->diagnostics();
       EXPECT_GE(d.eps_min, 0.0);
       EXPECT_LE(d.eps_max, 1.0);
-      EXPECT_NEAR(d.mom[0], d0.mom[0], 1e-12 * d0.mom_scale);
-      const double tol = method == "tva" ? 1e-3 : 1e-13;
+      EXPECT_NEAR(d.mom[0], d0.mom[0], test::by_precision(1e-12, 1e-5) * d0.mom_scale);
+      const double tol = method == "tva" ? 1e-3 : test::by_precision(1e-13, 1e-5);
       EXPECT_NEAR(d.dust_mass, d0.dust_mass, tol * d0.dust_mass);
       std::printf("mach 50 %s K=%g: %lld steps to t = %.3g, eps in [%.3g, %.3g], dust mass %.2e\n", m, K,
                   run.solver->nsteps(), run.solver->time(), d.eps_min, d.eps_max,

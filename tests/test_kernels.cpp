@@ -9,6 +9,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "harness.hpp"
 #include "mote/physics/kernels.hpp"
 
 namespace mote {
@@ -96,7 +97,10 @@ void check_gradient() {
   SCOPED_TRACE(std::string(K::name) + " d=" + std::to_string(D));
   using KN = KernelND<K, D>;
   for (double h : {1.0, 0.6}) {
-    const double hinv = 1 / h, eps = 1e-5 * h;
+    // Central differences of float values lose |W| u / eps to rounding (u the unit roundoff), so
+    // float takes a wider step, and a bound the step's truncation and that rounding both meet.
+    const double hinv = 1 / h, eps = test::by_precision(1e-5, 3e-3) * h;
+    const double tol = test::by_precision(1e-6, 5e-4);
     double gmax = 0;
     for (double q : sample_q<K>()) gmax = std::max(gmax, std::fabs(double(KN::grad(Real(q * h), Real(hinv)))));
     ASSERT_GT(gmax, 0);
@@ -104,7 +108,7 @@ void check_gradient() {
       const double r = q * h;
       const double fd = (double(KN::w(Real(r + eps), Real(hinv))) - double(KN::w(Real(r - eps), Real(hinv)))) / (2 * eps);
       const double g = KN::grad(Real(r), Real(hinv));
-      EXPECT_NEAR(g, fd, 1e-6 * gmax) << "q = " << q << " h = " << h;
+      EXPECT_NEAR(g, fd, tol * gmax) << "q = " << q << " h = " << h;
       EXPECT_LE(g, 1e-14 * gmax) << "F = dW/dr must be <= 0, q = " << q;
     }
     EXPECT_NEAR(double(KN::grad(0, Real(hinv))), 0.0, 1e-14 * gmax) << "dW/dr(0) = 0";
@@ -122,7 +126,7 @@ void check_dwdh() {
   SCOPED_TRACE(std::string(K::name) + " d=" + std::to_string(D));
   using KN = KernelND<K, D>;
   for (double h : {1.0, 0.6}) {
-    const double eps = 1e-5 * h;
+    const double eps = test::by_precision(1e-5, 3e-3) * h, tol = test::by_precision(1e-6, 5e-4);  // as above
     std::vector<double> qs = sample_q<K>();
     qs.push_back(0.0);
     double dmax = 0;
@@ -132,7 +136,7 @@ void check_dwdh() {
       const double r = q * h;
       const double fd =
           (double(KN::w(Real(r), Real(1 / (h + eps)))) - double(KN::w(Real(r), Real(1 / (h - eps))))) / (2 * eps);
-      EXPECT_NEAR(double(KN::dwdh(Real(r), Real(1 / h))), fd, 1e-6 * dmax) << "q = " << q << " h = " << h;
+      EXPECT_NEAR(double(KN::dwdh(Real(r), Real(1 / h))), fd, tol * dmax) << "q = " << q << " h = " << h;
     }
   }
 }
@@ -187,9 +191,13 @@ void check_support() {
     const double hinv = 1 / h;
     const double r = K::radius;
     for (double q : {r, r * (1 + 1e-12), r + 0.25, r * 2, 1e3}) {
-      EXPECT_EQ(double(KN::w(Real(q * h), Real(hinv))), 0.0) << "q = " << q;
-      EXPECT_EQ(double(KN::grad(Real(q * h), Real(hinv))), 0.0) << "q = " << q;
-      EXPECT_EQ(double(KN::dwdh(Real(q * h), Real(hinv))), 0.0) << "q = " << q;
+      // The kernel sees q as Real(r) Real(1/h), which rounds below the support radius for some h
+      // in float (and r (1 + 1e-12) is r there): step r up to where it is at or beyond it.
+      Real rq = Real(q * h);
+      while (rq * Real(hinv) < Real(K::radius)) rq = std::nextafter(rq, std::numeric_limits<Real>::infinity());
+      EXPECT_EQ(double(KN::w(rq, Real(hinv))), 0.0) << "q = " << q;
+      EXPECT_EQ(double(KN::grad(rq, Real(hinv))), 0.0) << "q = " << q;
+      EXPECT_EQ(double(KN::dwdh(rq, Real(hinv))), 0.0) << "q = " << q;
     }
   }
   EXPECT_EQ(double(KN::radius), double(K::radius));

@@ -48,7 +48,9 @@ TEST_P(MhdTest, UniformFieldHasNoRates) {
   s.initialise();
   for (int c = 0; c < 3; ++c) EXPECT_LT(max_abs(ps, f.dB, c), 1e-12) << "dB/dt component " << c;
   EXPECT_LT(max_abs(ps, f.divB, 0), 1e-12);
-  for (int c = 0; c < 2; ++c) EXPECT_LT(max_abs(ps, f.a, c), 1e-12) << "acceleration component " << c;
+  // float: the magnetic stresses cancel to ~u B^2 / h, measured 4.4e-6
+  for (int c = 0; c < 2; ++c)
+    EXPECT_LT(max_abs(ps, f.a, c), test::by_precision(1e-12, 5e-5)) << "acceleration component " << c;
   EXPECT_LT(max_abs(ps, f.aout, 0), 1e-12);
   EXPECT_LT(max_abs(ps, f.dpsi, 0), 1e-12);
 }
@@ -61,8 +63,9 @@ TEST_P(MhdTest, MomentumConservedWithoutTensileCorrection) {
                                 {"setup.nx=24", "run.nmax=20", "mhd.tensile_correction=false"}, ex);
   const Diagnostics d = run.solver->diagnostics();
   EXPECT_EQ(run.solver->nsteps(), 20);
-  EXPECT_LT(std::fabs(d.mom[0]), 1e-14 * d.mom_scale);
-  EXPECT_LT(std::fabs(d.mom[1]), 1e-14 * d.mom_scale);
+  const double tol = test::by_precision(1e-14, 1e-6);  // float: measured 5.8e-9
+  EXPECT_LT(std::fabs(d.mom[0]), tol * d.mom_scale);
+  EXPECT_LT(std::fabs(d.mom[1]), tol * d.mom_scale);
 }
 
 TEST_P(MhdTest, AlfvenWaveConvergesAtSecondOrder) {

@@ -63,7 +63,8 @@ TEST_P(ModulesTest, UniformGravityOnLatticeGivesG) {
   const ParticleSet& ps = s->particles();
   const double g[3] = {0.1, -0.2, -1.0};
   for (std::size_t i = 0; i < ps.size(); ++i)
-    for (int d = 0; d < 3; ++d) ASSERT_NEAR(ps.data(s->fields().a, d)[i], g[d], 1e-12) << "particle " << i;
+    for (int d = 0; d < 3; ++d)  // float: the pressure forces cancel to 3.9e-7
+      ASSERT_NEAR(ps.data(s->fields().a, d)[i], g[d], test::by_precision(1e-12, 1e-5)) << "particle " << i;
   // potential energy -sum m g.x is part of etot
   const Diagnostics dg = s->diagnostics();
   EXPECT_NE(dg.epot, 0.0);
@@ -77,38 +78,39 @@ TEST(ExternalForces, PointMassIsKeplerian) {
   const Real x[3] = {1.0, 3.0, 4.0};  // r = 5 from the centre
   Real a[3] = {0, 0, 0};
   const Real phi = external_accel<3>(ext, x, a);
-  EXPECT_NEAR(phi, -2.0 / 5.0, 1e-15);
-  EXPECT_NEAR(a[0], 0.0, 1e-15);
-  EXPECT_NEAR(a[1], -2.0 * 3.0 / 125.0, 1e-15);
-  EXPECT_NEAR(a[2], -2.0 * 4.0 / 125.0, 1e-15);
+  EXPECT_NEAR(phi, -2.0 / 5.0, test::by_precision(1e-15, 1e-6));
+  EXPECT_NEAR(a[0], 0.0, test::by_precision(1e-15, 1e-6));
+  EXPECT_NEAR(a[1], -2.0 * 3.0 / 125.0, test::by_precision(1e-15, 1e-6));
+  EXPECT_NEAR(a[2], -2.0 * 4.0 / 125.0, test::by_precision(1e-15, 1e-6));
   ext.softening = 1.0;
   Real b[3] = {0, 0, 0};
-  EXPECT_NEAR(external_accel<3>(ext, x, b), -2.0 / std::sqrt(26.0), 1e-15);
+  EXPECT_NEAR(external_accel<3>(ext, x, b), -2.0 / std::sqrt(26.0), test::by_precision(1e-15, 1e-6));
 }
 
-TEST(Eos, IsothermalAndLocallyIsothermal) {
+TEST(Eos, IsothermalAndLocallyIsothermal) {  // float bounds: Real rounding, measured <= 7.2e-8
   const Real rho[2] = {2.0, 0.5};
   const Real x0[2] = {3.0, 0.0};
   const Real x1[2] = {4.0, 2.0};
   Real P[2], cs[2];
   EosFunctor iso{Eos::Isothermal, 1.0, 0.3, 0.25, 1.0, 3, rho, nullptr, x0, x1, P, cs};
   for (std::size_t i = 0; i < 2; ++i) iso(i);
-  EXPECT_DOUBLE_EQ(cs[0], 0.3);
-  EXPECT_NEAR(P[1], 0.09 * 0.5, 1e-15);
+  EXPECT_NEAR(cs[0], 0.3, test::by_precision(1e-15, 1e-7));  // Real(0.3)
+  EXPECT_NEAR(P[1], 0.09 * 0.5, test::by_precision(1e-15, 1e-6));
   EosFunctor loc{Eos::LocallyIsothermal, 1.0, 0.3, 0.5, 1.0, 3, rho, nullptr, x0, x1, P, cs};
   for (std::size_t i = 0; i < 2; ++i) loc(i);
-  EXPECT_NEAR(cs[0], 0.3 * std::pow(5.0, -0.5), 1e-14);  // cylindrical R = 5
-  EXPECT_NEAR(cs[1], 0.3 * std::pow(2.0, -0.5), 1e-14);
-  EXPECT_NEAR(P[0], cs[0] * cs[0] * 2.0, 1e-14);
+  EXPECT_NEAR(cs[0], 0.3 * std::pow(5.0, -0.5), test::by_precision(1e-14, 1e-6));  // cylindrical R = 5
+  EXPECT_NEAR(cs[1], 0.3 * std::pow(2.0, -0.5), test::by_precision(1e-14, 1e-6));
+  EXPECT_NEAR(P[0], cs[0] * cs[0] * 2.0, test::by_precision(1e-14, 1e-6));
   const Real u[1] = {1.5};
   EosFunctor ad{Eos::Adiabatic, 1.4, 1.0, 0.0, 1.0, 3, rho, u, x0, x1, P, cs};
   ad(0);
-  EXPECT_NEAR(P[0], 0.4 * 2.0 * 1.5, 1e-15);
-  EXPECT_NEAR(cs[0], std::sqrt(1.4 * P[0] / 2.0), 1e-15);
+  EXPECT_NEAR(P[0], 0.4 * 2.0 * 1.5, test::by_precision(1e-15, 1e-6));
+  EXPECT_NEAR(cs[0], std::sqrt(1.4 * P[0] / 2.0), test::by_precision(1e-15, 1e-6));
 }
 
 // Isothermal sound wave (c_s = 1): converges like the adiabatic one.
 TEST_P(ModulesTest, IsothermalSoundWave) {
+  MOTE_DOUBLE_PRECISION_ONLY("the sound wave's amplitude, 1e-4, is not resolved by float positions and forces");
   std::vector<double> err;
   for (int nx : {32, 128}) {
     auto run = app::run_in_memory(problems::soundwave_spec(),
@@ -122,6 +124,7 @@ TEST_P(ModulesTest, IsothermalSoundWave) {
 // The wave in 2D and 3D slabs on cubic lattices at 32 per wavelength (1D gives 0.047 there;
 // measured 2D 0.114, 3D 0.068).
 TEST_P(ModulesTest, SoundWaveIn2DAnd3D) {
+  MOTE_DOUBLE_PRECISION_ONLY("the sound wave's amplitude, 1e-4, is not resolved by float positions and forces");
   for (int dim : {2, 3}) {
     auto run = app::run_in_memory(problems::soundwave_spec(),
                                   {"setup.dim=" + std::to_string(dim), "setup.nx=32"}, ex);

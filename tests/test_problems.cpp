@@ -45,6 +45,7 @@ TEST_P(SodTest, L1ErrorsBoundedAndConverging) {
 // Linear sound wave, 1D, amplitude 1e-4, no dissipation, one period: second-order convergence
 // of the L2 velocity error from 32 to 256 particles per wavelength.
 TEST_P(SoundWaveTest, SecondOrderConvergence) {
+  MOTE_DOUBLE_PRECISION_ONLY("the sound wave's amplitude, 1e-4, is not resolved by float positions and forces");
   std::vector<double> nx = {32, 64, 128, 256};
   std::vector<double> err;
   for (double n : nx) {
@@ -70,7 +71,7 @@ TEST_P(SedovTest, ConservesMomentumAndEnergy) {
   std::printf("sedov: steps %lld, |P| / sum m|v| = %.3e, (E - E0)/E0 = %.3e\n", run.solver->nsteps(),
               d.totmom / d.mom_scale, (d.etot - e0) / e0);
   EXPECT_GT(run.solver->nsteps(), 10);
-  EXPECT_LT(d.totmom / d.mom_scale, 1e-13);
+  EXPECT_LT(d.totmom / d.mom_scale, test::by_precision(1e-13, 1e-7));  // float: 3.0e-9
   EXPECT_LT(std::fabs(d.etot - e0) / e0, 1e-3);
   const problems::Norms n = problems::sedov_errors(*run.solver, run.scene);
   EXPECT_LT(n.l1_rho, 1.0);  // coarse: the blast is resolved by a few smoothing lengths only
