@@ -193,10 +193,14 @@ TEST_P(DustTest, DustyBoxTwoFluid) {
       }
       const double dv = problems::dustybox_delta_v(*s), dvx = exact::dustybox_delta_v(box, s->time());
       worst = std::max(worst, std::fabs(dv - dvx));
-      // float: K = 0.01 (t_s = 50, 4456 steps at the Courant limit) is off by 3.3e-2 of Delta v0
-      // at t_s, against 1.3e-3 in double, for a reason not yet found: reported (the skip below),
-      // not asserted. K = 1 and 100 meet the double bound in float.
-      if (!(test::single_precision && K < 0.1)) {
+      // K = 0.01 (t_s = 50, 4456 steps at the Courant limit): the pressureless dust lattice,
+      // drifting through the gas, clumps from its round-off, as the drag per unit dust mass,
+      // K Delta v / rho_d, weaker where the dust is denser, would make it. The dust density's
+      // spread grows some 35-fold per 15 time units (double: 5.3e-7, 1.9e-5, 5.4e-4 at t = 15,
+      // 30, 45), so double is still accurate at t_s (1.3e-3 of Delta v0) but 2.9e-2 off at
+      // 2 t_s; float starts larger (2.5e-4 at t = 15), clumps by t ~ 40 and is 3.3e-2 off at
+      // t_s. Float asserts t_s/4 and t_s/2 there.
+      if (!(test::single_precision && K < 0.1 && frac == 1.0)) {
         EXPECT_LT(std::fabs(dv - dvx), 6e-3) << "K = " << K << " t/t_s = " << frac;
       }
     }
@@ -205,8 +209,6 @@ TEST_P(DustTest, DustyBoxTwoFluid) {
                 s->nsteps(), d0.mom[0], d1.mom[0]);
     EXPECT_NEAR(d1.mom[0], d0.mom[0], test::by_precision(1e-13, 1e-5) * d0.mom_scale);  // float: 6.4e-7
   }
-  if (test::single_precision)
-    GTEST_SKIP() << "float build: the K = 0.01 box's Delta v (3.3e-2 of Delta v0 off at t_s) is not asserted";
 }
 
 // Dusty box against the closed forms (PHYSICS.md section 7) for both methods that evolve Delta v,
