@@ -198,6 +198,19 @@ TEST_P(NeighbourTest, PairsOnTheSearchBoundaryStaySymmetric) {
   EXPECT_EQ(std::memcmp(ser.indices(), list.indices(), list.total() * sizeof(LocalIndex)), 0);
 }
 
+// The pairs (i, j) of a list, each at most once (a duplicate fails the test), and how many of them
+// are listed on one side only.
+template <int D>
+std::size_t one_sided_pairs(const NeighbourList<D>& list, std::size_t n) {
+  std::set<std::pair<LocalIndex, LocalIndex>> pairs;
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k)
+      EXPECT_TRUE(pairs.insert({LocalIndex(i), list.indices()[k]}).second) << "duplicate in the list of " << i;
+  std::size_t missing = 0;
+  for (const auto& ij : pairs) missing += pairs.count({ij.second, ij.first}) ? 0 : 1;
+  return missing;
+}
+
 // Periodic lattices whose spacing is the search radius, where the pair across the boundary rounds
 // to either side of it depending on which side shifts the other's image: in double, with np points
 // on [0, 1) and rad = 1/np, the last and first points are r^2 < rad^2 apart seen from the first
@@ -210,10 +223,10 @@ TEST_P(NeighbourTest, PeriodicPairSeenInsideFromOneSideOnlyIsListedOnBoth) {
   for (const double lo : {0.0, -0.5, 3.0})
     for (const int np : {5, 6, 7, 9, 12, 13, 14, 15, 20, 26}) {
       SCOPED_TRACE("lo " + std::to_string(lo) + " np " + std::to_string(np));
+      const Real spacing = Real(1.0 / np);
       {
         const Box<1> box = test::make_box<1>({lo}, {lo + 1.0}, {true});
         const auto p = test::lattice<1>(np, box);
-        const Real spacing = Real(1.0 / np);
         const Real a = p.x[0][np - 1], b = p.x[0][0];
         const Real from_last = a - (b + box.length(0)), from_first = b - (a - box.length(0));
         if ((from_last * from_last < spacing * spacing) != (from_first * from_first < spacing * spacing))
@@ -222,31 +235,18 @@ TEST_P(NeighbourTest, PeriodicPairSeenInsideFromOneSideOnlyIsListedOnBoth) {
         NeighbourList<1> list;
         const auto xp = p.ptrs();
         list.build(ex, xp.data(), rad.data(), p.size(), box);
-        std::set<std::pair<LocalIndex, LocalIndex>> pairs;
-        for (std::size_t i = 0; i < p.size(); ++i)
-          for (auto k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k)
-            EXPECT_TRUE(pairs.insert({LocalIndex(i), list.indices()[k]}).second) << "duplicate in the list of " << i;
-        for (const auto& ij : pairs) EXPECT_TRUE(pairs.count({ij.second, ij.first})) << ij.first << " lists " << ij.second;
+        EXPECT_EQ(one_sided_pairs(list, p.size()), 0u) << "pairs listed on one side only (1D)";
       }
-      {
-        const Box<3> box = test::make_box<3>({lo, lo, lo}, {lo + 1.0, lo + 1.0, lo + 1.0}, {true, true, true});
-        const auto p = test::lattice<3>(np, box);
-        const std::vector<Real> rad(p.size(), Real(1.0 / np));
-        NeighbourList<3> list;
-        const auto xp = p.ptrs();
-        list.build(ex, xp.data(), rad.data(), p.size(), box);
-        std::set<std::pair<LocalIndex, LocalIndex>> pairs;
-        for (std::size_t i = 0; i < p.size(); ++i)
-          for (auto k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k)
-            EXPECT_TRUE(pairs.insert({LocalIndex(i), list.indices()[k]}).second) << "duplicate in the list of " << i;
-        std::size_t missing = 0;
-        for (const auto& ij : pairs) missing += pairs.count({ij.second, ij.first}) ? 0 : 1;
-        EXPECT_EQ(missing, 0u) << "pairs listed on one side only";
-        NeighbourList<3> ser;
-        ser.build(reference(), xp.data(), rad.data(), p.size(), box);
-        ASSERT_EQ(ser.total(), list.total());
-        EXPECT_EQ(std::memcmp(ser.indices(), list.indices(), list.total() * sizeof(LocalIndex)), 0);
-      }
+      const Box<3> box = test::make_box<3>({lo, lo, lo}, {lo + 1.0, lo + 1.0, lo + 1.0}, {true, true, true});
+      const auto p = test::lattice<3>(np, box);
+      const std::vector<Real> rad(p.size(), spacing);
+      NeighbourList<3> list, ser;
+      const auto xp = p.ptrs();
+      list.build(ex, xp.data(), rad.data(), p.size(), box);
+      EXPECT_EQ(one_sided_pairs(list, p.size()), 0u) << "pairs listed on one side only (3D)";
+      ser.build(reference(), xp.data(), rad.data(), p.size(), box);
+      ASSERT_EQ(ser.total(), list.total());
+      EXPECT_EQ(std::memcmp(ser.indices(), list.indices(), list.total() * sizeof(LocalIndex)), 0);
     }
   EXPECT_GT(asymmetric_rounding, 0u) << "no lattice here rounds apart from the two sides: the test tests nothing";
 }
