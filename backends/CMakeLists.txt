@@ -3,6 +3,33 @@
 set(MOTE_HAVE_OPENMP ${MOTE_ENABLE_OPENMP})
 set(MOTE_HAVE_THREADS ${MOTE_ENABLE_THREADS})
 set(MOTE_HAVE_SIMD ${MOTE_ENABLE_SIMD})
+# std::experimental::simd is trusted only once it has been seen to work: cmake/simd_probe.cpp runs
+# the pair loops' masked operations with this build's compiler and flags against the same sums
+# done lane by lane, and a toolchain that gets them wrong builds the scalar loops instead, with a
+# warning (clang 14 with libstdc++ 12 on an AVX-512 CPU leaves every masked assignment undone:
+# the hydro forces came out zero).
+if(MOTE_HAVE_SIMD)
+  set(_mote_probe_flags -std=c++17 -O2)
+  if(MOTE_NATIVE)
+    list(APPEND _mote_probe_flags -march=native)
+  endif()
+  try_run(_mote_simd_ran _mote_simd_built ${CMAKE_CURRENT_BINARY_DIR}/simd_probe
+          ${PROJECT_SOURCE_DIR}/cmake/simd_probe.cpp
+          COMPILE_DEFINITIONS ${_mote_probe_flags}
+          COMPILE_OUTPUT_VARIABLE _mote_simd_log)
+  if(NOT _mote_simd_built OR NOT "${_mote_simd_ran}" STREQUAL "0")
+    if(_mote_simd_built)
+      set(_mote_why "it compiles but its masked operations give wrong lanes (cmake/simd_probe.cpp exited ${_mote_simd_ran})")
+    else()
+      set(_mote_why "cmake/simd_probe.cpp does not compile")
+    endif()
+    message(WARNING "MOTE_ENABLE_SIMD: std::experimental::simd is not usable with ${CMAKE_CXX_COMPILER_ID} "
+                    "${CMAKE_CXX_COMPILER_VERSION} and these flags: ${_mote_why}. The pair loops are built scalar.")
+    set(MOTE_HAVE_SIMD OFF)
+  else()
+    message(STATUS "MOTE_ENABLE_SIMD: std::experimental::simd passes cmake/simd_probe.cpp")
+  endif()
+endif()
 set(MOTE_HAVE_DEVICE OFF)
 if(MOTE_ENABLE_CUDA OR MOTE_ENABLE_HIP OR MOTE_DEVICE_EMULATION)
   set(MOTE_HAVE_DEVICE ON)
