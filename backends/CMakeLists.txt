@@ -15,8 +15,7 @@ if(MOTE_HAVE_SIMD)
   endif()
   try_run(_mote_simd_ran _mote_simd_built ${CMAKE_CURRENT_BINARY_DIR}/simd_probe
           ${PROJECT_SOURCE_DIR}/cmake/simd_probe.cpp
-          COMPILE_DEFINITIONS ${_mote_probe_flags}
-          COMPILE_OUTPUT_VARIABLE _mote_simd_log)
+          COMPILE_DEFINITIONS ${_mote_probe_flags})
   if(NOT _mote_simd_built OR NOT "${_mote_simd_ran}" STREQUAL "0")
     if(_mote_simd_built)
       set(_mote_why "it compiles but its masked operations give wrong lanes (cmake/simd_probe.cpp exited ${_mote_simd_ran})")

@@ -36,6 +36,9 @@ constexpr double by_precision(double dbl, double flt) { return single_precision 
 #define MOTE_DOUBLE_PRECISION_ONLY(reason) \
   if (::mote::test::single_precision) GTEST_SKIP() << "float build: " << reason
 
+// The reason of the linear sound and dusty waves that skip in float.
+inline constexpr const char* unresolved_wave = "the linear wave's amplitude, 1e-4, is not resolved by float positions and forces";
+
 // One execution space to run a test body on.
 struct SpaceSpec {
   Backend backend = Backend::Serial;

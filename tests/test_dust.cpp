@@ -52,7 +52,7 @@ DustyBoxResult dustybox_run(const ExecutionSpace& ex, const std::vector<std::str
 // Errors of v, rho_g, rho_d relative to the amplitude. Measured (TVA, s variable): K = 100:
 // 0.0059 / 0.0059 / 0.0051; K = 1000: 0.0071 / 0.0067 / 0.0065. Bound: 0.012 for each.
 TEST_P(DustTest, DustyWaveTerminalVelocity) {
-  MOTE_DOUBLE_PRECISION_ONLY("the dusty wave's amplitude, 1e-4, is not resolved by float positions and forces");
+  MOTE_DOUBLE_PRECISION_ONLY(test::unresolved_wave);
   for (const char* var : {"sqrt_rho_eps", "eps"})
     for (int K : {100, 1000}) {
       auto run = app::run_in_memory(problems::dustywave_spec(),
@@ -68,7 +68,7 @@ TEST_P(DustTest, DustyWaveTerminalVelocity) {
 // Heavy fluid (eps advected, Delta v = 0) at K = 1000: the coupled wave at c_s/sqrt(2) without its
 // (small) damping. Measured 0.0083 / 0.0079 / 0.0142.
 TEST_P(DustTest, DustyWaveHeavyFluid) {
-  MOTE_DOUBLE_PRECISION_ONLY("the dusty wave's amplitude, 1e-4, is not resolved by float positions and forces");
+  MOTE_DOUBLE_PRECISION_ONLY(test::unresolved_wave);
   auto run = app::run_in_memory(problems::dustywave_spec(), {"dust.K=1000", "dust.method=heavy"}, ex);
   const problems::DustyWaveNorms e = problems::dustywave_errors(*run.solver, run.scene);
   std::printf("dustywave heavy K=1000: v %.4f rho_g %.4f rho_d %.4f\n", e.v_gas, e.rho_gas, e.rho_dust);
@@ -119,7 +119,7 @@ TEST_P(DustTest, TerminalVelocityValidityIsTracked) {
 // Two-fluid dusty wave at weak drag (K = 0.01): the gas velocity converges at second order from
 // 32 to 256 particles per wavelength per phase (measured L2/A 0.099, 0.025, 0.0063, 0.0016).
 TEST_P(DustTest, DustyWaveTwoFluidConvergesAtWeakDrag) {
-  MOTE_DOUBLE_PRECISION_ONLY("the dusty wave's amplitude, 1e-4, is not resolved by float positions and forces");
+  MOTE_DOUBLE_PRECISION_ONLY(test::unresolved_wave);
   std::vector<double> nx = {32, 64, 128, 256}, err;
   for (double n : nx) {
     auto run = app::run_in_memory(problems::dustywave_spec(),
@@ -149,7 +149,7 @@ TEST_P(DustTest, DustyWaveTwoFluidConvergesAtWeakDrag) {
 // 84 % at 128) and converges by 512 (99 %); the one-fluid methods (full and terminal-velocity)
 // are accurate already at 32.
 TEST_P(DustTest, ResolutionStudyTwoFluidOverdampsOneFluidDoesNot) {
-  MOTE_DOUBLE_PRECISION_ONLY("the dusty wave's amplitude, 1e-4, is not resolved by float positions and forces");
+  MOTE_DOUBLE_PRECISION_ONLY(test::unresolved_wave);
   auto ke_ratio = [&](const char* method, int nx) {
     auto run = app::run_in_memory(problems::dustywave_spec(),
                                   {std::string("dust.method=") + method, "dust.K=100", "setup.nx=" + std::to_string(nx)}, ex);
@@ -291,7 +291,7 @@ TEST_P(DustTest, DustyBoxTwoFluidImplicit) {
 // scheme (kinetic energy at t = 1 measured 0.79 of exact, explicit 0.64: both still over-damped,
 // as the implicit update lifts the time-step limit, not the resolution limit h < c_s t_s).
 TEST_P(DustTest, DustyWaveTwoFluidImplicit) {
-  MOTE_DOUBLE_PRECISION_ONLY("the dusty wave's amplitude, 1e-4, is not resolved by float positions and forces");
+  MOTE_DOUBLE_PRECISION_ONLY(test::unresolved_wave);
   auto run = [&](const char* integ) {
     auto r = app::run_in_memory(problems::dustywave_spec(),
                                 {"dust.method=two_fluid", "dust.K=1000", "setup.nx=256", std::string("dust.drag_integration=") + integ}, ex);
@@ -310,7 +310,7 @@ TEST_P(DustTest, DustyWaveTwoFluidImplicit) {
 // Full one fluid on the dusty wave, K = 0.01 ... 1000 at 100 particles per wavelength: gas and
 // dust velocities (v -/+ Delta v) and densities within 1.5 % of the amplitude (measured <= 1.1 %).
 TEST_P(DustTest, DustyWaveOneFluid) {
-  MOTE_DOUBLE_PRECISION_ONLY("the dusty wave's amplitude, 1e-4, is not resolved by float positions and forces");
+  MOTE_DOUBLE_PRECISION_ONLY(test::unresolved_wave);
   for (double K : {0.01, 1.0, 100.0, 1000.0}) {
     auto run = app::run_in_memory(problems::dustywave_spec(), {"dust.method=one_fluid", "dust.K=" + std::to_string(K)}, ex);
     const problems::DustyWaveNorms e = problems::dustywave_errors(*run.solver, run.scene);

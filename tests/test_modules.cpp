@@ -110,7 +110,7 @@ TEST(Eos, IsothermalAndLocallyIsothermal) {  // float bounds: Real rounding, mea
 
 // Isothermal sound wave (c_s = 1): converges like the adiabatic one.
 TEST_P(ModulesTest, IsothermalSoundWave) {
-  MOTE_DOUBLE_PRECISION_ONLY("the sound wave's amplitude, 1e-4, is not resolved by float positions and forces");
+  MOTE_DOUBLE_PRECISION_ONLY(test::unresolved_wave);
   std::vector<double> err;
   for (int nx : {32, 128}) {
     auto run = app::run_in_memory(problems::soundwave_spec(),
@@ -124,7 +124,7 @@ TEST_P(ModulesTest, IsothermalSoundWave) {
 // The wave in 2D and 3D slabs on cubic lattices at 32 per wavelength (1D gives 0.047 there;
 // measured 2D 0.114, 3D 0.068).
 TEST_P(ModulesTest, SoundWaveIn2DAnd3D) {
-  MOTE_DOUBLE_PRECISION_ONLY("the sound wave's amplitude, 1e-4, is not resolved by float positions and forces");
+  MOTE_DOUBLE_PRECISION_ONLY(test::unresolved_wave);
   for (int dim : {2, 3}) {
     auto run = app::run_in_memory(problems::soundwave_spec(),
                                   {"setup.dim=" + std::to_string(dim), "setup.nx=32"}, ex);

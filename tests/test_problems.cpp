@@ -45,7 +45,7 @@ TEST_P(SodTest, L1ErrorsBoundedAndConverging) {
 // Linear sound wave, 1D, amplitude 1e-4, no dissipation, one period: second-order convergence
 // of the L2 velocity error from 32 to 256 particles per wavelength.
 TEST_P(SoundWaveTest, SecondOrderConvergence) {
-  MOTE_DOUBLE_PRECISION_ONLY("the sound wave's amplitude, 1e-4, is not resolved by float positions and forces");
+  MOTE_DOUBLE_PRECISION_ONLY(test::unresolved_wave);
   std::vector<double> nx = {32, 64, 128, 256};
   std::vector<double> err;
   for (double n : nx) {

@@ -14,8 +14,8 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <type_traits>
 
+#include "harness.hpp"
 #include "mote/study/study.hpp"
 
 namespace mote {
@@ -168,7 +168,7 @@ TEST_P(ShippedStudy, AutoLiesOnTheParetoFront) {
   std::vector<Result> rs = study::run_rounds(st, cs, ex, {}, 3, 3);
   for (const Result& r : rs)
     ASSERT_EQ(r.note.find("not reproducible"), std::string::npos) << r.config.label() << ": " << r.note;
-  if (std::is_same_v<Real, float> && st.name.rfind("dustywave", 0) == 0)
+  if (test::single_precision && st.name.rfind("dustywave", 0) == 0)
     GTEST_SKIP() << "float build: reruns reproduce (checked); the dusty waves' errors, on which the front is "
                     "drawn, are not resolved in float (amplitude 1e-4)";
   study::mark_pareto(rs, true);
