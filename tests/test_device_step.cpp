@@ -271,6 +271,40 @@ TEST(DeviceStep, NonFiniteValueStopsTheRunWithItsName) {
   }
 }
 
+// The full one fluid's eps outside [0, 1] stops a device step as it stops the CPU's (the device
+// check: two reductions, the fields back only then), with the same message: the particle of the
+// smallest id, its eps, where and when.
+TEST(DeviceStep, OneFluidEpsOutsideZeroOneStopsTheStepAsOnTheCpu) {
+  MOTE_REQUIRE_DEVICE();
+  const app::AppSpec spec = problems::dustybox_spec();
+  const config::Scene scene = config::Scene::load(app::make_schema(spec), "", {"dust.method=one_fluid", "setup.nx=32"});
+  auto ref = make_solver(spec.configure(scene), ExecutionSpace::serial());
+  spec.setup(*ref, scene);
+  ref->initialise();
+  ref->step();
+  const io::Snapshot snap = app::make_snapshot(*ref, "");
+  auto stop_message = [&](const ExecutionSpace& ex) -> std::string {
+    auto s = make_solver(spec.configure(scene), ex);
+    app::restore_snapshot(*s, snap, "(in memory)");
+    ParticleSet& ps = s->particles();
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (ps.id[i] == 20) ps.data(s->fields().dustevol)[i] = Real(-0.1);
+      if (ps.id[i] == 7) ps.data(s->fields().dustevol)[i] = Real(1.25);
+    }
+    try {
+      s->step();
+    } catch (const NonFiniteError& e) {
+      return e.what();
+    }
+    return "no NonFiniteError";
+  };
+  const std::string cpu = stop_message(ExecutionSpace::serial());
+  const std::string gpu = stop_message(ExecutionSpace::create(Backend::Cuda, 1));
+  std::printf("cpu: %s\ndevice: %s\n", cpu.c_str(), gpu.c_str());
+  EXPECT_NE(cpu.find("dust fraction eps = 1.25 outside [0, 1] at particle 7 (x = "), std::string::npos) << cpu;
+  EXPECT_EQ(gpu, cpu);
+}
+
 // The scene (its dust method resolved as the apps resolve it), a serial solver after one step of
 // it and the restart file written then, for the restart tests below.
 struct RestartFile {

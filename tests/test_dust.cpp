@@ -6,7 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "harness.hpp"
 #include "mote/exact/dustybox.hpp"
@@ -194,8 +198,9 @@ TEST_P(DustTest, DustyBoxTwoFluid) {
       const double dv = problems::dustybox_delta_v(*s), dvx = exact::dustybox_delta_v(box, s->time());
       worst = std::max(worst, std::fabs(dv - dvx));
       // K = 0.01 (t_s = 50, 4456 steps at the Courant limit): the pressureless dust lattice,
-      // drifting through the gas, clumps from its round-off, as the drag per unit dust mass,
-      // K Delta v / rho_d, weaker where the dust is denser, would make it. The dust density's
+      // drifting through the gas, clumps from its round-off, as the drifting box's instability
+      // makes it (the drag per unit dust mass, K Delta v / rho_d, is weaker where the dust is
+      // denser: DustyBoxModeGrowsAsLinearTheory, fastest at the shortest wavelengths). The dust density's
       // spread grows some 35-fold per 15 time units (double: 5.3e-7, 1.9e-5, 5.4e-4 at t = 15,
       // 30, 45), so double is still accurate at t_s (1.3e-3 of Delta v0) but 2.9e-2 off at
       // 2 t_s; float starts larger (2.5e-4 at t = 15), clumps by t ~ 40 and is 3.3e-2 off at
@@ -283,6 +288,81 @@ TEST_P(DustTest, DustyBoxTwoFluidImplicit) {
     if (K > 1) {
       EXPECT_LT(s->nsteps(), 120);
     }
+  }
+}
+
+// The drifting dusty box is unstable (exact::dustybox_mode): at constant K the dust's drag per
+// unit mass falls where the dust is denser, so a dust-density mode grows, faster at shorter
+// wavelengths. Seeded at k = 8 pi (setup.mode = 4, amplitude 1e-4; K = 0.01, t_s = 50, Dv0 = cs),
+// it grows 2.73 times by t = 5 and 14.6 by t = 10 in the linear theory.
+// Two fluid, 128 and 256 particles per unit length per phase, t = 5: the growth within 2 % and 1 %
+// of the linear theory (measured 1.13 %, 0.62 %; by t = 10 2.0 % and 1.0 %, mote-dustybox), and
+// the complex amplitude (growth and phase) within 2 % (measured 1.1 %, 0.85 %; its phase error
+// has a floor from the box's drift, whose drag rate the lattice sum sets 7e-4 off at any
+// resolution: by t = 10 the complex error is 2.7 % and 3.2 %).
+// Full one fluid: the dust is carried by the mixture's particles, its drift relative to them by
+// the eps equation's SPH divergence, whose dispersion error at this drift is large: the complex
+// amplitude at t = 0.5 is off by 0.50, 0.14, 0.035 at 64, 128, 256 particles per unit length
+// (second order, in proportion to Dv0), bounded at 0.05 at 256 and order 1.8 between.
+TEST_P(DustTest, DustyBoxModeGrowsAsLinearTheory) {
+  MOTE_DOUBLE_PRECISION_ONLY(test::unresolved_wave);
+  const std::vector<std::string> base = {"dust.K=0.01", "setup.mode=4"};
+  auto run = [&](const std::string& method, int nx, std::initializer_list<double> times) {
+    std::vector<std::string> o = base;
+    o.push_back("dust.method=" + method);
+    o.push_back("setup.nx=" + std::to_string(nx));
+    const auto spec = problems::dustybox_spec();
+    const auto sc = config::Scene::load(app::make_schema(spec), "", o);
+    auto s = make_solver(spec.configure(sc), ex);
+    spec.setup(*s, sc);
+    s->initialise();
+    const double a0 = std::abs(problems::dustybox_mode_exact(sc, 0.0).rho_d);
+    std::vector<std::pair<double, double>> out;  // (growth error, complex error) at each time
+    for (double t : times) {
+      while (s->time() < t - 1e-12) s->step(t - s->time());
+      const exact::DustyBoxMode got = problems::dustybox_mode_amplitudes(*s, 4);
+      const exact::DustyBoxMode lin = problems::dustybox_mode_exact(sc, t);
+      const double growth = std::abs(got.rho_d) / a0, growth_lin = std::abs(lin.rho_d) / a0;
+      out.emplace_back(std::fabs(growth / growth_lin - 1), std::abs(got.rho_d - lin.rho_d) / std::abs(lin.rho_d));
+      std::printf("dustybox mode 4, %s nx=%d, t=%g: grew %.4f (linear %.4f), complex error %.4f, rho_g error %.2e\n",
+                  method.c_str(), nx, t, growth, growth_lin, out.back().second,
+                  std::abs(got.rho_g - lin.rho_g) / std::abs(lin.rho_d));
+    }
+    return out;
+  };
+  const auto two128 = run("two_fluid", 128, {5.0}), two256 = run("two_fluid", 256, {5.0});
+  EXPECT_LT(two128[0].first, 0.02);
+  EXPECT_LT(two256[0].first, 0.01);
+  EXPECT_LT(two128[0].second, 0.02);
+  EXPECT_LT(two256[0].second, 0.02);
+  double e[3];
+  for (int i = 0; i < 3; ++i) e[i] = run("one_fluid", 64 << i, {0.5})[0].second;
+  EXPECT_LT(e[2], 0.05);
+  EXPECT_GT(std::log2(e[0] / e[1]), 1.8);
+  EXPECT_GT(std::log2(e[1] / e[2]), 1.8);
+}
+
+// The full one fluid stops where eps leaves [0, 1] (its t_s = eps (1 - eps) rho / K would change
+// sign and Delta v run away), naming the particle of the smallest id there, its eps and the
+// method to use, before anything else is computed from it.
+TEST_P(DustTest, OneFluidStopsWhereEpsLeavesZeroOne) {
+  const auto spec = problems::dustybox_spec();
+  const auto sc = config::Scene::load(app::make_schema(spec), "", {"dust.method=one_fluid", "setup.nx=32"});
+  auto s = make_solver(spec.configure(sc), ex);
+  spec.setup(*s, sc);
+  ParticleSet& ps = s->particles();
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.id[i] == 20) ps.data(s->fields().eps)[i] = Real(-0.1);
+    if (ps.id[i] == 7) ps.data(s->fields().eps)[i] = Real(1.25);
+  }
+  try {
+    s->initialise();
+    FAIL() << "no NonFiniteError";
+  } catch (const NonFiniteError& e) {
+    const std::string m = e.what();
+    std::printf("%s\n", m.c_str());
+    EXPECT_NE(m.find("dust fraction eps = 1.25 outside [0, 1] at particle 7 (x = "), std::string::npos) << m;
+    EXPECT_NE(m.find("use dust.method = two_fluid"), std::string::npos) << m;
   }
 }
 
@@ -510,6 +590,50 @@ MOTE_INSTANTIATE_EVERY_SPACE(DustTest);
 
 // Drag laws (PHYSICS.md section 5): the linear limits, Epstein = Stokes at s = 9 lambda/4, the
 // Kwok factor, and C_D continuous across the Reynolds-number branches.
+// The drifting dusty box at weak drag (K = 0.01, t_s = 50, Dv0 = cs) with the full one fluid at
+// 256 particles: the box's instability (DustyBoxModeGrowsAsLinearTheory) grows from the
+// numerical noise at the shortest resolved wavelengths, goes nonlinear and drives eps past 1 at
+// t = 7.6 (measured 7.583 serial, 7.605 with OpenMP; the time step collapsed to 0 there before
+// the check). The run stops there with the check's message. Float's noise is larger and the
+// gas empties sooner (measured t = 4.98).
+TEST(DustyBoxInstability, OneFluidStopsWhereTheClumpsEmptyTheGas) {
+  const auto spec = problems::dustybox_spec();
+  const auto sc = config::Scene::load(app::make_schema(spec), "",
+                                      {"dust.method=one_fluid", "setup.nx=256", "dust.K=0.01", "run.tmax=10"});
+  auto s = make_solver(spec.configure(sc), ExecutionSpace::serial());
+  spec.setup(*s, sc);
+  s->initialise();
+  try {
+    while (s->time() < 10) s->step(10 - s->time());
+    FAIL() << "no NonFiniteError by t = 10";
+  } catch (const NonFiniteError& e) {
+    const std::string m = e.what();
+    std::printf("one fluid, t = %.4f: %s\n", s->time(), m.c_str());
+    EXPECT_NE(m.find("outside [0, 1]"), std::string::npos) << m;
+    EXPECT_GT(s->time(), test::by_precision(6.5, 3.5));
+    EXPECT_LT(s->time(), 9.5);
+  }
+}
+
+// The seeded mode's keys: its linear theory is isothermal, and the mode must be resolved.
+TEST(DustyBoxInstability, SeededModeKeysAreChecked) {
+  const auto spec = problems::dustybox_spec();
+  auto message = [&](const std::vector<std::string>& o) -> std::string {
+    try {
+      spec.configure(config::Scene::load(app::make_schema(spec), "", o));
+    } catch (const config::ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(message({"setup.mode=2", "hydro.eos=adiabatic"}).find("key 'setup.mode' needs hydro.eos = isothermal"),
+            std::string::npos);
+  EXPECT_NE(message({"setup.mode=16", "setup.nx=32"}).find("key 'setup.mode' must be below setup.nx / 2 (16)"),
+            std::string::npos);
+  EXPECT_EQ(message({"setup.mode=15", "setup.nx=32"}), "");
+  EXPECT_EQ(message({"hydro.eos=adiabatic"}), "");  // no mode: any gas
+}
+
 TEST(DragLaws, StoppingTimes) {
   DustParams p;  // float bounds: t_s in float, measured within 1.7e-8 of ~0.2
   const Real rho = 2, eps = 0.25, cs = 0.5;

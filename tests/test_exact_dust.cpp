@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <functional>
 #include <stdexcept>
 #include <vector>
@@ -155,6 +156,124 @@ TEST(DustyBox, ConservesMomentumAndLimits) {
   bad.rho_d = 0.0;
   EXPECT_THROW(mote::exact::dustybox_delta_v(bad, 1.0), std::domain_error);
   EXPECT_THROW(mote::exact::dustybox_delta_v(b, -1.0), std::domain_error);
+}
+
+// ------------------------------------------------------------------------ DUSTYBOX, ONE MODE ----
+
+DustyBox unstable_box() {  // constant K = 0.01, rho_g = rho_d = 1, Dv0 = 1: t_s = 50
+  DustyBox b;
+  b.K0 = 0.01;
+  b.v_g0 = 0.0;
+  b.v_d0 = 1.0;
+  return b;
+}
+
+double rel(cplx got, cplx want, double scale) { return std::abs(got - want) / scale; }
+
+// The seeded dust-density mode of the constant-K box (k = 8 pi, cs = 1) against an independent
+// integration of the same linearised equations (/usr/bin/python3, scipy.integrate.solve_ivp, DOP853,
+// rtol 1e-12, atol 1e-22, written from the equations in dustybox.hpp): it grows 2.733 times by
+// t = 5 and 14.60 times by t = 10; every amplitude agrees to 1e-9 of |rho_d| (measured at most
+// 8.1e-11, rho_d at t = 10).
+TEST(DustyBox, ModeMatchesAnIndependentIntegration) {
+  mote::exact::DustyBoxMode at0{};
+  at0.rho_d = 0.5e-4;
+  const double k = 8 * pi;
+  struct Ref {
+    double t;
+    cplx rho_g, v_g, rho_d, v_d;
+  };
+  const Ref refs[] = {
+      {5.0, {6.369225691960e-09, -1.812602252506e-09}, {5.877164117128e-09, -2.102639050299e-09},
+       {3.650136797419e-05, 1.316854035140e-04}, {-1.402579597213e-06, 2.368849066138e-06}},
+      {10.0, {-5.617602851140e-10, 2.036042282862e-08}, {-1.266995532831e-09, 1.759185376372e-08},
+       {-3.766268730579e-04, 6.256333680990e-04}, {-1.276127066530e-05, 3.184802323259e-06}}};
+  for (const Ref& r : refs) {
+    const auto m = mote::exact::dustybox_mode(unstable_box(), 1.0, k, at0, r.t);
+    const double scale = std::abs(r.rho_d);
+    EXPECT_LT(rel(m.rho_g, r.rho_g, scale), 1e-9) << "t=" << r.t;
+    EXPECT_LT(rel(m.v_g, r.v_g, scale), 1e-9) << "t=" << r.t;
+    EXPECT_LT(rel(m.rho_d, r.rho_d, scale), 1e-9) << "t=" << r.t;
+    EXPECT_LT(rel(m.v_d, r.v_d, scale), 1e-9) << "t=" << r.t;
+  }
+  EXPECT_NEAR(std::abs(mote::exact::dustybox_mode(unstable_box(), 1.0, k, at0, 10.0).rho_d) / 0.5e-4, 14.605, 1e-3);
+}
+
+// Without drift (v_g0 = v_d0) nothing drives the dust: its mode is carried at v0, exp(-i k v0 t),
+// and the gas stays unperturbed, for every law (to round-off: no rate is left in the barycentre's
+// frame). Without drag (K = 0) a gas mode with no velocity
+// is a standing sound wave, rho_g(t) = rho_g(0) cos(k cs t) exp(-i k v_g t), beside drifting dust.
+TEST(DustyBox, ModeWithoutDriftOrDragHasClosedForms) {
+  const double k = 6 * pi, v0 = 0.3, t = 2.7;
+  for (DragLaw law : {DragLaw::ConstantK, DragLaw::ConstantStoppingTime, DragLaw::PowerLaw, DragLaw::EpsteinKwok}) {
+    DustyBox b;
+    b.law = law;
+    b.K0 = 3.0;
+    b.t_s = 0.2;
+    b.exponent = 1.0;
+    b.rho_d = 0.4;
+    b.v_g0 = b.v_d0 = v0;
+    mote::exact::DustyBoxMode at0{};
+    at0.rho_d = 1.0;
+    const auto m = mote::exact::dustybox_mode(b, 0.8, k, at0, t);
+    EXPECT_LT(rel(m.rho_d, std::polar(1.0, -k * v0 * t), 1.0), 1e-12) << static_cast<int>(law);
+    EXPECT_LT(std::abs(m.rho_g) + std::abs(m.v_g) + std::abs(m.v_d), 1e-12) << static_cast<int>(law);
+  }
+  DustyBox b = unstable_box();
+  b.K0 = 0.0;
+  mote::exact::DustyBoxMode at0{};
+  at0.rho_g = 1.0;
+  at0.rho_d = 0.5;
+  const double cs = 0.7;
+  const auto m = mote::exact::dustybox_mode(b, cs, k, at0, t);
+  EXPECT_LT(rel(m.rho_g, std::cos(k * cs * t) * std::polar(1.0, -k * b.v_g0 * t), 1.0), 1e-8);  // measured 2.5e-9 (36 radians)
+  EXPECT_LT(rel(m.rho_d, 0.5 * std::polar(1.0, -k * b.v_d0 * t), 1.0), 1e-9);  // measured 3.2e-11
+  EXPECT_LT(std::abs(m.v_d), 1e-12);
+}
+
+// A uniform velocity U added to both phases only moves the mode: exp(-i k U t) (measured 1e-15).
+TEST(DustyBox, ModeIsGalileanInvariant) {
+  const double k = 8 * pi, U = -0.45, t = 4.0;
+  mote::exact::DustyBoxMode at0{};
+  at0.rho_d = 1.0;
+  at0.v_g = 0.2;
+  const auto m0 = mote::exact::dustybox_mode(unstable_box(), 1.0, k, at0, t);
+  DustyBox moved = unstable_box();
+  moved.v_g0 += U;
+  moved.v_d0 += U;
+  const auto m1 = mote::exact::dustybox_mode(moved, 1.0, k, at0, t);
+  const cplx shift = std::polar(1.0, -k * U * t);
+  const double scale = std::abs(m0.rho_d);
+  EXPECT_LT(rel(m1.rho_g, m0.rho_g * shift, scale), 1e-12);
+  EXPECT_LT(rel(m1.v_g, m0.v_g * shift, scale), 1e-12);
+  EXPECT_LT(rel(m1.rho_d, m0.rho_d * shift, scale), 1e-12);
+  EXPECT_LT(rel(m1.v_d, m0.v_d * shift, scale), 1e-12);
+}
+
+// The drifting box is unstable where the dust's drag per unit mass falls with the dust density
+// (constant K, constant t_s: the mode grows, more at larger k) and not with Epstein drag, whose
+// K is proportional to rho_g rho_d (the mode then decays by drag). t_s = 50 and Dv0 = 1 in each.
+TEST(DustyBox, ModeGrowsWhereDragPerDustMassFallsWithDustDensity) {
+  mote::exact::DustyBoxMode at0{};
+  at0.rho_d = 1.0;
+  auto growth = [&](const DustyBox& b, double k) { return std::abs(mote::exact::dustybox_mode(b, 1.0, k, at0, 10.0).rho_d); };
+  DustyBox ts = unstable_box();
+  ts.law = DragLaw::ConstantStoppingTime;
+  ts.t_s = 50.0;
+  DustyBox ep = unstable_box();
+  ep.law = DragLaw::EpsteinKwok;
+  ep.K0 = 0.01 / std::sqrt(1.0 + 9.0 * pi / 128.0);  // K = 0.01 at |Dv0| = cs = 1
+  const double gk4 = growth(unstable_box(), 8 * pi), gk16 = growth(unstable_box(), 32 * pi);
+  const double gt4 = growth(ts, 8 * pi), ge4 = growth(ep, 8 * pi), ge16 = growth(ep, 32 * pi);
+  std::printf("dust-density mode growth by t = 10: constant K %.3f (k = 8 pi), %.3f (32 pi); constant t_s %.3f; "
+              "Epstein %.3f, %.3f\n", gk4, gk16, gt4, ge4, ge16);
+  EXPECT_GT(gk4, 10.0);
+  EXPECT_GT(gk16, 10.0 * gk4);
+  EXPECT_GT(gt4, 5.0);
+  EXPECT_LT(ge4, 1.0);
+  EXPECT_LT(ge16, 1.0);
+  EXPECT_THROW(mote::exact::dustybox_mode(unstable_box(), 0.0, 1.0, at0, 1.0), std::domain_error);
+  EXPECT_THROW(mote::exact::dustybox_mode(unstable_box(), 1.0, 1.0, at0, -1.0), std::domain_error);
 }
 
 // --------------------------------------------------------------------------------- DUSTYWAVE ----

@@ -585,6 +585,16 @@ class DeviceSolver final : public Solver {
     to_host();
   }
 
+  // The host's check_dust_fraction: two device reductions a step; the fields come back only
+  // where eps has left [0, 1], to name the first such particle.
+  void check_dust_fraction() {
+    ScopedTimer t(ex_.profiler(), "dust::check");
+    const double lo = device::reduce_min(dp(F().eps), n()), hi = device::reduce_max(dp(F().eps), n());
+    if (!(lo < 0 || hi > 1)) return;
+    to_host_fields();
+    throw_dust_fraction_outside(host_->particles(), F(), D, time_, nsteps_);
+  }
+
   void eos() {
     const HydroParams& p = cfg_.hydro;
     EosFunctor fn{p.eos, p.gamma, p.cs0, p.q_cs, p.r0, D,
@@ -614,6 +624,7 @@ class DeviceSolver final : public Solver {
     if (cfg_.dust.one_fluid()) {
       const bool sq = cfg_.dust.diffuses() && cfg_.dust.sqrt_rho_eps;
       launch("dust::state", loops::DustFraction{dp(F().dustpred), dp(F().rho), dp(F().eps), sq});
+      if (cfg_.dust.full_one_fluid()) check_dust_fraction();
     }
     eos();
     if (cfg_.mhd.enabled) {

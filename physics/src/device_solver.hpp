@@ -58,6 +58,30 @@ std::vector<LocalIndex> accretion_order(std::size_t n, Inside inside, const Real
   throw std::runtime_error(os.str());
 }
 
+// The full one fluid's dust fraction must stay within [0, 1]: outside it the stopping time
+// eps (1 - eps) rho / K changes sign (and 1 - eps, the gas fraction, divides the Delta v rate), so
+// Delta v runs away within a few steps and the time step collapses. eps leaves it where the dust
+// goes nonlinear, in clumps that empty the gas or in streams that cross, which one velocity per
+// particle cannot follow. Both solvers stop at the first evaluation that sees it, naming the
+// particle of the smallest id there (so every backend names the same one), its eps and position.
+[[noreturn]] inline void throw_dust_fraction_outside(const ParticleSet& ps, const HydroFields& f, int dim, double time,
+                                                     long long step) {
+  const Real* eps = ps.data(f.eps);
+  std::size_t k = ps.size();
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if ((eps[i] < 0 || eps[i] > 1) && (k == ps.size() || ps.id[i] < ps.id[k])) k = i;
+  if (k == ps.size()) throw std::logic_error("throw_dust_fraction_outside: every eps is within [0, 1]");
+  std::ostringstream os;
+  os.precision(6);
+  os << "dust fraction eps = " << eps[k] << " outside [0, 1] at particle " << ps.id[k] << " (x =";
+  for (int d = 0; d < dim; ++d) os << (d ? ", " : " ") << ps.data(f.x, d)[k];
+  os << ") in step " << step + 1 << " from t = " << time
+     << ": the full one fluid carries the dust on the mixture's particles, one velocity each, which cannot follow "
+        "the dust where it goes nonlinear (clumps that empty the gas, streams that cross); "
+        "use dust.method = two_fluid";
+  throw NonFiniteError(os.str());
+}
+
 // The device step of any scene the host solver runs; throws std::runtime_error where no device is
 // usable.
 std::unique_ptr<Solver> make_device_solver(const SolverConfig& config, const ExecutionSpace& ex);

@@ -787,6 +787,15 @@ class HydroSolver final : public Solver {
     const bool sq = dust_.diffuses() && dust_.sqrt_rho_eps;
     parallel_for(ex_, "dust::state", ps_.size(), loops::DustFraction{ev, rho, eps, sq});
   }
+  // Stops the run where the full one fluid's eps has left [0, 1] (throw_dust_fraction_outside).
+  void check_dust_fraction() const {
+    const std::size_t n = ps_.size();
+    const Real* eps = ps_.data(f_.eps);
+    const int outside = parallel_reduce<Max<int>>(ex_, "dust::check", n, [=](std::size_t i, int& s) {
+      if (eps[i] < 0 || eps[i] > 1) s = 1;
+    });
+    if (outside > 0) throw_dust_fraction_outside(ps_, f_, D, time_, nsteps_);
+  }
   // Stopping time from the drag law (needs the gas sound speed).
   void dust_stopping_time() {
     if (!dust_.one_fluid()) return;
@@ -1170,6 +1179,7 @@ class HydroSolver final : public Solver {
     // sum gives it at no cost.
     if (f_.alpha.valid()) velocity_derivs();
     dust_fraction();
+    if (dust_.full_one_fluid()) check_dust_fraction();
     eos();  // sound speed is needed by the switch
     if (mhd_.enabled) fast_speed();
     dust_stopping_time();

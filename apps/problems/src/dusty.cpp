@@ -3,6 +3,7 @@
 // DUSTYSHOCK (decoupled and strong-coupling limits) and DUSTYSETTLE (terminal settling velocity).
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <iostream>
 
 #include "mote/exact/exact.hpp"
@@ -12,6 +13,7 @@
 namespace mote::problems {
 
 using config::above;
+using config::at_most;
 
 namespace {
 constexpr double two_pi = 6.283185307179586;
@@ -295,6 +297,9 @@ app::AppSpec dustybox_spec() {
     s.add_real("setup.rho_d", 1.0, "code density", "dust density", above(0.0));
     s.add_real("setup.vg0", 0.0, "code velocity", "initial gas velocity (x)");
     s.add_real("setup.vd0", 1.0, "code velocity", "initial dust velocity (x)");
+    s.add_int("setup.mode", 0, "", "seed Fourier mode m of the dust density along x (k = 2 pi m); 0: none", 0);
+    s.add_real("setup.amplitude", 1e-4, "", "relative dust-density amplitude of the seeded mode", above(0.0),
+               at_most(0.1));
   };
   spec.configure = [](const config::Scene& sc) {
     const int dim = static_cast<int>(sc.get_int("setup.dim"));
@@ -304,11 +309,30 @@ app::AppSpec dustybox_spec() {
     c.box_lo = {0.0, 0.0, 0.0};
     c.box_hi = {1.0, 1.0, 1.0};
     c.periodic = {true, true, true};
+    if (sc.get_int("setup.mode") > 0 && sc.get_string("hydro.eos") != "isothermal")
+      throw config::ConfigError(sc.source() + ": key 'setup.mode' needs hydro.eos = isothermal (its linear theory is isothermal)");
+    if (sc.get_int("setup.mode") > 0 && 2 * sc.get_int("setup.mode") >= sc.get_int("setup.nx"))
+      throw config::ConfigError(sc.source() + ": key 'setup.mode' must be below setup.nx / 2 (" +
+                                std::to_string(sc.get_int("setup.nx") / 2) + ")");
     return c;
   };
   spec.setup = [](Solver& s, const config::Scene& sc) {
     const int dim = s.dim();
     const double dx = 1.0 / sc.get_int("setup.nx"), vol = std::pow(dx, dim);
+    // the seeded mode: particles displaced along x by xi sin(k x0), which gives the density
+    // perturbation -k xi cos(k x) of the phase displaced (to first order in k xi)
+    const double k = two_pi * static_cast<double>(sc.get_int("setup.mode")), amp = sc.get_real("setup.amplitude");
+    auto displace = [&](std::size_t first, double k_xi) {
+      if (k == 0) return;
+      ParticleSet& ps = s.particles();
+      Real* x = ps.data(s.fields().x, 0);
+      for (std::size_t i = first; i < ps.size(); ++i) {
+        double xi = x[i] + k_xi / k * std::sin(k * x[i]);
+        if (xi >= 1.0) xi -= 1.0;
+        if (xi < 0.0) xi += 1.0;
+        x[i] = static_cast<Real>(xi);
+      }
+    };
     const double hfact = s.params().hfact;
     const double rg = sc.get_real("setup.rho_g"), rd = sc.get_real("setup.rho_d");
     const double vg0 = sc.get_real("setup.vg0"), vd0 = sc.get_real("setup.vd0");
@@ -317,21 +341,58 @@ app::AppSpec dustybox_spec() {
     if (s.dust().full_one_fluid()) {
       // one fluid: barycentric velocity, uniform eps, Delta v = v_d0 - v_g0
       app::add_particles(s, app::cubic_lattice(dim, s.box_lo(), s.box_hi(), dx), (rg + rd) * vol, hfact * dx);
+      // a seeded mode moves the mixture by -(A rho_d / rho) / k sin(k x0), so that rho carries the
+      // dust's perturbation A rho_d cos(k x), and sets eps = 1 - rho_g / rho at each particle's
+      // (Lagrangian) density rho / (1 + k xi cos(k x0)), and v = v_g0 + eps Dv0, so that the gas
+      // density and both phases' velocities are unperturbed
+      const double k_xi = k > 0 ? -amp * rd / (rg + rd) : 0.0;
       for (std::size_t i = 0; i < ps.size(); ++i) {
-        ps.data(f.v, 0)[i] = static_cast<Real>((rg * vg0 + rd * vd0) / (rg + rd));
-        ps.data(f.eps)[i] = static_cast<Real>(rd / (rg + rd));
+        const double x0 = ps.data(f.x, 0)[i];
+        const double eps = 1.0 - rg * (1.0 + k_xi * std::cos(k * x0)) / (rg + rd);
+        ps.data(f.v, 0)[i] = static_cast<Real>(vg0 + eps * (vd0 - vg0));
+        ps.data(f.eps)[i] = static_cast<Real>(eps);
         ps.data(f.deltav, 0)[i] = static_cast<Real>(vd0 - vg0);
       }
+      displace(0, k_xi);
       return;
     }
     app::add_particles(s, app::cubic_lattice(dim, s.box_lo(), s.box_hi(), dx), rg * vol, hfact * dx);
+    const std::size_t first_dust = ps.size();
     app::add_dust_lattice(s, s.box_lo(), s.box_hi(), dx, rd * vol, hfact * dx);
     for (std::size_t i = 0; i < ps.size(); ++i) ps.data(f.v, 0)[i] = static_cast<Real>(ps.itype[i] == 7 ? vd0 : vg0);
+    displace(first_dust, -amp);
   };
-  spec.analyse = [](Solver& s, const config::Scene& sc, const std::string&) {
+  spec.analyse = [](Solver& s, const config::Scene& sc, const std::string& out_dir) {
     const exact::DustyBox box = dustybox_exact(sc);
     std::cout << "dustybox: delta v = " << dustybox_delta_v(s) << " (exact " << exact::dustybox_delta_v(box, s.time())
               << ") at t = " << s.time() << "\n";
+    if (const long long m = sc.get_int("setup.mode"); m > 0) {
+      const exact::DustyBoxMode got = dustybox_mode_amplitudes(s, static_cast<int>(m));
+      const exact::DustyBoxMode lin = dustybox_mode_exact(sc, s.time());
+      const exact::DustyBoxMode at0 = dustybox_mode_exact(sc, 0.0);
+      const double scale = std::abs(lin.rho_d);
+      std::cout << "dustybox: mode " << m << ": |rho_d| grew " << std::abs(got.rho_d) / std::abs(at0.rho_d)
+                << " times (linear theory " << std::abs(lin.rho_d) / std::abs(at0.rho_d)
+                << "); complex amplitudes off the linear theory by rho_d " << std::abs(got.rho_d - lin.rho_d) / scale
+                << ", rho_g " << std::abs(got.rho_g - lin.rho_g) / scale << " of |rho_d|\n";
+      // the linear theory over the run, for scripts/plot_dustybox_mode.py (the particles' modes
+      // come from the snapshots)
+      if (!out_dir.empty()) {
+        std::vector<std::vector<double>> rows;
+        const int n = 100;
+        for (int i = 0; i <= n; ++i) {
+          const double t = s.time() * i / n;
+          const exact::DustyBoxMode l = dustybox_mode_exact(sc, t);
+          rows.push_back({t, std::abs(l.rho_d) / std::abs(at0.rho_d), l.rho_d.real(), l.rho_d.imag(), l.rho_g.real(),
+                          l.rho_g.imag()});
+        }
+        app::write_csv(out_dir + "/dustybox_mode.csv",
+                       {"dusty box, seeded mode " + std::to_string(m) + " (k = 2 pi m): linear theory (exact::dustybox_mode)",
+                        "particles at t = " + std::to_string(s.time()) + ": |rho_d| grew " +
+                            std::to_string(std::abs(got.rho_d) / std::abs(at0.rho_d))},
+                       {"t", "growth", "rho_d_re", "rho_d_im", "rho_g_re", "rho_g_im"}, rows);
+      }
+    }
     return 0;
   };
   return spec;
@@ -364,6 +425,55 @@ exact::DustyBox dustybox_exact(const config::Scene& sc) {
     throw config::ConfigError(sc.source() + ": key 'dust.drag' must be constant_K, constant_ts, power_law or epstein (with kwok) for the dusty box");
   }
   return b;
+}
+
+exact::DustyBoxMode dustybox_mode_exact(const config::Scene& sc, double t) {
+  const exact::DustyBox box = dustybox_exact(sc);
+  const double k = two_pi * static_cast<double>(sc.get_int("setup.mode"));
+  exact::DustyBoxMode at0{};
+  at0.rho_d = 0.5 * sc.get_real("setup.amplitude") * box.rho_d;  // A rho_d cos(k x) = A rho_d / 2 (e^ikx + e^-ikx)
+  return t > 0 ? exact::dustybox_mode(box, sc.get_real("hydro.cs"), k, at0, t) : at0;
+}
+
+exact::DustyBoxMode dustybox_mode_amplitudes(const Solver& s, int mode) {
+  const ParticleSet& ps = s.particles();
+  const HydroFields& f = s.fields();
+  const double k = two_pi * mode;
+  const bool one = s.dust().full_one_fluid();
+  double vol = 1;
+  for (int d = 0; d < s.dim(); ++d) vol *= s.box_hi()[d] - s.box_lo()[d];
+  // each phase's mass and momentum: totals and the mode's sums
+  double mass[2] = {0, 0}, mom[2] = {0, 0};
+  std::complex<double> rho_hat[2], p_hat[2];
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const double m = ps.data(f.m)[i], x = ps.data(f.x, 0)[i], v = ps.data(f.v, 0)[i];
+    const std::complex<double> e = std::polar(1.0, -k * x);
+    double mp[2], vp[2];
+    if (one) {
+      const double eps = ps.data(f.eps)[i], dv = ps.data(f.deltav, 0)[i];
+      mp[0] = m * (1 - eps), vp[0] = v - eps * dv;
+      mp[1] = m * eps, vp[1] = v + (1 - eps) * dv;
+    } else {
+      const int p = ps.itype[i] == 7 ? 1 : 0;
+      mp[p] = m, vp[p] = v, mp[1 - p] = 0, vp[1 - p] = 0;
+    }
+    for (int p = 0; p < 2; ++p) {
+      mass[p] += mp[p];
+      mom[p] += mp[p] * vp[p];
+      rho_hat[p] += mp[p] * e;
+      p_hat[p] += mp[p] * vp[p] * e;
+    }
+  }
+  exact::DustyBoxMode r;
+  std::complex<double> v_hat[2];
+  for (int p = 0; p < 2; ++p) {
+    rho_hat[p] /= vol;
+    p_hat[p] /= vol;
+    // p_hat = (rho v)_hat = rho0 v_hat + v0 rho_hat to first order
+    v_hat[p] = (p_hat[p] - (mom[p] / mass[p]) * rho_hat[p]) / (mass[p] / vol);
+  }
+  r.rho_g = rho_hat[0], r.v_g = v_hat[0], r.rho_d = rho_hat[1], r.v_d = v_hat[1];
+  return r;
 }
 
 double dustybox_delta_v(const Solver& solver) {

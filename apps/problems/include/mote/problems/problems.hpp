@@ -48,6 +48,14 @@ DustyWaveNorms dustywave_errors(const Solver& s, const config::Scene& sc, const 
 app::AppSpec dustybox_spec();
 double dustybox_delta_v(const Solver& s);
 exact::DustyBox dustybox_exact(const config::Scene& sc);
+// The seeded mode of the dusty box (setup.mode = m > 0, k = 2 pi m along x) from the particles:
+// each phase's density amplitude rho_hat = (1/V) sum_a m_a exp(-i k x_a) (the mode of the mass
+// itself, no kernel; one fluid: m_a (1 - eps_a) and m_a eps_a) and its velocity amplitude
+// (p_hat - v0 rho_hat) / rho0 from the momentum's, with v0, rho0 the phase's means.
+exact::DustyBoxMode dustybox_mode_amplitudes(const Solver& s, int mode);
+// The mode as the scene seeds it (rho_d amplitude A rho_d / 2 of exp(ikx), nothing else) at
+// t = 0, and by the linearised equations (exact::dustybox_mode) at t > 0.
+exact::DustyBoxMode dustybox_mode_exact(const config::Scene& sc, double t);
 
 // DUSTYSHOCK (1D isothermal, any dust method): volume-weighted L1 errors over |x| <= 0.5 against
 // the decoupled (K = 0) or strong-coupling (K > 0) reference.
