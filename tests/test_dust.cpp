@@ -198,7 +198,8 @@ TEST_P(DustTest, DustyBoxTwoFluid) {
       const double dv = problems::dustybox_delta_v(*s), dvx = exact::dustybox_delta_v(box, s->time());
       worst = std::max(worst, std::fabs(dv - dvx));
       // K = 0.01 (t_s = 50, 4456 steps at the Courant limit): the pressureless dust lattice,
-      // drifting through the gas, clumps from its round-off, as the drifting box's instability
+      // drifting through the gas, clumps from numerical noise (in double mostly the h
+      // iteration's tolerance: SeededByTheSmoothingLengthTolerance), as the drifting box's instability
       // makes it (the drag per unit dust mass, K Delta v / rho_d, is weaker where the dust is
       // denser: DustyBoxModeGrowsAsLinearTheory, fastest at the shortest wavelengths). The dust density's
       // spread grows some 35-fold per 15 time units (double: 5.3e-7, 1.9e-5, 5.4e-4 at t = 15,
@@ -613,6 +614,24 @@ TEST(DustyBoxInstability, OneFluidStopsWhereTheClumpsEmptyTheGas) {
     EXPECT_GT(s->time(), test::by_precision(6.5, 3.5));
     EXPECT_LT(s->time(), 9.5);
   }
+}
+
+// What seeds the two-fluid lattice's clumping in double (DustyBoxTwoFluid, K = 0.01, 32 particles):
+// mostly the smoothing-length iteration's tolerance, density noise of order hydro.tol_h. At the
+// default 1e-6 the box is 2.9e-2 of Delta v0 off the closed form at 2 t_s; at 1e-8 it is 1.2e-3
+// there (measured 1.18e-3), its error at t_s (the lattice's drag sum), and 1e-10 gives 0.96e-3.
+TEST(DustyBoxInstability, SeededByTheSmoothingLengthTolerance) {
+  MOTE_DOUBLE_PRECISION_ONLY("float's round-off, 6e-8, is above the tolerance this test sets");
+  auto error_at_two_ts = [](const std::string& tol) {
+    auto run = app::run_in_memory(problems::dustybox_spec(), {"dust.K=0.01", "run.tmax=100", "hydro.tol_h=" + tol},
+                                  ExecutionSpace::serial());
+    const double e = std::fabs(problems::dustybox_delta_v(*run.solver) -
+                               exact::dustybox_delta_v(problems::dustybox_exact(run.scene), run.solver->time()));
+    std::printf("dusty box K = 0.01, hydro.tol_h = %s: |dv - exact| / dv0 at 2 t_s %.3e\n", tol.c_str(), e);
+    return e;
+  };
+  EXPECT_GT(error_at_two_ts("1e-6"), 1e-2);
+  EXPECT_LT(error_at_two_ts("1e-8"), 2e-3);
 }
 
 // The seeded mode's keys: its linear theory is isothermal, and the mode must be resolved.
