@@ -199,13 +199,13 @@ TEST_P(DustTest, DustyBoxTwoFluid) {
       worst = std::max(worst, std::fabs(dv - dvx));
       // K = 0.01 (t_s = 50, 4456 steps at the Courant limit): the pressureless dust lattice,
       // drifting through the gas, clumps from numerical noise (in double mostly the h
-      // iteration's tolerance: SeededByTheSmoothingLengthTolerance), as the drifting box's instability
-      // makes it (the drag per unit dust mass, K Delta v / rho_d, is weaker where the dust is
-      // denser: DustyBoxModeGrowsAsLinearTheory, fastest at the shortest wavelengths). The dust density's
-      // spread grows some 35-fold per 15 time units (double: 5.3e-7, 1.9e-5, 5.4e-4 at t = 15,
-      // 30, 45), so double is still accurate at t_s (1.3e-3 of Delta v0) but 2.9e-2 off at
-      // 2 t_s; float starts larger (2.5e-4 at t = 15), clumps by t ~ 40 and is 3.3e-2 off at
-      // t_s. Float asserts t_s/4 and t_s/2 there.
+      // iteration's tolerance: SeededByTheSmoothingLengthTolerance), as the drifting box's
+      // instability makes it (the drag per unit dust mass, K Delta v / rho_d, is weaker where the
+      // dust is denser: DustyBoxModeGrowsAsLinearTheory, fastest at the shortest wavelengths).
+      // The dust density's spread grows some 35-fold per 15 time units (double: 5.3e-7, 1.9e-5,
+      // 5.4e-4 at t = 15, 30, 45), so double is still accurate at t_s (1.3e-3 of Delta v0) but
+      // 2.9e-2 off at 2 t_s; float starts larger (2.5e-4 at t = 15), clumps by t ~ 40 and is
+      // 3.3e-2 off at t_s. Float asserts t_s/4 and t_s/2 there.
       if (!(test::single_precision && K < 0.1 && frac == 1.0)) {
         EXPECT_LT(std::fabs(dv - dvx), 6e-3) << "K = " << K << " t/t_s = " << frac;
       }
@@ -589,8 +589,6 @@ TEST_P(DustTest, ExplicitDragHeatsByTheKineticEnergyItRemoves) {
 
 MOTE_INSTANTIATE_EVERY_SPACE(DustTest);
 
-// Drag laws (PHYSICS.md section 5): the linear limits, Epstein = Stokes at s = 9 lambda/4, the
-// Kwok factor, and C_D continuous across the Reynolds-number branches.
 // The drifting dusty box at weak drag (K = 0.01, t_s = 50, Dv0 = cs) with the full one fluid at
 // 256 particles: the box's instability (DustyBoxModeGrowsAsLinearTheory) grows from the
 // numerical noise at the shortest resolved wavelengths, goes nonlinear and drives eps past 1 at
@@ -653,6 +651,8 @@ TEST(DustyBoxInstability, SeededModeKeysAreChecked) {
   EXPECT_EQ(message({"hydro.eos=adiabatic"}), "");  // no mode: any gas
 }
 
+// Drag laws (PHYSICS.md section 5): the linear limits, Epstein = Stokes at s = 9 lambda/4, the
+// Kwok factor, and C_D continuous across the Reynolds-number branches.
 TEST(DragLaws, StoppingTimes) {
   DustParams p;  // float bounds: t_s in float, measured within 1.7e-8 of ~0.2
   const Real rho = 2, eps = 0.25, cs = 0.5;

@@ -368,8 +368,13 @@ app::AppSpec dustybox_spec() {
               << ") at t = " << s.time() << "\n";
     if (const long long m = sc.get_int("setup.mode"); m > 0) {
       const exact::DustyBoxMode got = dustybox_mode_amplitudes(s, static_cast<int>(m));
-      const exact::DustyBoxMode lin = dustybox_mode_exact(sc, s.time());
-      const exact::DustyBoxMode at0 = dustybox_mode_exact(sc, 0.0);
+      // the linear theory over the run in one integration: 101 times from 0 to the run's end
+      const int n = 100;
+      std::vector<double> times(n + 1);
+      for (int i = 0; i < n; ++i) times[i] = s.time() * i / n;
+      times[n] = s.time();
+      const std::vector<exact::DustyBoxMode> history = dustybox_mode_exact(sc, times);
+      const exact::DustyBoxMode &lin = history.back(), &at0 = history.front();
       const double scale = std::abs(lin.rho_d);
       std::cout << "dustybox: mode " << m << ": |rho_d| grew " << std::abs(got.rho_d) / std::abs(at0.rho_d)
                 << " times (linear theory " << std::abs(lin.rho_d) / std::abs(at0.rho_d)
@@ -379,12 +384,10 @@ app::AppSpec dustybox_spec() {
       // come from the snapshots)
       if (!out_dir.empty()) {
         std::vector<std::vector<double>> rows;
-        const int n = 100;
         for (int i = 0; i <= n; ++i) {
-          const double t = s.time() * i / n;
-          const exact::DustyBoxMode l = dustybox_mode_exact(sc, t);
-          rows.push_back({t, std::abs(l.rho_d) / std::abs(at0.rho_d), l.rho_d.real(), l.rho_d.imag(), l.rho_g.real(),
-                          l.rho_g.imag()});
+          const exact::DustyBoxMode& l = history[i];
+          rows.push_back({times[i], std::abs(l.rho_d) / std::abs(at0.rho_d), l.rho_d.real(), l.rho_d.imag(),
+                          l.rho_g.real(), l.rho_g.imag()});
         }
         app::write_csv(out_dir + "/dustybox_mode.csv",
                        {"dusty box, seeded mode " + std::to_string(m) + " (k = 2 pi m): linear theory (exact::dustybox_mode)",
@@ -427,12 +430,16 @@ exact::DustyBox dustybox_exact(const config::Scene& sc) {
   return b;
 }
 
-exact::DustyBoxMode dustybox_mode_exact(const config::Scene& sc, double t) {
+std::vector<exact::DustyBoxMode> dustybox_mode_exact(const config::Scene& sc, const std::vector<double>& times) {
   const exact::DustyBox box = dustybox_exact(sc);
   const double k = two_pi * static_cast<double>(sc.get_int("setup.mode"));
   exact::DustyBoxMode at0{};
   at0.rho_d = 0.5 * sc.get_real("setup.amplitude") * box.rho_d;  // A rho_d cos(k x) = A rho_d / 2 (e^ikx + e^-ikx)
-  return t > 0 ? exact::dustybox_mode(box, sc.get_real("hydro.cs"), k, at0, t) : at0;
+  return exact::dustybox_mode(box, sc.get_real("hydro.cs"), k, at0, times);
+}
+
+exact::DustyBoxMode dustybox_mode_exact(const config::Scene& sc, double t) {
+  return dustybox_mode_exact(sc, std::vector<double>{t}).front();
 }
 
 exact::DustyBoxMode dustybox_mode_amplitudes(const Solver& s, int mode) {

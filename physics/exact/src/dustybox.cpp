@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace mote::exact {
 namespace detail {
@@ -126,10 +127,9 @@ using ModeState = std::array<std::complex<double>, 4>;  // rho_g, v_g, rho_d, v_
 
 // d/dt of the mode's amplitudes on the background at time t, in the frame of the barycentre
 // (moving at vbar: the mode's translation exp(-i k vbar t) is taken out and put back exactly).
-ModeState mode_rates(const DustyBox& b, double cs, double k, double t, const ModeState& y) {
+ModeState mode_rates(const DustyBox& b, double vbar, double cs, double k, double t, const ModeState& y) {
   const std::complex<double> ik(0.0, k);
   DustyBoxState s = dustybox_state(b, t);
-  const double vbar = dustybox_barycentric_velocity(b);
   s.v_g -= vbar;
   s.v_d -= vbar;
   const double K = dustybox_drag_coefficient(b, std::fabs(s.delta_v));
@@ -145,11 +145,14 @@ ModeState mode_rates(const DustyBox& b, double cs, double k, double t, const Mod
 
 }  // namespace
 
-DustyBoxMode dustybox_mode(const DustyBox& b, double cs, double k, const DustyBoxMode& at0, double t) {
+std::vector<DustyBoxMode> dustybox_mode(const DustyBox& b, double cs, double k, const DustyBoxMode& at0,
+                                        const std::vector<double>& times) {
   detail::check_dustybox(b);
   if (!(cs > 0.0)) throw std::domain_error("mote::exact: dustybox mode needs cs > 0");
   if (!std::isfinite(k)) throw std::domain_error("mote::exact: dustybox mode needs a finite k");
-  if (!(t >= 0.0)) throw std::domain_error("mote::exact: dustybox mode needs t >= 0");
+  for (std::size_t i = 0; i < times.size(); ++i)
+    if (!(times[i] >= (i ? times[i - 1] : 0.0)))
+      throw std::domain_error("mote::exact: dustybox mode needs ascending times t >= 0");
   // the fastest rate of the system: advection and sound, and the drag on the lighter phase (its
   // largest value is at t = 0, where |Dv| is largest), and the density terms F / rho
   const DustyBoxState s0 = dustybox_state(b, 0.0);
@@ -160,26 +163,39 @@ DustyBoxMode dustybox_mode(const DustyBox& b, double cs, double k, const DustyBo
   const double rho_min = std::min(b.rho_g, b.rho_d);
   const double drag = (K0 * (1.0 + n0.n_v) * 2.0 + K0 * std::fabs(s0.delta_v) * (2.0 + n0.n_g + n0.n_d)) / rho_min;
   const double rate = adv + drag;
-  const double steps_needed = std::ceil(100.0 * rate * t);
-  if (!(steps_needed < 1e8)) throw std::domain_error("mote::exact: dustybox mode needs more than 1e8 steps");
-  const long steps = std::max(1L, static_cast<long>(steps_needed));
-  const double dt = t / static_cast<double>(steps);
-  ModeState y{at0.rho_g, at0.v_g, at0.rho_d, at0.v_d};
   auto axpy = [](const ModeState& a, double c, const ModeState& d) {
     ModeState r;
     for (int i = 0; i < 4; ++i) r[i] = a[i] + c * d[i];
     return r;
   };
-  for (long i = 0; i < steps; ++i) {
-    const double t0 = static_cast<double>(i) * dt;
-    const ModeState k1 = mode_rates(b, cs, k, t0, y);
-    const ModeState k2 = mode_rates(b, cs, k, t0 + 0.5 * dt, axpy(y, 0.5 * dt, k1));
-    const ModeState k3 = mode_rates(b, cs, k, t0 + 0.5 * dt, axpy(y, 0.5 * dt, k2));
-    const ModeState k4 = mode_rates(b, cs, k, t0 + dt, axpy(y, dt, k3));
-    for (int j = 0; j < 4; ++j) y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+  // one integration through the times, each interval in its own equal steps
+  ModeState y{at0.rho_g, at0.v_g, at0.rho_d, at0.v_d};
+  std::vector<DustyBoxMode> out;
+  out.reserve(times.size());
+  double t_from = 0.0;
+  for (const double t_to : times) {
+    const double steps_needed = std::ceil(100.0 * rate * (t_to - t_from));
+    if (!(steps_needed < 1e8)) throw std::domain_error("mote::exact: dustybox mode needs more than 1e8 steps");
+    const long steps = std::max(1L, static_cast<long>(steps_needed));
+    const double dt = (t_to - t_from) / static_cast<double>(steps);
+    for (long i = 0; i < steps; ++i) {
+      const double t0 = t_from + static_cast<double>(i) * dt;
+      const ModeState k1 = mode_rates(b, vbar, cs, k, t0, y);
+      const ModeState k2 = mode_rates(b, vbar, cs, k, t0 + 0.5 * dt, axpy(y, 0.5 * dt, k1));
+      const ModeState k3 = mode_rates(b, vbar, cs, k, t0 + 0.5 * dt, axpy(y, 0.5 * dt, k2));
+      const ModeState k4 = mode_rates(b, vbar, cs, k, t0 + dt, axpy(y, dt, k3));
+      for (int j = 0; j < 4; ++j) y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+    }
+    t_from = t_to;
+    const std::complex<double> shift = std::polar(1.0, -k * vbar * t_to);
+    out.push_back({y[0] * shift, y[1] * shift, y[2] * shift, y[3] * shift});
   }
-  const std::complex<double> shift = std::polar(1.0, -k * vbar * t);
-  return {y[0] * shift, y[1] * shift, y[2] * shift, y[3] * shift};
+  return out;
+}
+
+DustyBoxMode dustybox_mode(const DustyBox& b, double cs, double k, const DustyBoxMode& at0, double t) {
+  if (!(t >= 0.0)) throw std::domain_error("mote::exact: dustybox mode needs t >= 0");
+  return dustybox_mode(b, cs, k, at0, std::vector<double>{t}).front();
 }
 
 }  // namespace mote::exact

@@ -56,6 +56,8 @@ exact::DustyBoxMode dustybox_mode_amplitudes(const Solver& s, int mode);
 // The mode as the scene seeds it (rho_d amplitude A rho_d / 2 of exp(ikx), nothing else) at
 // t = 0, and by the linearised equations (exact::dustybox_mode) at t > 0.
 exact::DustyBoxMode dustybox_mode_exact(const config::Scene& sc, double t);
+// The same at each of the ascending times, by one integration through them.
+std::vector<exact::DustyBoxMode> dustybox_mode_exact(const config::Scene& sc, const std::vector<double>& times);
 
 // DUSTYSHOCK (1D isothermal, any dust method): volume-weighted L1 errors over |x| <= 0.5 against
 // the decoupled (K = 0) or strong-coupling (K > 0) reference.

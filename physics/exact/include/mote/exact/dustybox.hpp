@@ -5,6 +5,7 @@
 #pragma once
 
 #include <complex>
+#include <vector>
 
 namespace mote::exact {
 
@@ -79,5 +80,9 @@ struct DustyBoxMode {
 // times by t = 5 and 14.6 times by t = 10. Epstein drag (n_g = n_d = 1) has no such term.
 // Throws std::domain_error for a box dustybox_delta_v refuses, cs <= 0, t < 0 or a non-finite k.
 DustyBoxMode dustybox_mode(const DustyBox& box, double cs, double k, const DustyBoxMode& at0, double t);
+// The mode at each of the ascending times (>= 0), by one integration through them (each interval
+// in steps as above; {t} gives the call above's result).
+std::vector<DustyBoxMode> dustybox_mode(const DustyBox& box, double cs, double k, const DustyBoxMode& at0,
+                                        const std::vector<double>& times);
 
 }  // namespace mote::exact
