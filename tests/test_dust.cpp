@@ -198,14 +198,14 @@ TEST_P(DustTest, DustyBoxTwoFluid) {
       const double dv = problems::dustybox_delta_v(*s), dvx = exact::dustybox_delta_v(box, s->time());
       worst = std::max(worst, std::fabs(dv - dvx));
       // K = 0.01 (t_s = 50, 4456 steps at the Courant limit): the pressureless dust lattice,
-      // drifting through the gas, clumps from numerical noise (in double mostly the h
-      // iteration's tolerance: SeededByTheSmoothingLengthTolerance), as the drifting box's
+      // drifting through the gas, clumps from numerical noise, as the drifting box's
       // instability makes it (the drag per unit dust mass, K Delta v / rho_d, is weaker where the
       // dust is denser: DustyBoxModeGrowsAsLinearTheory, fastest at the shortest wavelengths).
-      // The dust density's spread grows some 35-fold per 15 time units (double: 5.3e-7, 1.9e-5,
-      // 5.4e-4 at t = 15, 30, 45), so double is still accurate at t_s (1.3e-3 of Delta v0) but
-      // 2.9e-2 off at 2 t_s; float starts larger (2.5e-4 at t = 15), clumps by t ~ 40 and is
-      // 3.3e-2 off at t_s. Float asserts t_s/4 and t_s/2 there.
+      // In double the noise is mostly the h iteration's tolerance, which mote-dustybox sets to
+      // 1e-10 (SeededByTheSmoothingLengthTolerance: at the global 1e-6 the box is 2.9e-2 off at
+      // 2 t_s); float's round-off starts it at 2.5e-4 (the dust density's spread at t = 15),
+      // clumps the lattice by t ~ 40 and puts it 3.3e-2 off at t_s. Float asserts t_s/4 and
+      // t_s/2 there.
       if (!(test::single_precision && K < 0.1 && frac == 1.0)) {
         EXPECT_LT(std::fabs(dv - dvx), 6e-3) << "K = " << K << " t/t_s = " << frac;
       }
@@ -297,10 +297,10 @@ TEST_P(DustTest, DustyBoxTwoFluidImplicit) {
 // wavelengths. Seeded at k = 8 pi (setup.mode = 4, amplitude 1e-4; K = 0.01, t_s = 50, Dv0 = cs),
 // it grows 2.73 times by t = 5 and 14.6 by t = 10 in the linear theory.
 // Two fluid, 128 and 256 particles per unit length per phase, t = 5: the growth within 2 % and 1 %
-// of the linear theory (measured 1.13 %, 0.62 %; by t = 10 2.0 % and 1.0 %, mote-dustybox), and
-// the complex amplitude (growth and phase) within 2 % (measured 1.1 %, 0.85 %; its phase error
+// of the linear theory (measured 1.09 %, 0.53 %; by t = 10 2.1 % and 0.78 %, mote-dustybox), and
+// the complex amplitude (growth and phase) within 2 % (measured 1.1 %, 0.75 %; its phase error
 // has a floor from the box's drift, whose drag rate the lattice sum sets 7e-4 off at any
-// resolution: by t = 10 the complex error is 2.7 % and 3.2 %).
+// resolution: by t = 10 the complex error is 2.8 % and 2.9 %).
 // Full one fluid: the dust is carried by the mixture's particles, its drift relative to them by
 // the eps equation's SPH divergence, whose dispersion error at this drift is large: the complex
 // amplitude at t = 0.5 is off by 0.50, 0.14, 0.035 at 64, 128, 256 particles per unit length
@@ -591,14 +591,15 @@ MOTE_INSTANTIATE_EVERY_SPACE(DustTest);
 
 // The drifting dusty box at weak drag (K = 0.01, t_s = 50, Dv0 = cs) with the full one fluid at
 // 256 particles: the box's instability (DustyBoxModeGrowsAsLinearTheory) grows from the
-// numerical noise at the shortest resolved wavelengths, goes nonlinear and drives eps past 1 at
-// t = 7.6 (measured 7.583 serial, 7.605 with OpenMP; the time step collapsed to 0 there before
-// the check). The run stops there with the check's message. Float's noise is larger and the
+// numerical noise at the shortest resolved wavelengths, goes nonlinear and drives eps past 1.
+// Seeded by the global h tolerance, 1e-6, that is at t = 7.6 (measured 7.583 serial, 7.605 with
+// OpenMP; the time step collapsed to 0 there before the check; at mote-dustybox's own 1e-10 it
+// is t = 14.1). The run stops there with the check's message. Float's noise is larger and the
 // gas empties sooner (measured t = 4.98).
 TEST(DustyBoxInstability, OneFluidStopsWhereTheClumpsEmptyTheGas) {
   const auto spec = problems::dustybox_spec();
   const auto sc = config::Scene::load(app::make_schema(spec), "",
-                                      {"dust.method=one_fluid", "setup.nx=256", "dust.K=0.01", "run.tmax=10"});
+                                      {"dust.method=one_fluid", "setup.nx=256", "dust.K=0.01", "run.tmax=10", "hydro.tol_h=1e-6"});
   auto s = make_solver(spec.configure(sc), ExecutionSpace::serial());
   spec.setup(*s, sc);
   s->initialise();
@@ -616,20 +617,24 @@ TEST(DustyBoxInstability, OneFluidStopsWhereTheClumpsEmptyTheGas) {
 
 // What seeds the two-fluid lattice's clumping in double (DustyBoxTwoFluid, K = 0.01, 32 particles):
 // mostly the smoothing-length iteration's tolerance, density noise of order hydro.tol_h. At the
-// default 1e-6 the box is 2.9e-2 of Delta v0 off the closed form at 2 t_s; at 1e-8 it is 1.2e-3
-// there (measured 1.18e-3), its error at t_s (the lattice's drag sum), and 1e-10 gives 0.96e-3.
+// global default, 1e-6, the box is 2.9e-2 of Delta v0 off the closed form at 2 t_s; at 1e-8 it is
+// 1.2e-3 there (measured 1.18e-3), its error at t_s (the lattice's drag sum), and at 1e-10,
+// mote-dustybox's own default, 0.96e-3.
 TEST(DustyBoxInstability, SeededByTheSmoothingLengthTolerance) {
   MOTE_DOUBLE_PRECISION_ONLY("float's round-off, 6e-8, is above the tolerance this test sets");
-  auto error_at_two_ts = [](const std::string& tol) {
-    auto run = app::run_in_memory(problems::dustybox_spec(), {"dust.K=0.01", "run.tmax=100", "hydro.tol_h=" + tol},
-                                  ExecutionSpace::serial());
+  auto error_at_two_ts = [](const std::vector<std::string>& tol) {
+    std::vector<std::string> o = {"dust.K=0.01", "run.tmax=100"};
+    o.insert(o.end(), tol.begin(), tol.end());
+    auto run = app::run_in_memory(problems::dustybox_spec(), o, ExecutionSpace::serial());
     const double e = std::fabs(problems::dustybox_delta_v(*run.solver) -
                                exact::dustybox_delta_v(problems::dustybox_exact(run.scene), run.solver->time()));
-    std::printf("dusty box K = 0.01, hydro.tol_h = %s: |dv - exact| / dv0 at 2 t_s %.3e\n", tol.c_str(), e);
+    std::printf("dusty box K = 0.01, hydro.tol_h = %g: |dv - exact| / dv0 at 2 t_s %.3e\n",
+                run.scene.get_real("hydro.tol_h"), e);
     return e;
   };
-  EXPECT_GT(error_at_two_ts("1e-6"), 1e-2);
-  EXPECT_LT(error_at_two_ts("1e-8"), 2e-3);
+  EXPECT_GT(error_at_two_ts({"hydro.tol_h=1e-6"}), 1e-2);
+  EXPECT_LT(error_at_two_ts({"hydro.tol_h=1e-8"}), 2e-3);
+  EXPECT_LT(error_at_two_ts({}), 1.5e-3);  // the app's default
 }
 
 // The seeded mode's keys: its linear theory is isothermal, and the mode must be resolved.
