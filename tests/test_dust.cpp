@@ -5,6 +5,7 @@
 // the total energy of every method with an adiabatic gas.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -635,6 +636,47 @@ TEST(DustyBoxInstability, SeededByTheSmoothingLengthTolerance) {
   EXPECT_GT(error_at_two_ts({"hydro.tol_h=1e-6"}), 1e-2);
   EXPECT_LT(error_at_two_ts({"hydro.tol_h=1e-8"}), 2e-3);
   EXPECT_LT(error_at_two_ts({}), 1.5e-3);  // the app's default
+}
+
+// The full one fluid's stream-crossing estimate on a seeded box (host_solver.hpp, above
+// refuse_one_fluid_stream_crossing): the seed's gas pressure is uniform, and what drives Delta v
+// is the SPH pressure gradient's error over the seeded mixture density, second order
+// (max |d Delta v/dt| measured 1.50e-2, 4.97e-3, 1.33e-3, 3.39e-4 at 64 to 512 particles, mode 8,
+// amplitude 1e-3: orders 1.595, 1.90, 1.97, the first pair at k h = 0.94 short of asymptotic).
+// The estimate holds that force for min(t_s, t_run) and refuses the run over 10 % of the dust
+// mass folding: measured 50 %, 37.5 %, 15.6 % to 256 particles (max -div xi 11.3, 4.2, 1.16),
+// and it passes at 512 (none, max 0.308: the fold falls with the force).
+TEST(DustyBoxInstability, OneFluidRefusesShortSeedsOnTheirDiscretisationForce) {
+  MOTE_DOUBLE_PRECISION_ONLY("float's round-off force (6e-8 of the pressure) is not second order");
+  double force[4], fold[4], frac[4];
+  for (int i = 0; i < 4; ++i) {
+    const int nx = 64 << i;
+    auto run = app::run_in_memory(problems::dustybox_spec(),
+                                  {"dust.method=one_fluid", "dust.K=0.01", "setup.mode=8", "setup.amplitude=1e-3",
+                                   "setup.nx=" + std::to_string(nx), "run.tmax=10", "run.nmax=0"},
+                                  ExecutionSpace::serial());
+    const ParticleSet& ps = std::as_const(*run.solver).particles();
+    const Real* F = ps.data(run.solver->fields().ddeltav, 0);
+    force[i] = 0;
+    for (std::size_t a = 0; a < ps.size(); ++a) force[i] = std::max(force[i], std::fabs(double(F[a])));
+    const StreamCrossing c = run.solver->stream_crossing(10.0);
+    fold[i] = c.max_fold;
+    frac[i] = c.mass_fraction;
+    std::printf("seeded box, one fluid, mode 8 at 1e-3, %d particles: max |d Delta v/dt| %.3e, t_run = 10 folds %.3g "
+                "of the dust mass (max -div xi %.3g)\n",
+                nx, force[i], frac[i], fold[i]);
+  }
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(std::log2(force[i] / force[i + 1]), i == 0 ? 1.5 : 1.8) << "nx = " << (64 << i);
+    EXPECT_LT(fold[i + 1], fold[i]);
+  }
+  EXPECT_GE(frac[1], 0.1);  // refused at 128
+  EXPECT_LT(frac[3], 0.1);  // not at 512
+  EXPECT_THROW(app::run_in_memory(problems::dustybox_spec(),
+                                  {"dust.method=one_fluid", "dust.K=0.01", "setup.mode=8", "setup.amplitude=1e-3",
+                                   "setup.nx=128", "run.tmax=10"},
+                                  ExecutionSpace::serial()),
+               DustValidityError);
 }
 
 // The seeded mode's keys: its linear theory is isothermal, and the mode must be resolved.

@@ -190,6 +190,14 @@ class HydroSolver final : public Solver {
   // tau = t_s t_run / (t_s + t_run) (about min(t_s, t_run), smooth where t_s crosses t_run), with F
   // the non-stiff rate of Delta v; the streams cross where the map x -> x + xi folds, -div xi >= 1.
   // Dust in terminal velocity (t_s << t_run) relaxes without crossing and gives tau ~ t_s, small.
+  // F is held constant over tau: right for a balanced force (the settling column's pressure
+  // support against gravity), conservative for an unbalanced one, a sound wave's, which reverses
+  // within 1/(k c_s). So a seeded dusty-box mode is refused where that force is strong and short:
+  // its gas pressure is uniform, but the SPH pressure gradient over the seeded mixture density is
+  // not zero, a second-order error (max |d Delta v/dt| 1.5e-2, 5.0e-3, 1.3e-3, 3.4e-4 at 64, 128,
+  // 256, 512 particles for mote-dustybox setup.mode=8 setup.amplitude=1e-3) that starts a sound wave;
+  // with K = 0.01 and t_run = 10 the estimate folds 50 %, 37.5 %, 15.6 % of the dust mass (max
+  // -div xi 11.3, 4.2, 1.16) and passes at 512 (0, max 0.31).
   void refuse_one_fluid_stream_crossing() {
     double t_run = dust_.run_time;
     if (dust_.run_steps >= 0) t_run = std::min(t_run, double(dust_.run_steps) * dt_next_);
