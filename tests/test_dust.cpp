@@ -203,7 +203,7 @@ TEST_P(DustTest, DustyBoxTwoFluid) {
       // instability makes it (the drag per unit dust mass, K Delta v / rho_d, is weaker where the
       // dust is denser: DustyBoxModeGrowsAsLinearTheory, fastest at the shortest wavelengths).
       // In double the noise is mostly the h iteration's tolerance, which mote-dustybox sets to
-      // 1e-10 (SeededByTheSmoothingLengthTolerance: at the global 1e-6 the box is 2.9e-2 off at
+      // 1e-10 (SeededByTheSmoothingLengthTolerance: at the global 1e-6 the box is 3.0e-2 off at
       // 2 t_s); float's round-off starts it at 2.5e-4 (the dust density's spread at t = 15),
       // clumps the lattice by t ~ 40 and puts it 3.3e-2 off at t_s. Float asserts t_s/4 and
       // t_s/2 there.
@@ -618,7 +618,7 @@ TEST(DustyBoxInstability, OneFluidStopsWhereTheClumpsEmptyTheGas) {
 
 // What seeds the two-fluid lattice's clumping in double (DustyBoxTwoFluid, K = 0.01, 32 particles):
 // mostly the smoothing-length iteration's tolerance, density noise of order hydro.tol_h. At the
-// global default, 1e-6, the box is 2.9e-2 of Delta v0 off the closed form at 2 t_s; at 1e-8 it is
+// global default, 1e-6, the box is 3.0e-2 of Delta v0 off the closed form at 2 t_s; at 1e-8 it is
 // 1.2e-3 there (measured 1.18e-3), its error at t_s (the lattice's drag sum), and at 1e-10,
 // mote-dustybox's own default, 0.96e-3.
 TEST(DustyBoxInstability, SeededByTheSmoothingLengthTolerance) {
@@ -648,13 +648,16 @@ TEST(DustyBoxInstability, SeededByTheSmoothingLengthTolerance) {
 // and it passes at 512 (none, max 0.308: the fold falls with the force).
 TEST(DustyBoxInstability, OneFluidRefusesShortSeedsOnTheirDiscretisationForce) {
   MOTE_DOUBLE_PRECISION_ONLY("float's round-off force (6e-8 of the pressure) is not second order");
+  auto seeded = [](int nx, std::vector<std::string> more) {
+    std::vector<std::string> o = {"dust.method=one_fluid", "dust.K=0.01", "setup.mode=8", "setup.amplitude=1e-3",
+                                  "setup.nx=" + std::to_string(nx), "run.tmax=10"};
+    o.insert(o.end(), more.begin(), more.end());
+    return app::run_in_memory(problems::dustybox_spec(), o, ExecutionSpace::serial());
+  };
   double force[4], fold[4], frac[4];
   for (int i = 0; i < 4; ++i) {
     const int nx = 64 << i;
-    auto run = app::run_in_memory(problems::dustybox_spec(),
-                                  {"dust.method=one_fluid", "dust.K=0.01", "setup.mode=8", "setup.amplitude=1e-3",
-                                   "setup.nx=" + std::to_string(nx), "run.tmax=10", "run.nmax=0"},
-                                  ExecutionSpace::serial());
+    auto run = seeded(nx, {"run.nmax=0"});  // no step, so t_run = 0 and no refusal: queried below
     const ParticleSet& ps = std::as_const(*run.solver).particles();
     const Real* F = ps.data(run.solver->fields().ddeltav, 0);
     force[i] = 0;
@@ -672,11 +675,7 @@ TEST(DustyBoxInstability, OneFluidRefusesShortSeedsOnTheirDiscretisationForce) {
   }
   EXPECT_GE(frac[1], 0.1);  // refused at 128
   EXPECT_LT(frac[3], 0.1);  // not at 512
-  EXPECT_THROW(app::run_in_memory(problems::dustybox_spec(),
-                                  {"dust.method=one_fluid", "dust.K=0.01", "setup.mode=8", "setup.amplitude=1e-3",
-                                   "setup.nx=128", "run.tmax=10"},
-                                  ExecutionSpace::serial()),
-               DustValidityError);
+  EXPECT_THROW(seeded(128, {}), DustValidityError);
 }
 
 // The seeded mode's keys: its linear theory is isothermal, and the mode must be resolved.

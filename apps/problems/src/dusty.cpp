@@ -290,7 +290,7 @@ app::AppSpec dustybox_spec() {
   spec.defaults.eos = "isothermal";
   // the drifting box is unstable (exact::dustybox_mode) and grows whatever seeds it: in double
   // that is mostly the density noise of the h iteration's tolerance, which at the global 1e-6
-  // clumps the two-fluid dust lattice at K = 0.01 and puts Delta v 2.9e-2 of Delta v0 off the
+  // clumps the two-fluid dust lattice at K = 0.01 and puts Delta v 3.0e-2 of Delta v0 off the
   // closed form at 2 t_s (1e-10: 1e-3, the lattice's drag-sum error, as at t_s)
   spec.defaults.tol_h = 1e-10;
   spec.defaults.dust_method = "two_fluid";
