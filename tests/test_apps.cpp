@@ -242,6 +242,31 @@ TEST_F(AppTest, RestartWithoutTheDragHeatingSlopeSaysHow) {
   EXPECT_EQ(r.status, 0) << r.output;
 }
 
+// The full one fluid's refusals (stream crossing, shocks) judge the set-up and the planned run
+// before the first step. A restart continues a run already accepted and is not judged again, even
+// with a later run.tmax: the seeded box below is refused for t_run = 3 from t = 0, runs to t = 1,
+// and its restart from t = 1 runs to t = 3 (eps stays in [0, 1]; where it does not, the eps check
+// stops the run, naming the particle). In process: the dusty box has no binary in this suite.
+TEST_F(AppTest, RestartOfAnAcceptedOneFluidRunIsNotJudgedAgain) {
+  MOTE_DOUBLE_PRECISION_ONLY("the seeded box's fold is a double-precision measurement");
+  const std::string first = (dir_ / "first").string(), again = (dir_ / "again").string();
+  auto run_box = [&](std::vector<std::string> more) {
+    std::vector<std::string> a = {"mote-dustybox", "dust.method=one_fluid", "dust.K=0.01", "setup.mode=8",
+                                  "setup.amplitude=1e-3", "setup.nx=64", "run.dtout=1", "--backend", "serial"};
+    a.insert(a.end(), more.begin(), more.end());
+    std::vector<const char*> argv;
+    for (const std::string& s : a) argv.push_back(s.c_str());
+    return app::run_app(problems::dustybox_spec(), int(argv.size()), argv.data());
+  };
+  EXPECT_EQ(run_box({"run.tmax=3", "--out", (dir_ / "refused").string()}), 2);  // 25 % of the dust mass folds
+  EXPECT_FALSE(fs::exists(dir_ / "refused"));
+  ASSERT_EQ(run_box({"run.tmax=1", "--out", first}), 0);
+  const fs::path snap = fs::path(first) / "snap_00001.h5";
+  ASSERT_TRUE(fs::exists(snap));
+  EXPECT_EQ(run_box({"run.tmax=3", "--out", again, "--restart", snap.string()}), 0);
+  EXPECT_TRUE(fs::exists(fs::path(again) / "snap_00003.h5"));
+}
+
 TEST_F(AppTest, MissingRestartFileLeavesOutputDirUntouched) {
   const fs::path out = populated_out_dir();
   const Result r = run(sod, {"--restart", (dir_ / "no_such_snap.h5").string(), "--out", out.string(),
