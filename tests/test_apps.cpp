@@ -249,7 +249,7 @@ TEST_F(AppTest, RestartWithoutTheDragHeatingSlopeSaysHow) {
 // stops the run, naming the particle). In process: the dusty box has no binary in this suite.
 TEST_F(AppTest, RestartOfAnAcceptedOneFluidRunIsNotJudgedAgain) {
   MOTE_DOUBLE_PRECISION_ONLY("the seeded box's fold is a double-precision measurement");
-  const std::string first = (dir_ / "first").string(), again = (dir_ / "again").string();
+  const fs::path first = dir_ / "first", again = dir_ / "again";
   auto run_box = [&](std::vector<std::string> more) {
     std::vector<std::string> a = {"mote-dustybox", "dust.method=one_fluid", "dust.K=0.01", "setup.mode=8",
                                   "setup.amplitude=1e-3", "setup.nx=64", "run.dtout=1", "--backend", "serial"};
@@ -260,11 +260,11 @@ TEST_F(AppTest, RestartOfAnAcceptedOneFluidRunIsNotJudgedAgain) {
   };
   EXPECT_EQ(run_box({"run.tmax=3", "--out", (dir_ / "refused").string()}), 2);  // 25 % of the dust mass folds
   EXPECT_FALSE(fs::exists(dir_ / "refused"));
-  ASSERT_EQ(run_box({"run.tmax=1", "--out", first}), 0);
-  const fs::path snap = fs::path(first) / "snap_00001.h5";
+  ASSERT_EQ(run_box({"run.tmax=1", "--out", first.string()}), 0);
+  const fs::path snap = first / "snap_00001.h5";
   ASSERT_TRUE(fs::exists(snap));
-  EXPECT_EQ(run_box({"run.tmax=3", "--out", again, "--restart", snap.string()}), 0);
-  EXPECT_TRUE(fs::exists(fs::path(again) / "snap_00003.h5"));
+  EXPECT_EQ(run_box({"run.tmax=3", "--out", again.string(), "--restart", snap.string()}), 0);
+  EXPECT_TRUE(fs::exists(again / "snap_00003.h5"));
 }
 
 TEST_F(AppTest, MissingRestartFileLeavesOutputDirUntouched) {
