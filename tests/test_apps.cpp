@@ -1,7 +1,8 @@
 // The app binaries end to end: bad input (malformed or unknown scene keys, out-of-range values,
 // missing files) exits non-zero with a message naming the problem and leaves the output directory
 // as it was; a short Sod run writes snapshots, the .ev log, the CSV (and PNG); Phantom native dumps
-// convert with splash; a run that goes non-finite stops with exit 3 and keeps earlier snapshots.
+// convert with splash; a run that goes non-finite stops with exit 3 and keeps earlier snapshots;
+// a scene its dust method cannot run is refused with exit 4 (app.hpp lists the statuses).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -244,9 +245,10 @@ TEST_F(AppTest, RestartWithoutTheDragHeatingSlopeSaysHow) {
 
 // The full one fluid's refusals (stream crossing, shocks) judge the set-up and the planned run
 // before the first step. A restart continues a run already accepted and is not judged again, even
-// with a later run.tmax: the seeded box below is refused for t_run = 3 from t = 0, runs to t = 1,
-// and its restart from t = 1 runs to t = 3 (eps stays in [0, 1]; where it does not, the eps check
-// stops the run, naming the particle). In process: the dusty box has no binary in this suite.
+// with a later run.tmax: the seeded box below is refused for t_run = 3 from t = 0 (exit 4, not the
+// 2 of bad input, naming the fold it measured), runs to t = 1, and its restart from t = 1 runs to
+// t = 3 (eps stays in [0, 1]; where it does not, the eps check stops the run, naming the particle).
+// In process: the dusty box has no binary in this suite.
 TEST_F(AppTest, RestartOfAnAcceptedOneFluidRunIsNotJudgedAgain) {
   MOTE_DOUBLE_PRECISION_ONLY("the seeded box's fold is a double-precision measurement");
   const fs::path first = dir_ / "first", again = dir_ / "again";
@@ -258,7 +260,14 @@ TEST_F(AppTest, RestartOfAnAcceptedOneFluidRunIsNotJudgedAgain) {
     for (const std::string& s : a) argv.push_back(s.c_str());
     return app::run_app(problems::dustybox_spec(), int(argv.size()), argv.data());
   };
-  EXPECT_EQ(run_box({"run.tmax=3", "--out", (dir_ / "refused").string()}), 2);  // 25 % of the dust mass folds
+  testing::internal::CaptureStderr();
+  const int refused = run_box({"run.tmax=3", "--out", (dir_ / "refused").string()});
+  const std::string why = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(refused, app::kExitRefused) << why;  // not kExitBadInput: the scene's keys are fine
+  EXPECT_HAS(why, "mote-dustybox: refused before the first step: dust.method = one_fluid: dust streams would cross "
+                  "within the run (t_run = 3)");
+  EXPECT_HAS(why, "folds (-div xi >= 1) on 25 % of the dust mass");
+  EXPECT_HAS(why, "Use dust.method = two_fluid");
   EXPECT_FALSE(fs::exists(dir_ / "refused"));
   ASSERT_EQ(run_box({"run.tmax=1", "--out", first.string()}), 0);
   const fs::path snap = first / "snap_00001.h5";
@@ -286,6 +295,9 @@ TEST_F(AppTest, HelpListsKeysWithDefaultsAndUnits) {
   EXPECT_HAS(r.output, "setup.nx : integer = 400 [particles per unit length]");
   EXPECT_HAS(r.output, "run.tmax : real number = 0.2 [code time]");
   EXPECT_HAS(r.output, "(> 1)");  // the bound of hydro.gamma
+  EXPECT_HAS(r.output, "exit status:\n  0  done\n  1  unforeseen error\n  2  bad input");
+  EXPECT_HAS(r.output, "\n  3  stopped: a field went non-finite");
+  EXPECT_HAS(r.output, "\n  4  refused: the dust method cannot run this scene");
   expect_untouched(out);
   const Result b = run(box, {"-h"});
   EXPECT_EQ(b.status, 0) << b.output;

@@ -373,12 +373,18 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
     if (cl.help) {
       std::cout << spec.name << ": " << spec.description << "\n\n";
       config::print_usage(std::cout, spec.name, schema);
-      return 0;
+      std::cout << "\nexit status:\n"
+                << "  " << kExitOk << "  done\n"
+                << "  " << kExitError << "  unforeseen error\n"
+                << "  " << kExitBadInput << "  bad input (scene file, key, value, command line, restart file, I/O)\n"
+                << "  " << kExitNonFinite << "  stopped: a field went non-finite (earlier snapshots are kept)\n"
+                << "  " << kExitRefused << "  refused: the dust method cannot run this scene (the message names the one to use)\n";
+      return kExitOk;
     }
     scene = config::Scene::load(schema, cl.scene_path, cl.overrides);
   } catch (const config::ConfigError& e) {
     std::cerr << spec.name << ": error: " << e.what() << "\n";
-    return 2;
+    return kExitBadInput;
   }
 
   try {
@@ -479,19 +485,19 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
   } catch (const NonFiniteError& e) {
     std::cerr << spec.name << ": stopped: " << e.what() << "; snapshots written before this point are kept in "
               << cl.out_dir << "\n";
-    return 3;
+    return kExitNonFinite;
   } catch (const io::IoError& e) {
     std::cerr << spec.name << ": error: " << e.what() << "\n";
-    return 2;
+    return kExitBadInput;
   } catch (const config::ConfigError& e) {
     std::cerr << spec.name << ": error: " << e.what() << "\n";
-    return 2;
+    return kExitBadInput;
   } catch (const DustValidityError& e) {
     std::cerr << spec.name << ": refused before the first step: " << e.what() << "\n";
-    return 2;
+    return kExitRefused;
   } catch (const std::exception& e) {
     std::cerr << spec.name << ": error: " << e.what() << "\n";
-    return 1;
+    return kExitError;
   }
 }
 

@@ -46,8 +46,17 @@ struct AppSpec {
   std::function<int(Solver&, const config::Scene&, const std::string& out_dir)> analyse;
 };
 
+// Exit statuses of run_app, and so of every app; --help lists them. A script sweeping scenes tells
+// a scene its dust method cannot run (kExitRefused: use the method the message names) from a typo
+// in a key (kExitBadInput) and from a run that blew up (kExitNonFinite).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitError = 1;      // anything unforeseen (a bug, out of memory, a device error)
+inline constexpr int kExitBadInput = 2;   // scene file, key, value, command line, restart file or I/O
+inline constexpr int kExitNonFinite = 3;  // a field went NaN or infinite; earlier snapshots are kept
+inline constexpr int kExitRefused = 4;    // the dust method cannot run this scene (DustValidityError)
+
 // The whole app: parse the command line, load and validate the scene, set up or restart, run to
-// run.tmax writing snapshots and the .ev log, then analyse. Returns the exit status.
+// run.tmax writing snapshots and the .ev log, then analyse. Returns the exit status (above).
 int run_app(const AppSpec& spec, int argc, const char* const* argv);
 
 // A scene run in memory, without files (tests and studies): set up, initialise, step to run.tmax.
