@@ -637,6 +637,18 @@ TEST_F(AppTest, StudyRefusesUnknownStudyAndOption) {
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_HAS(r.output, std::string("--rounds '") + bad + "': expected a whole number >= 1");
   }
+  // a typo in a candidate or a scene key is refused before any run, and nothing is written
+  const fs::path out = dir_ / "study";
+  r = run(study, {"dustywave_K100", "--quick", "--methods", "tva,tvaa", "--out", out.string()});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "--methods 'tvaa': expected heavy, tva, tva_eps");
+  r = run(study, {"dustywave_K100", "--quick", "dust.KK=1", "--out", out.string()});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "unknown key 'dust.KK' (did you mean 'dust.K'?)");
+  r = run(study, {"dustywave_K100", "--quick", "--sizes", "16,x", "--out", out.string()});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "--sizes 'x': expected a whole number >= 1");
+  EXPECT_FALSE(fs::exists(out));
 }
 
 // The quick dusty-wave study at K = 1000 in double: a table of 15 configurations, the cheapest one

@@ -16,6 +16,7 @@
 #include <iostream>
 
 #include "harness.hpp"
+#include "mote/config/config.hpp"
 #include "mote/study/study.hpp"
 
 namespace mote {
@@ -128,6 +129,43 @@ TEST(Study, CandidatesThatCannotRunAreReportedNotThrown) {
   // a method the problem does not offer
   const study::Study& dd = study::find_study("dustydiffuse");
   EXPECT_EQ(study::run_config(dd, {"two_fluid", "M6", study::build_precision(), 12}, ex).status, "unavailable");
+}
+
+// A typo in a candidate (method, kernel, precision, size out of bounds, an unknown key=value) is
+// refused before anything runs, naming the configuration and the key; every shipped study's full
+// grid, in both precisions, passes (a method the problem does not offer is run_config's
+// "unavailable", above, not a typo).
+TEST(Study, TyposInCandidatesAreRefusedBeforeAnyRun) {
+  const study::Study& st = study::find_study("dustywave_K100");
+  auto refusal = [&](const Config& c, const std::vector<std::string>& extra) -> std::string {
+    try {
+      study::check_candidates(st, {{"tva", "M4", "double", 16}, c}, extra);
+    } catch (const config::ConfigError& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  };
+  EXPECT_EQ(refusal({"tvaa", "M4", "double", 16}, {}),
+            "--methods 'tvaa': expected heavy, tva, tva_eps, one_fluid, two_fluid or two_fluid_implicit");
+  EXPECT_EQ(refusal({"tva", "M4", "quad", 16}, {}), "--precision 'quad': expected double or float");
+  std::string m = refusal({"tva", "M7", "double", 16}, {});
+  EXPECT_NE(m.find("configuration tva/M7/double/16"), std::string::npos) << m;
+  EXPECT_NE(m.find("key 'kernel.type' must be one of"), std::string::npos) << m;
+  m = refusal({"tva", "M4", "double", 3}, {});
+  EXPECT_NE(m.find("key 'setup.nx' must be >= 8, got 3"), std::string::npos) << m;
+  m = refusal({"tva", "M4", "double", 16}, {"dust.KK=1"});
+  EXPECT_NE(m.find("unknown key 'dust.KK' (did you mean 'dust.K'?)"), std::string::npos) << m;
+  EXPECT_EQ(refusal({"one_fluid", "M6", "float", 64}, {"dust.K=1"}), "(accepted)");
+
+  for (const study::Study& s : study::shipped_studies()) {
+    std::vector<Config> grid;
+    for (const char* p : {"double", "float"})
+      for (const std::string& mth : s.methods)
+        for (const std::string& k : s.kernels)
+          for (int nx : s.sizes) grid.push_back({mth, k, p, nx});
+    EXPECT_NO_THROW(study::check_candidates(s, grid, {})) << s.name;
+    EXPECT_FALSE(grid.empty()) << s.name;
+  }
 }
 
 // A scene without an exact solution (the settling column) is measured against a converged

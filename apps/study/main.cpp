@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -48,6 +49,34 @@ std::vector<std::string> split_list(const std::string& s) {
   while (std::getline(is, item, ','))
     if (!item.empty()) out.push_back(item);
   return out;
+}
+
+// The value of a numeric option, all of it a number (std::stoi alone takes "2x" and says only
+// "stoi" of "two").
+int whole_number(const std::string& option, const std::string& v, int min) {
+  std::size_t used = 0;
+  int n = 0;
+  try {
+    n = std::stoi(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (v.empty() || used != v.size() || n < min)
+    throw std::invalid_argument(option + " '" + v + "': expected a whole number >= " + std::to_string(min));
+  return n;
+}
+
+double positive_real(const std::string& option, const std::string& v) {
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (v.empty() || used != v.size() || !(x > 0) || !std::isfinite(x))
+    throw std::invalid_argument(option + " '" + v + "': expected a positive number");
+  return x;
 }
 
 std::string quote(const std::string& s) {
@@ -180,7 +209,8 @@ int main(int argc, char** argv) {
   int threads = 0, rounds = 3;
   double tol = -1;
   bool quick = false, fresh = false;
-  std::vector<std::string> methods, kernels, sizes_s, precisions, extra;
+  std::vector<std::string> methods, kernels, precisions, extra;
+  std::vector<int> sizes;
   try {
     for (int k = 1; k < argc; ++k) {
       const std::string a = argv[k];
@@ -194,27 +224,19 @@ int main(int argc, char** argv) {
       } else if (a == "--list") {
         for (const Study& s : shipped_studies()) std::cout << std::left << std::setw(18) << s.name << s.title << "\n";
         return 0;
-      } else if (a == "--tol") tol = std::stod(value());
+      } else if (a == "--tol") tol = positive_real(a, value());
       else if (a == "--quick") quick = true;
       else if (a == "--fresh") fresh = true;
-      else if (a == "--rounds") {
-        const std::string v = value();
-        std::size_t used = 0;
-        try {
-          rounds = std::stoi(v, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != v.size() || rounds < 1)
-          throw std::invalid_argument("--rounds '" + v + "': expected a whole number >= 1");
-      }
+      else if (a == "--rounds") rounds = whole_number(a, value(), 1);
       else if (a == "--methods") methods = split_list(value());
       else if (a == "--kernels") kernels = split_list(value());
-      else if (a == "--sizes") sizes_s = split_list(value());
+      else if (a == "--sizes") {
+        for (const std::string& v : split_list(value())) sizes.push_back(whole_number(a, v, 1));
+      }
       else if (a == "--precision") precisions = split_list(value());
       else if (a == "--out") out = value();
       else if (a == "--backend") backend = value();
-      else if (a == "--threads") threads = std::stoi(value());
+      else if (a == "--threads") threads = whole_number(a, value(), 1);
       else if (a.find('=') != std::string::npos && a.rfind("--", 0) != 0) extra.push_back(a);
       else if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + a);
       else if (name.empty()) name = a;
@@ -232,12 +254,8 @@ int main(int argc, char** argv) {
     if (methods.empty()) methods = st.methods;
     if (kernels.empty()) kernels = quick ? st.quick_kernels : st.kernels;
     if (precisions.empty()) precisions = quick ? std::vector<std::string>{"double"} : st.precisions;
-    std::vector<int> sizes;
-    for (const auto& s : sizes_s) sizes.push_back(std::stoi(s));
     if (sizes.empty()) sizes = quick ? st.quick_sizes : st.sizes;
     if (out.empty()) out = "out/study/" + st.name;
-    std::filesystem::create_directories(out);
-    const ExecutionSpace ex = ExecutionSpace::create(parse_backend(backend), threads);
     std::string default_kernel = st.spec.defaults.kernel;
     for (const auto& e : extra)
       if (e.rfind("kernel.type=", 0) == 0) default_kernel = e.substr(12);
@@ -247,6 +265,11 @@ int main(int argc, char** argv) {
       for (const auto& m : methods)
         for (const auto& k : kernels)
           for (int nx : sizes) cands.push_back({m, k, p, nx});
+    // a typo in a method, kernel or key is refused here, before any run or file, instead of
+    // filling the table with "unavailable"
+    check_candidates(st, cands, extra);
+    const ExecutionSpace ex = ExecutionSpace::create(parse_backend(backend), threads);
+    std::filesystem::create_directories(out);
 
     std::string twin, twin_why;
     const bool need_float = std::find(precisions.begin(), precisions.end(), "float") != precisions.end() &&

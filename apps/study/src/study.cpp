@@ -231,6 +231,25 @@ const std::vector<Study>& shipped_studies() {
   return studies;
 }
 
+void check_candidates(const Study& study, const std::vector<Config>& cs, const std::vector<std::string>& extra) {
+  const config::Schema schema = app::make_schema(study.spec);
+  static const std::vector<std::string> methods = {"heavy",     "tva",       "tva_eps",
+                                                   "one_fluid", "two_fluid", "two_fluid_implicit"};
+  for (const Config& c : cs) {
+    if (std::find(methods.begin(), methods.end(), c.method) == methods.end())
+      throw config::ConfigError("--methods '" + c.method +
+                                "': expected heavy, tva, tva_eps, one_fluid, two_fluid or two_fluid_implicit");
+    if (c.precision != "double" && c.precision != "float")
+      throw config::ConfigError("--precision '" + c.precision + "': expected double or float");
+    try {
+      config::Scene::load(schema, "", scene_overrides(study, c.overrides(), extra));
+    } catch (const config::ConfigError& e) {
+      throw config::ConfigError("configuration " + c.label() + " (from --methods, --kernels, --sizes and key=value): " +
+                                e.what());
+    }
+  }
+}
+
 const Study& find_study(const std::string& name) {
   std::string names;
   for (const Study& s : shipped_studies()) {
