@@ -30,6 +30,9 @@
 #ifndef MOTE_BOX_BIN
 #error "MOTE_BOX_BIN (path of mote-box) must be defined by the build"
 #endif
+#ifndef MOTE_DUSTYWAVE_STUDY_BIN
+#error "MOTE_DUSTYWAVE_STUDY_BIN (path of mote-dustywave-study) must be defined by the build"
+#endif
 #ifndef MOTE_TEST_SCENES
 #error "MOTE_TEST_SCENES (tests/scenes) must be defined by the build"
 #endif
@@ -618,6 +621,61 @@ TEST(NonFinite, StepWithNanVelocityThrowsNonFinite) {
   } catch (const std::exception& e) {
     FAIL() << "not a NonFiniteError: " << e.what();
   }
+}
+
+// ---- mote-dustywave-study --------------------------------------------------------------------
+
+const std::string dustywave_study = MOTE_DUSTYWAVE_STUDY_BIN;
+
+// Bad input stops the resolution study before its first run, with the key named and the earlier
+// study's files as they were (it used to abort on an uncaught exception, leaving a .tmp behind);
+// the keys the study sets itself per row are refused rather than silently making every row alike.
+TEST_F(AppTest, DustywaveStudyRefusesBadInputBeforeItsFirstRun) {
+  const fs::path out = populated_out_dir();
+  Result r = run(dustywave_study, {"dust.KK=1", "--out", out.string(), "--backend", "serial"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "command line: unknown key 'dust.KK' (did you mean 'dust.K'?)");
+  r = run(dustywave_study, {"setup.nx=64", "--out", out.string(), "--backend", "serial"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "'setup.nx=64': the study sets setup.nx itself");
+  r = run(dustywave_study, {"dust.method=tva", "--out", out.string(), "--backend", "serial"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "the study sets dust.method itself");
+  r = run(dustywave_study, {"--out", out.string(), "--backend", "gpu"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "unknown backend 'gpu'");
+  expect_untouched(out);
+}
+
+// A short study (t = 0.01 instead of 1) writes its table whole: 18 rows (three methods at six
+// resolutions), each with a finite error, and the kinetic-energy curve, and no temporary file.
+TEST_F(AppTest, DustywaveStudyWritesItsTables) {
+  const fs::path out = dir_ / "study";
+  const Result r = run(dustywave_study, {"run.tmax=0.01", "--out", out.string(), "--backend", "serial"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::istringstream table(read_text(out / "resolution_table.csv"));
+  std::string line;
+  std::getline(table, line);
+  EXPECT_EQ(line, "method,N,L2_v_gas_over_A,L2_v_dust_over_A,E_over_E_exact,wall_s,particle_updates_per_s");
+  int rows = 0;
+  while (std::getline(table, line)) {
+    ++rows;
+    std::istringstream is(line);
+    std::string method, n, err;
+    std::getline(is, method, ',');
+    std::getline(is, n, ',');
+    std::getline(is, err, ',');
+    EXPECT_TRUE(std::isfinite(std::stod(err))) << line;
+    // measured 7.8e-6 (tva at 1024) to 1.8e-2 (two_fluid at 32); float cannot resolve the amplitude of 1e-4
+    if (!test::single_precision) {
+      EXPECT_LT(std::stod(err), 0.05) << line;
+    }
+  }
+  EXPECT_EQ(rows, 18);
+  EXPECT_TRUE(fs::exists(out / "resolution_table.md"));
+  EXPECT_TRUE(fs::exists(out / "resolution_ke.csv"));
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
 }
 
 // ---- mote-study ------------------------------------------------------------------------------

@@ -347,6 +347,16 @@ InMemoryRun run_in_memory(const AppSpec& spec, const std::vector<std::string>& o
   return r;
 }
 
+void write_text(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream os(tmp, std::ios::binary);
+    os << text;
+    if (!os) throw std::runtime_error("cannot write '" + tmp + "'");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
 void write_csv(const std::string& path, const std::vector<std::string>& comments,
                const std::vector<std::string>& columns, const std::vector<std::vector<double>>& rows) {
   const std::string tmp = path + ".tmp";

@@ -85,7 +85,10 @@ void add_dust_lattice(Solver& s, const std::vector<double>& lo, const std::vecto
 void plot_profile(const std::string& csv, const std::string& png, const std::string& title,
                   const std::string& xcol = "x");
 std::string source_dir();  // the Mote source tree (compiled in), for scripts
-// Writes a CSV: '#' comment lines, a header of column names, then rows.
+// Writes a file whole or not at all: to PATH.tmp, renamed to PATH once complete. Throws
+// std::runtime_error naming the path when it cannot.
+void write_text(const std::string& path, const std::string& text);
+// Writes a CSV: '#' comment lines, a header of column names, then rows (as write_text does).
 void write_csv(const std::string& path, const std::vector<std::string>& comments,
                const std::vector<std::string>& columns, const std::vector<std::vector<double>>& rows);
 
