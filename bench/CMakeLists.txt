@@ -6,7 +6,7 @@ target_link_libraries(mote-bench PRIVATE mote_problems mote_flags)
 # Git hash of the source tree, refreshed at every build (not only at configure time, so a record
 # never names a stale commit): bench_git_hash.hpp, written by git_hash.cmake only when it changes.
 find_package(Git QUIET)
-find_program(MOTE_BASH bash)  # the script tests below (interleave.sh, gpu_pack_check.sh)
+find_program(MOTE_BASH bash)  # the script tests below (interleave.sh, check_bad_input.sh, gpu_pack_check.sh)
 set(_mote_bench_hash_header ${CMAKE_CURRENT_BINARY_DIR}/generated/bench_git_hash.hpp)
 add_custom_target(mote_bench_git_hash
   COMMAND ${CMAKE_COMMAND} -DGIT=${GIT_EXECUTABLE} -DSRC=${PROJECT_SOURCE_DIR}
@@ -50,6 +50,12 @@ if(MOTE_BUILD_TESTS)
       set_tests_properties(bench_interleave PROPERTIES LABELS "bench" TIMEOUT 120
                            PASS_REGULAR_EXPRESSION "at or above 1.000e\\+00: A in 2 of 2, B in 2 of 2")
     endif()
+  endif()
+  # bad input (a wrong --set key, a count that is not a number) is refused before any measurement
+  if(MOTE_BASH)
+    add_test(NAME bench_bad_input
+             COMMAND ${MOTE_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.sh $<TARGET_FILE:mote-bench>)
+    set_tests_properties(bench_bad_input PROPERTIES LABELS "bench" TIMEOUT 60)
   endif()
 endif()
 

@@ -95,17 +95,43 @@ std::vector<std::string> split(const std::string& s, char sep = ',') {
   return out;
 }
 
+// Numbers of the options, all of the text a number ("abc" is "bad count 'abc'", not "stod").
 long long parse_count(const std::string& s) {  // accepts 1e6 and 110592
   std::size_t pos = 0;
-  const double v = std::stod(s, &pos);
-  if (pos != s.size() || !(v >= 1)) throw std::invalid_argument("bad count '" + s + "'");
+  double v = 0;
+  try {
+    v = std::stod(s, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (pos == 0 || pos != s.size() || !(v >= 1) || !(v < 9.2e18))
+    throw std::invalid_argument("bad count '" + s + "' (expected a number >= 1, e.g. 1e6)");
   return std::llround(v);
 }
 
 int parse_positive(const std::string& s, const char* what) {
   std::size_t pos = 0;
-  const int v = std::stoi(s, &pos);
-  if (pos != s.size() || v < 1) throw std::invalid_argument(std::string("bad ") + what + " '" + s + "'");
+  int v = 0;
+  try {
+    v = std::stoi(s, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (pos == 0 || pos != s.size() || v < 1)
+    throw std::invalid_argument(std::string("bad ") + what + " '" + s + "' (expected a whole number >= 1)");
+  return v;
+}
+
+double parse_positive_real(const std::string& s, const char* option) {
+  std::size_t pos = 0;
+  double v = 0;
+  try {
+    v = std::stod(s, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (pos == 0 || pos != s.size() || !(v > 0) || !std::isfinite(v))
+    throw std::invalid_argument(std::string(option) + " '" + s + "': expected a positive number");
   return v;
 }
 
@@ -160,8 +186,7 @@ Options parse(int argc, char** argv) {
         }
       }
     } else if (a == "--hfact") {
-      o.hfact = std::stod(value());
-      if (!(o.hfact > 0)) throw std::invalid_argument("--hfact must be positive");
+      o.hfact = parse_positive_real(value(), "--hfact");
     } else if (a == "--n") {
       o.sizes.clear();
       for (const auto& s : split(value())) o.sizes.push_back(parse_count(s));
@@ -348,9 +373,14 @@ double bytes_per_particle_step(int D, double pairs_per_particle) {
   return reals * sizeof(Real) + list;
 }
 
-std::unique_ptr<Solver> make_bench_solver(const Config& c, double hfact,
-                                          const std::vector<std::string>& extra,
-                                          const ExecutionSpace& ex) {
+struct BenchScene {
+  app::AppSpec spec;
+  config::Scene scene;
+};
+
+// The scene of one configuration: the problem, its size and kernel, then the --set overrides.
+// Throws config::ConfigError naming the key where an override is wrong.
+BenchScene bench_scene(const Config& c, double hfact, const std::vector<std::string>& extra) {
   std::vector<std::string> ov;
   app::AppSpec spec;
   if (c.mhd) {
@@ -381,9 +411,16 @@ std::unique_ptr<Solver> make_bench_solver(const Config& c, double hfact,
   ov.push_back("kernel.type=" + c.kernel);
   ov.push_back("hydro.hfact=" + hf.str());
   ov.insert(ov.end(), extra.begin(), extra.end());
-  const config::Scene sc = config::Scene::load(app::make_schema(spec), "", ov);
-  auto s = make_solver(spec.configure(sc), ex);
-  spec.setup(*s, sc);
+  config::Scene sc = config::Scene::load(app::make_schema(spec), "", ov);
+  return {std::move(spec), std::move(sc)};
+}
+
+std::unique_ptr<Solver> make_bench_solver(const Config& c, double hfact,
+                                          const std::vector<std::string>& extra,
+                                          const ExecutionSpace& ex) {
+  const BenchScene b = bench_scene(c, hfact, extra);
+  auto s = make_solver(b.spec.configure(b.scene), ex);
+  b.spec.setup(*s, b.scene);
   return s;
 }
 
@@ -687,6 +724,14 @@ int main(int argc, char** argv) {
       for (int d : o.dims)
         for (const auto& k : o.kernels)
           for (long long n : o.sizes) configs.push_back({b, t, d, k, n, o.mhd});
+  }
+  // every configuration's scene loads before the first measurement: a wrong --set key or value
+  // (or --mhd with another dimension) is bad input, refused at once, not a failure after minutes
+  try {
+    for (const Config& c : configs) bench_scene(c, o.hfact > 0 ? o.hfact : default_hfact(c.kernel), o.overrides);
+  } catch (const std::exception& e) {
+    std::cerr << "mote-bench: " << e.what() << "\n";
+    return 2;
   }
 
   std::cout << "mote-bench " << MOTE_BENCH_VERSION << " (" << MOTE_BENCH_GIT_HASH << "), " << cpu_model() << ", "
