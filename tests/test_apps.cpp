@@ -279,6 +279,25 @@ TEST_F(AppTest, RestartOfAnAcceptedOneFluidRunIsNotJudgedAgain) {
   EXPECT_TRUE(fs::exists(again / "snap_00003.h5"));
 }
 
+// A snapshot restarted by another problem's app (or with keys that change the box) would put its
+// particles outside the scene's box: refused, naming both boxes and how to restart, nothing written.
+// The same snapshot restarts with the app that wrote it.
+TEST_F(AppTest, RestartIntoAnotherBoxIsRefused) {
+  const fs::path first = dir_ / "first";
+  Result r = run(sod, {"run.tmax=0.01", "run.dtout=0.01", "--out", first.string(), "--backend", "serial"}, "sod");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string snap = (first / "snap_00001.h5").string();
+  const fs::path out = populated_out_dir();
+  r = run(MOTE_SOUNDWAVE_BIN, {"--restart", snap, "--out", out.string(), "--backend", "serial"}, "soundwave");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, snap + ": the snapshot's box has x in [-1, 1] periodic but the scene's has [0, 1] periodic");
+  EXPECT_HAS(r.output, "restart with the app and scene that wrote it");
+  expect_untouched(out);
+  r = run(sod, {"run.tmax=0.02", "--restart", snap, "--out", (dir_ / "again").string(), "--backend", "serial"},
+          "again");
+  EXPECT_EQ(r.status, 0) << r.output;
+}
+
 TEST_F(AppTest, MissingRestartFileLeavesOutputDirUntouched) {
   const fs::path out = populated_out_dir();
   const Result r = run(sod, {"--restart", (dir_ / "no_such_snap.h5").string(), "--out", out.string(),

@@ -140,6 +140,33 @@ void restore_snapshot(Solver& solver, const io::Snapshot& snap, const std::strin
     os << path << ": snapshot is " << header_int("ndim") << "D but the scene is " << solver.dim() << "D";
     throw io::IoError(os.str());
   }
+  // the box: a snapshot restarted by another problem's app, or with keys that change the box,
+  // would put particles outside the scene's box (or wrap them where the snapshot's box did not)
+  {
+    const std::vector<double> lo = solver.box_lo(), hi = solver.box_hi();
+    const std::vector<bool> per = solver.box_periodic();
+    const char* names[3] = {"x", "y", "z"};
+    for (int d = 0; d < solver.dim(); ++d) {
+      const std::string x = names[d];
+      const auto ilo = snap.header_real.find(x + "min"), ihi = snap.header_real.find(x + "max");
+      const auto iper = snap.header_int.find("periodic_" + x);
+      if (ilo == snap.header_real.end() || ihi == snap.header_real.end() || iper == snap.header_int.end())
+        continue;  // a file without the box (not written by make_snapshot): nothing to compare
+      const double slo = ilo->second, shi = ihi->second;
+      const bool sper = iper->second != 0;
+      const double tol = 1e-12 * std::max({1.0, std::fabs(lo[d]), std::fabs(hi[d])});
+      if (std::fabs(slo - lo[d]) > tol || std::fabs(shi - hi[d]) > tol || sper != per[d]) {
+        std::ostringstream os;
+        os.precision(10);
+        os << path << ": the snapshot's box has " << x << " in [" << slo << ", " << shi << "]"
+           << (sper ? " periodic" : "") << " but the scene's has [" << lo[d] << ", " << hi[d] << "]"
+           << (per[d] ? " periodic" : "")
+           << ": restart with the app and scene that wrote it (its scene_used.toml, or the snapshot's "
+              "'mote_scene' header)";
+        throw io::IoError(os.str());
+      }
+    }
+  }
   ps.resize(n);
   const auto* itype = snap.find_int8("itype");
   const auto* iorig = snap.find_int64("iorig");
