@@ -20,7 +20,7 @@ target_include_directories(test_apps PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 target_link_libraries(test_apps PRIVATE GTest::gtest GTest::gtest_main mote_problems mote_flags)
 target_compile_definitions(test_apps PRIVATE ${_mote_app_bins}
   MOTE_TEST_SCENES="${CMAKE_CURRENT_LIST_DIR}/scenes")
-add_dependencies(test_apps mote-sod mote-soundwave mote-sedov mote-box mote-study mote-dustywave-study)
+add_dependencies(test_apps mote-sod mote-soundwave mote-sedov mote-box mote-orszagtang mote-study mote-dustywave-study)
 gtest_discover_tests(test_apps DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
 
 add_executable(test_reproducible ${CMAKE_CURRENT_LIST_DIR}/test_reproducible.cpp)

@@ -298,6 +298,49 @@ TEST_F(AppTest, RestartIntoAnotherBoxIsRefused) {
   EXPECT_EQ(r.status, 0) << r.output;
 }
 
+// A restart continues the snapshot's particles, so it keeps their dust representation and their
+// magnetic field. A one-fluid snapshot restarted as two_fluid used to be refused for a missing
+// drag-heating array with advice that did not help, and one restarted without dust ran with the
+// mixture as gas; both are refused naming the two methods. one_fluid -> tva (once t_s is below
+// the time step) continues. An MHD snapshot restarted with mhd.enabled = false is refused.
+TEST_F(AppTest, RestartKeepsTheDustRepresentationAndTheField) {
+  const std::vector<std::string> scene = {"setup.nx=6", "setup.dust_to_gas=1", "dust.ts=0.01", "run.dtout=0.01",
+                                          "--backend", "serial"};
+  auto with = [&](std::initializer_list<std::string> more) {
+    std::vector<std::string> a = scene;
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  const fs::path first = dir_ / "first";
+  Result r = run(box, with({"dust.method=one_fluid", "run.tmax=0.01", "--out", first.string()}), "first");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string snap = (first / "snap_00001.h5").string();
+  const fs::path out = populated_out_dir();
+  r = run(box, with({"dust.method=two_fluid", "run.tmax=0.02", "--out", out.string(), "--restart", snap}), "two");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, snap + ": the snapshot was written with dust.method = one_fluid (eps on the mixture's "
+                              "particles) but the scene has dust.method = two_fluid (dust particles)");
+  r = run(box, {"setup.nx=6", "run.tmax=0.02", "--out", out.string(), "--restart", snap, "--backend", "serial"},
+          "none");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "but the scene has dust.method = none (no dust)");
+  expect_untouched(out);
+  r = run(box, with({"dust.method=tva", "run.tmax=0.02", "--out", (dir_ / "tva").string(), "--restart", snap}), "tva");
+  EXPECT_EQ(r.status, 0) << r.output;
+
+  const fs::path ot = dir_ / "ot";
+  r = run(MOTE_ORSZAGTANG_BIN, {"setup.nx=16", "run.tmax=0.01", "run.dtout=0.01", "--out", ot.string(), "--backend",
+                                "serial"},
+          "ot");
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = run(MOTE_ORSZAGTANG_BIN, {"setup.nx=16", "mhd.enabled=false", "run.tmax=0.02", "--out", out.string(),
+                                "--restart", (ot / "snap_00001.h5").string(), "--backend", "serial"},
+          "hydro");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "the snapshot carries a magnetic field (Bxyz) but the scene has mhd.enabled = false");
+  expect_untouched(out);
+}
+
 TEST_F(AppTest, MissingRestartFileLeavesOutputDirUntouched) {
   const fs::path out = populated_out_dir();
   const Result r = run(sod, {"--restart", (dir_ / "no_such_snap.h5").string(), "--out", out.string(),

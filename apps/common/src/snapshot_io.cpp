@@ -140,6 +140,30 @@ void restore_snapshot(Solver& solver, const io::Snapshot& snap, const std::strin
     os << path << ": snapshot is " << header_int("ndim") << "D but the scene is " << solver.dim() << "D";
     throw io::IoError(os.str());
   }
+  // the dust representation and the field: a restart keeps the snapshot's particles, so it keeps
+  // their dust (dust particles for two_fluid; eps on the mixture for one_fluid, tva and heavy,
+  // which may be swapped for each other, e.g. one_fluid for tva once t_s is below the time step)
+  // and their magnetic field; dropping or adding either is another run, not a continuation
+  {
+    const auto im = snap.header_string.find("dust_method");
+    const std::string was = im == snap.header_string.end() ? "none" : im->second;
+    const std::string now = dust_method_name(solver.dust().method);
+    auto family = [](const std::string& m) { return m == "none" ? 0 : (m == "two_fluid" ? 2 : 1); };
+    if (family(was) != family(now)) {
+      const char* what[3] = {"no dust", "eps on the mixture's particles", "dust particles"};
+      throw io::IoError(path + ": the snapshot was written with dust.method = " + was + " (" + what[family(was)] +
+                        ") but the scene has dust.method = " + now + " (" + what[family(now)] +
+                        "): a restart continues the snapshot's particles, so it needs the same dust representation "
+                        "(one_fluid, tva and heavy may replace each other)");
+    }
+    const bool had_field = snap.find_real("Bxyz") != nullptr;
+    if (had_field != solver.mhd().enabled)
+      throw io::IoError(path + (had_field ? ": the snapshot carries a magnetic field (Bxyz) but the scene has "
+                                            "mhd.enabled = false"
+                                          : ": the snapshot has no magnetic field (Bxyz) but the scene has "
+                                            "mhd.enabled = true") +
+                        ": restart with the scene that wrote it (its scene_used.toml)");
+  }
   // the box: a snapshot restarted by another problem's app, or with keys that change the box,
   // would put particles outside the scene's box (or wrap them where the snapshot's box did not)
   {
