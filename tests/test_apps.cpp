@@ -302,7 +302,8 @@ TEST_F(AppTest, RestartIntoAnotherBoxIsRefused) {
 // magnetic field. A one-fluid snapshot restarted as two_fluid used to be refused for a missing
 // drag-heating array with advice that did not help, and one restarted without dust ran with the
 // mixture as gas; both are refused naming the two methods. one_fluid -> tva (once t_s is below
-// the time step) continues. An MHD snapshot restarted with mhd.enabled = false is refused.
+// the time step) continues; tva -> one_fluid is refused for the Delta v tva does not carry, saying
+// so. An MHD snapshot restarted with mhd.enabled = false is refused.
 TEST_F(AppTest, RestartKeepsTheDustRepresentationAndTheField) {
   const std::vector<std::string> scene = {"setup.nx=6", "setup.dust_to_gas=1", "dust.ts=0.01", "run.dtout=0.01",
                                           "--backend", "serial"};
@@ -327,6 +328,13 @@ TEST_F(AppTest, RestartKeepsTheDustRepresentationAndTheField) {
   expect_untouched(out);
   r = run(box, with({"dust.method=tva", "run.tmax=0.02", "--out", (dir_ / "tva").string(), "--restart", snap}), "tva");
   EXPECT_EQ(r.status, 0) << r.output;
+  // back from tva to the full one fluid: tva carries no Delta v, which the message says
+  r = run(box, with({"dust.method=one_fluid", "run.tmax=0.03", "--out", out.string(), "--restart",
+                     (dir_ / "tva" / "snap_00002.h5").string()}),
+          "back");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "snapshot lacks particle array 'deltavxyz' needed to restart with dust.method = one_fluid "
+                       "(the snapshot was written with tva, which does not carry it: restart with dust.method = tva)");
 
   const fs::path ot = dir_ / "ot";
   r = run(MOTE_ORSZAGTANG_BIN, {"setup.nx=16", "run.tmax=0.01", "run.dtout=0.01", "--out", ot.string(), "--backend",

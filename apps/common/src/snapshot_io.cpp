@@ -144,10 +144,10 @@ void restore_snapshot(Solver& solver, const io::Snapshot& snap, const std::strin
   // their dust (dust particles for two_fluid; eps on the mixture for one_fluid, tva and heavy,
   // which may be swapped for each other, e.g. one_fluid for tva once t_s is below the time step)
   // and their magnetic field; dropping or adding either is another run, not a continuation
+  const auto im = snap.header_string.find("dust_method");
+  const std::string was = im == snap.header_string.end() ? "none" : im->second;
+  const std::string now = dust_method_name(solver.dust().method);
   {
-    const auto im = snap.header_string.find("dust_method");
-    const std::string was = im == snap.header_string.end() ? "none" : im->second;
-    const std::string now = dust_method_name(solver.dust().method);
     auto family = [](const std::string& m) { return m == "none" ? 0 : (m == "two_fluid" ? 2 : 1); };
     if (family(was) != family(now)) {
       const char* what[3] = {"no dust", "eps on the mixture's particles", "dust particles"};
@@ -204,7 +204,10 @@ void restore_snapshot(Solver& solver, const io::Snapshot& snap, const std::strin
     const io::Snapshot::RealArray* arr = snap.find_real(info.name);
     if (!arr)
       throw io::IoError(path + ": snapshot lacks particle array '" + info.name + "' needed to restart" +
-                        (info.missing_hint.empty() ? "" : " " + info.missing_hint));
+                        (!info.missing_hint.empty() ? " " + info.missing_hint
+                         : was != now ? " with dust.method = " + now + " (the snapshot was written with " + was +
+                                            ", which does not carry it: restart with dust.method = " + was + ")"
+                                      : std::string()));
     if (arr->ncomp < h.ncomp) throw io::IoError(path + ": array '" + info.name + "' has too few components");
     for (int c = 0; c < h.ncomp; ++c) {
       Real* a = ps.data(h, c);
