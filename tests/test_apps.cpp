@@ -203,6 +203,19 @@ TEST_F(AppTest, MissingSceneFile) {
   expect_untouched(out);
 }
 
+// --out naming a file (or a folder under one) is bad input (exit 2) naming the option, not an
+// unforeseen error; the file stays as it was.
+TEST_F(AppTest, OutputFolderThatIsAFile) {
+  const fs::path file = dir_ / "a_file";
+  std::ofstream(file) << "the user's\n";
+  for (const fs::path& out : {file, file / "sub"}) {
+    const Result r = run(sod, {"run.tmax=0.01", "--out", out.string(), "--backend", "serial"});
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_HAS(r.output, "--out '" + out.string() + "': cannot make the output folder");
+  }
+  EXPECT_EQ(read_text(file), "the user's\n");
+}
+
 TEST_F(AppTest, WrongValueType) {
   const fs::path out = populated_out_dir();
   const Result r = run(sod, {"hydro.gamma=abc", "--out", out.string(), "--backend", "serial"});

@@ -426,7 +426,13 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
     }
     solver->check_finite();
 
-    std::filesystem::create_directories(cl.out_dir);
+    {
+      std::error_code ec;
+      std::filesystem::create_directories(cl.out_dir, ec);
+      if (ec || !std::filesystem::is_directory(cl.out_dir))
+        throw io::IoError("--out '" + cl.out_dir + "': cannot make the output folder (" +
+                          (ec ? ec.message() : std::string("a file of that name exists")) + ")");
+    }
     {
       std::ofstream rec(cl.out_dir + "/scene_used.toml");
       rec << "# scene of " << spec.name << " (" << scene.source() << " + command line)\n" << scene_toml.str();
