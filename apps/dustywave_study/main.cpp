@@ -14,6 +14,7 @@
 
 #include "mote/app/app.hpp"
 #include "mote/exact/exact.hpp"
+#include "mote/io/io.hpp"
 #include "mote/problems/problems.hpp"
 
 int main(int argc, char** argv) {
@@ -55,7 +56,11 @@ int main(int argc, char** argv) {
     // scene file stops the study here, with nothing written
     for (const char* method : methods)
       for (int nx : sizes) scene_of(method, nx);
-    std::filesystem::create_directories(out);
+    std::error_code ec;
+    std::filesystem::create_directories(out, ec);
+    if (ec || !std::filesystem::is_directory(out))
+      throw io::IoError("--out '" + out + "': cannot make the output folder (" +
+                        (ec ? ec.message() : std::string("a file of that name exists")) + ")");
 
     std::ostringstream ke;
     ke << "# dusty wave, K = 100, dust-to-gas 1: perturbation kinetic energy per wavelength\n"
@@ -120,6 +125,9 @@ int main(int argc, char** argv) {
     std::cerr << "mote-dustywave-study: " << running << " refused before the first step: " << e.what() << "\n";
     return app::kExitRefused;
   } catch (const config::ConfigError& e) {
+    std::cerr << "mote-dustywave-study: error: " << e.what() << "\n";
+    return app::kExitBadInput;
+  } catch (const io::IoError& e) {
     std::cerr << "mote-dustywave-study: error: " << e.what() << "\n";
     return app::kExitBadInput;
   } catch (const std::exception& e) {
