@@ -27,8 +27,9 @@ check() {  # check EXPECTED-MESSAGE ARGS...
 }
 check "unknown key 'dust.KK' (did you mean 'dust.K'?)" --set dust.KK=1
 check "key 'setup.nx' must be >= 4, got 3" --set setup.nx=3
-check "bad count 'abc'" --n abc
-check "bad step count '1.5'" --steps 1.5
+check "--n 'abc': expected a positive number" --n abc
+check "--n '0.5': expected a count >= 1" --n 0.5
+check "--steps '1.5': expected a whole number >= 1" --steps 1.5
 check "--hfact 'x': expected a positive number" --hfact x
 check "--mhd runs the 3D slab" --mhd --dim 2
 check "unknown option '--bogus'" --bogus

@@ -95,44 +95,10 @@ std::vector<std::string> split(const std::string& s, char sep = ',') {
   return out;
 }
 
-// Numbers of the options, all of the text a number ("abc" is "bad count 'abc'", not "stod").
-long long parse_count(const std::string& s) {  // accepts 1e6 and 110592
-  std::size_t pos = 0;
-  double v = 0;
-  try {
-    v = std::stod(s, &pos);
-  } catch (const std::exception&) {
-    pos = 0;
-  }
-  if (pos == 0 || pos != s.size() || !(v >= 1) || !(v < 9.2e18))
-    throw std::invalid_argument("bad count '" + s + "' (expected a number >= 1, e.g. 1e6)");
+long long parse_count(const std::string& option, const std::string& s) {  // accepts 1e6 and 110592
+  const double v = config::option_positive_real(option, s);
+  if (!(v >= 1) || !(v < 9.2e18)) throw config::ConfigError(option + " '" + s + "': expected a count >= 1, e.g. 1e6");
   return std::llround(v);
-}
-
-int parse_positive(const std::string& s, const char* what) {
-  std::size_t pos = 0;
-  int v = 0;
-  try {
-    v = std::stoi(s, &pos);
-  } catch (const std::exception&) {
-    pos = 0;
-  }
-  if (pos == 0 || pos != s.size() || v < 1)
-    throw std::invalid_argument(std::string("bad ") + what + " '" + s + "' (expected a whole number >= 1)");
-  return v;
-}
-
-double parse_positive_real(const std::string& s, const char* option) {
-  std::size_t pos = 0;
-  double v = 0;
-  try {
-    v = std::stod(s, &pos);
-  } catch (const std::exception&) {
-    pos = 0;
-  }
-  if (pos == 0 || pos != s.size() || !(v > 0) || !std::isfinite(v))
-    throw std::invalid_argument(std::string(option) + " '" + s + "': expected a positive number");
-  return v;
 }
 
 Options parse(int argc, char** argv) {
@@ -160,7 +126,7 @@ Options parse(int argc, char** argv) {
       backend_given = true;
     } else if (a == "--threads") {
       o.threads.clear();
-      for (const auto& s : split(value())) o.threads.push_back(parse_positive(s, "thread count"));
+      for (const auto& s : split(value())) o.threads.push_back(int(config::option_whole_number("--threads", s)));
     } else if (a == "--dim") {
       const std::string v = value();
       o.dims.clear();
@@ -168,7 +134,7 @@ Options parse(int argc, char** argv) {
         o.dims = {1, 2, 3};
       } else {
         for (const auto& s : split(v)) {
-          const int d = parse_positive(s, "dimension");
+          const int d = int(config::option_whole_number("--dim", s));
           if (d > 3) throw std::invalid_argument("--dim takes 1, 2, 3 or all");
           o.dims.push_back(d);
         }
@@ -186,18 +152,18 @@ Options parse(int argc, char** argv) {
         }
       }
     } else if (a == "--hfact") {
-      o.hfact = parse_positive_real(value(), "--hfact");
+      o.hfact = config::option_positive_real("--hfact", value());
     } else if (a == "--n") {
       o.sizes.clear();
-      for (const auto& s : split(value())) o.sizes.push_back(parse_count(s));
+      for (const auto& s : split(value())) o.sizes.push_back(parse_count("--n", s));
       n_given = true;
     } else if (a == "--large") {
       o.large = true;
     } else if (a == "--steps") {
-      o.steps = parse_positive(value(), "step count");
+      o.steps = int(config::option_whole_number("--steps", value()));
       steps_given = true;
     } else if (a == "--repeats") {
-      o.repeats = parse_positive(value(), "repeat count");
+      o.repeats = int(config::option_whole_number("--repeats", value()));
       repeats_given = true;
     } else if (a == "--set") {
       o.overrides.push_back(value());

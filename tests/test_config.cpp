@@ -335,4 +335,28 @@ TEST_F(ConfigTest, CommandLineErrors) {
   EXPECT_HAS(parse_error({"foo"}), "command line: expected key=value, got 'foo'");
 }
 
+// The numeric options of the drivers (mote-study --rounds, mote-bench --n, ...): all of the text a
+// number, in bounds, or a ConfigError naming the option, the text and what was expected.
+TEST(DriverOptions, NumbersAreWholeTextAndInBounds) {
+  EXPECT_EQ(option_whole_number("--rounds", "3"), 3);
+  EXPECT_EQ(option_whole_number("--rounds", "+3"), 3);
+  EXPECT_EQ(option_whole_number("--x", "0", 0), 0);
+  EXPECT_DOUBLE_EQ(option_positive_real("--tol", "1e-3"), 1e-3);
+  EXPECT_DOUBLE_EQ(option_positive_real("--n", "1e6"), 1e6);
+  auto error = [](auto f) -> std::string {
+    try {
+      f();
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  };
+  for (const char* bad : {"", "2x", "two", "1.5", "0", "-1", " 3"})
+    EXPECT_EQ(error([&] { option_whole_number("--rounds", bad); }),
+              std::string("--rounds '") + bad + "': expected a whole number >= 1");
+  for (const char* bad : {"", "abc", "0", "-1e-3", "inf", "nan", "1e-3x"})
+    EXPECT_EQ(error([&] { option_positive_real("--tol", bad); }),
+              std::string("--tol '") + bad + "': expected a positive number");
+}
+
 }  // namespace

@@ -51,34 +51,6 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
-// The value of a numeric option, all of it a number (std::stoi alone takes "2x" and says only
-// "stoi" of "two").
-int whole_number(const std::string& option, const std::string& v, int min) {
-  std::size_t used = 0;
-  int n = 0;
-  try {
-    n = std::stoi(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (v.empty() || used != v.size() || n < min)
-    throw std::invalid_argument(option + " '" + v + "': expected a whole number >= " + std::to_string(min));
-  return n;
-}
-
-double positive_real(const std::string& option, const std::string& v) {
-  std::size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (v.empty() || used != v.size() || !(x > 0) || !std::isfinite(x))
-    throw std::invalid_argument(option + " '" + v + "': expected a positive number");
-  return x;
-}
-
 std::string quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -224,19 +196,19 @@ int main(int argc, char** argv) {
       } else if (a == "--list") {
         for (const Study& s : shipped_studies()) std::cout << std::left << std::setw(18) << s.name << s.title << "\n";
         return 0;
-      } else if (a == "--tol") tol = positive_real(a, value());
+      } else if (a == "--tol") tol = config::option_positive_real(a, value());
       else if (a == "--quick") quick = true;
       else if (a == "--fresh") fresh = true;
-      else if (a == "--rounds") rounds = whole_number(a, value(), 1);
+      else if (a == "--rounds") rounds = int(config::option_whole_number(a, value(), 1));
       else if (a == "--methods") methods = split_list(value());
       else if (a == "--kernels") kernels = split_list(value());
       else if (a == "--sizes") {
-        for (const std::string& v : split_list(value())) sizes.push_back(whole_number(a, v, 1));
+        for (const std::string& v : split_list(value())) sizes.push_back(int(config::option_whole_number(a, v, 1)));
       }
       else if (a == "--precision") precisions = split_list(value());
       else if (a == "--out") out = value();
       else if (a == "--backend") backend = value();
-      else if (a == "--threads") threads = whole_number(a, value(), 1);
+      else if (a == "--threads") threads = int(config::option_whole_number(a, value(), 1));
       else if (a.find('=') != std::string::npos && a.rfind("--", 0) != 0) extra.push_back(a);
       else if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + a);
       else if (name.empty()) name = a;

@@ -3,6 +3,7 @@
 #include "mote/config/cli.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string_view>
 
@@ -96,6 +97,19 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     }
   }
   return cl;
+}
+
+long long option_whole_number(const std::string& option, const std::string& text, long long min) {
+  const auto n = detail::parse_int(text);
+  if (!n || *n < min)
+    throw ConfigError(option + " '" + text + "': expected a whole number >= " + std::to_string(min));
+  return *n;
+}
+
+double option_positive_real(const std::string& option, const std::string& text) {
+  const auto x = detail::parse_real(text);
+  if (!x || !(*x > 0) || !std::isfinite(*x)) throw ConfigError(option + " '" + text + "': expected a positive number");
+  return *x;
 }
 
 void print_usage(std::ostream& os, const std::string& app_name, const Schema& schema) {

@@ -28,6 +28,11 @@ const std::vector<std::string>& backend_names();
 // a second scene file, or a token that is neither a scene file nor key=value.
 CommandLine parse_command_line(int argc, const char* const* argv);
 
+// The value of a numeric option of a driver (mote-study, mote-bench, ...), all of its text a
+// number ("2x" and "" are refused). Throw ConfigError "OPTION 'TEXT': expected ...".
+long long option_whole_number(const std::string& option, const std::string& text, long long min = 1);
+double option_positive_real(const std::string& option, const std::string& text);
+
 // Usage line, the flags, then schema.print_help().
 void print_usage(std::ostream& os, const std::string& app_name, const Schema& schema);
 
