@@ -315,8 +315,8 @@ TEST_F(AppTest, RestartIntoAnotherBoxIsRefused) {
 // magnetic field. A one-fluid snapshot restarted as two_fluid used to be refused for a missing
 // drag-heating array with advice that did not help, and one restarted without dust ran with the
 // mixture as gas; both are refused naming the two methods. one_fluid -> tva (once t_s is below
-// the time step) continues; tva -> one_fluid is refused for the Delta v tva does not carry, saying
-// so. An MHD snapshot restarted with mhd.enabled = false is refused.
+// the time step) continues where both evolve eps (dust.variable = eps; tva's default s is refused);
+// tva -> one_fluid is refused for the Delta v tva does not carry, saying so. An MHD snapshot restarted with mhd.enabled = false is refused.
 TEST_F(AppTest, RestartKeepsTheDustRepresentationAndTheField) {
   const std::vector<std::string> scene = {"setup.nx=6", "setup.dust_to_gas=1", "dust.ts=0.01", "run.dtout=0.01",
                                           "--backend", "serial"};
@@ -339,8 +339,20 @@ TEST_F(AppTest, RestartKeepsTheDustRepresentationAndTheField) {
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_HAS(r.output, "but the scene has dust.method = none (no dust)");
   expect_untouched(out);
-  r = run(box, with({"dust.method=tva", "run.tmax=0.02", "--out", (dir_ / "tva").string(), "--restart", snap}), "tva");
-  EXPECT_EQ(r.status, 0) << r.output;
+  // tva evolves s = sqrt(eps rho) by default: taking the one fluid's eps for s made the dust mass
+  // 1/4 of itself (eps 0.5 -> 0.125) in one step; refused, and with dust.variable = eps it continues
+  r = run(box, with({"dust.method=tva", "run.tmax=0.02", "--out", out.string(), "--restart", snap}), "tva_sqrt");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "the snapshot's dust variable is eps (dust.method = one_fluid) but the scene's is "
+                       "sqrt_rho_eps (dust.method = tva)");
+  r = run(box, with({"dust.method=tva", "dust.variable=eps", "run.tmax=0.02", "--out", (dir_ / "tva").string(),
+                     "--restart", snap}),
+          "tva");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const io::Snapshot after = io::read_hdf5((dir_ / "tva" / "snap_00002.h5").string());
+  const auto* eps = after.find_real("dustfrac");
+  ASSERT_TRUE(eps);
+  for (double e : eps->data) ASSERT_NEAR(e, 0.5, 1e-4);  // measured within 7.7e-6 of 0.5
   // back from tva to the full one fluid: tva carries no Delta v, which the message says
   r = run(box, with({"dust.method=one_fluid", "run.tmax=0.03", "--out", out.string(), "--restart",
                      (dir_ / "tva" / "snap_00002.h5").string()}),
@@ -360,6 +372,28 @@ TEST_F(AppTest, RestartKeepsTheDustRepresentationAndTheField) {
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_HAS(r.output, "the snapshot carries a magnetic field (Bxyz) but the scene has mhd.enabled = false");
   expect_untouched(out);
+}
+
+// dust.method = auto on a restart continues the method the snapshot was written with, saying so,
+// rather than judging the scene again (a later run.tmax could choose another representation than
+// the particles hold).
+TEST_F(AppTest, RestartWithAutoContinuesTheSnapshotsMethod) {
+  const std::vector<std::string> scene = {"setup.nx=6", "setup.dust_to_gas=1", "dust.ts=0.01", "dust.method=auto",
+                                          "run.dtout=0.01", "--backend", "serial"};
+  auto with = [&](std::initializer_list<std::string> more) {
+    std::vector<std::string> a = scene;
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  const fs::path first = dir_ / "first";
+  Result r = run(box, with({"run.tmax=0.01", "--out", first.string()}), "first");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "dust.method = auto -> heavy: ");
+  const std::string snap = (first / "snap_00001.h5").string();
+  r = run(box, with({"run.tmax=0.03", "--out", (dir_ / "again").string(), "--restart", snap}), "again");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "dust.method = auto -> heavy, the method " + snap + " was written with (a restart continues it)");
+  EXPECT_HAS(read_text(dir_ / "again" / "scene_used.toml"), "method = \"heavy\"");
 }
 
 TEST_F(AppTest, MissingRestartFileLeavesOutputDirUntouched) {

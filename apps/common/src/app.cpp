@@ -400,6 +400,21 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
   try {
     const Backend backend = parse_backend(cl.backend);
     ExecutionSpace ex = ExecutionSpace::create(backend, cl.threads);
+    io::Snapshot restart_snap;
+    if (!cl.restart_from.empty()) {
+      restart_snap = io::read_hdf5(cl.restart_from);
+      if (scene.get_string("dust.method") == "auto") {
+        // a restart continues the snapshot's choice: auto judges the state at t = 0 over the planned
+        // run, and a later run.tmax could pick another representation than the particles hold
+        const SnapshotDust d = snapshot_dust(restart_snap);
+        std::vector<std::string> ov = {"dust.method=" + d.method};
+        if (d.method == "tva" && !d.variable.empty()) ov.push_back("dust.variable=" + d.variable);
+        if (!d.drag_integration.empty()) ov.push_back("dust.drag_integration=" + d.drag_integration);
+        scene = scene.with(ov);
+        std::cout << spec.name << ": dust.method = auto -> " << d.method << ", the method " << cl.restart_from
+                  << " was written with (a restart continues it)\n";
+      }
+    }
     scene = resolve_dust_method(spec, scene, ex);  // dust.method = auto: choose and say why
     SolverConfig cfg = spec.configure(scene);
     std::unique_ptr<Solver> solver = make_solver(cfg, ex);
@@ -416,8 +431,8 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
     // before the first file is written, so a refused run leaves the output folder as it was.
     int isnap = 0;
     if (!cl.restart_from.empty()) {
-      io::Snapshot snap = io::read_hdf5(cl.restart_from);
-      restore_snapshot(*solver, snap, cl.restart_from);
+      restore_snapshot(*solver, restart_snap, cl.restart_from);
+      restart_snap = io::Snapshot();  // the particles are in the solver now
       isnap = static_cast<int>(std::floor(solver->time() / dtout + 0.5)) + 1;
       std::cout << spec.name << ": restarted from " << cl.restart_from << " at t = " << solver->time() << "\n";
     } else {

@@ -12,6 +12,24 @@ namespace {
 constexpr int ntypes = 8;  // Phantom's maxtypes in a standard build is larger; 8 covers gas..dust
 }
 
+std::string evolved_dust_variable(const DustParams& dp) {
+  return dp.diffuses() && dp.sqrt_rho_eps ? "sqrt_rho_eps" : "eps";
+}
+
+SnapshotDust snapshot_dust(const io::Snapshot& snap) {
+  SnapshotDust d;
+  auto get = [&](const char* key) {
+    const auto it = snap.header_string.find(key);
+    return it == snap.header_string.end() ? std::string() : it->second;
+  };
+  d.method = get("dust_method");
+  if (d.method.empty()) d.method = "none";
+  d.variable = get("dust_variable");
+  if (d.variable.empty() && (d.method == "one_fluid" || d.method == "heavy")) d.variable = "eps";
+  d.drag_integration = get("dust_drag_integration");
+  return d;
+}
+
 io::Snapshot make_snapshot(const Solver& solver, const std::string& scene_toml) {
   const ParticleSet& ps = solver.particles();
   const HydroFields& f = solver.fields();
@@ -52,6 +70,8 @@ io::Snapshot make_snapshot(const Solver& solver, const std::string& scene_toml) 
     snap.header_real["grainsize"] = dp.grain_size;
     snap.header_real["graindens"] = dp.grain_density;
     snap.header_string["dust_method"] = dust_method_name(dp.method);
+    if (dp.one_fluid()) snap.header_string["dust_variable"] = evolved_dust_variable(dp);
+    if (dp.two_fluid()) snap.header_string["dust_drag_integration"] = dp.implicit_drag ? "implicit" : "explicit";
     snap.header_int["ndustsmall"] = dp.one_fluid() ? 1 : 0;
     snap.header_int["ndustlarge"] = dp.two_fluid() ? 1 : 0;
   }
@@ -140,32 +160,11 @@ void restore_snapshot(Solver& solver, const io::Snapshot& snap, const std::strin
     os << path << ": snapshot is " << header_int("ndim") << "D but the scene is " << solver.dim() << "D";
     throw io::IoError(os.str());
   }
-  // the dust representation and the field: a restart keeps the snapshot's particles, so it keeps
-  // their dust (dust particles for two_fluid; eps on the mixture for one_fluid, tva and heavy,
-  // which may be swapped for each other, e.g. one_fluid for tva once t_s is below the time step)
-  // and their magnetic field; dropping or adding either is another run, not a continuation
-  const auto im = snap.header_string.find("dust_method");
-  const std::string was = im == snap.header_string.end() ? "none" : im->second;
-  const std::string now = dust_method_name(solver.dust().method);
-  {
-    auto family = [](const std::string& m) { return m == "none" ? 0 : (m == "two_fluid" ? 2 : 1); };
-    if (family(was) != family(now)) {
-      const char* what[3] = {"no dust", "eps on the mixture's particles", "dust particles"};
-      throw io::IoError(path + ": the snapshot was written with dust.method = " + was + " (" + what[family(was)] +
-                        ") but the scene has dust.method = " + now + " (" + what[family(now)] +
-                        "): a restart continues the snapshot's particles, so it needs the same dust representation "
-                        "(one_fluid, tva and heavy may replace each other)");
-    }
-    const bool had_field = snap.find_real("Bxyz") != nullptr;
-    if (had_field != solver.mhd().enabled)
-      throw io::IoError(path + (had_field ? ": the snapshot carries a magnetic field (Bxyz) but the scene has "
-                                            "mhd.enabled = false"
-                                          : ": the snapshot has no magnetic field (Bxyz) but the scene has "
-                                            "mhd.enabled = true") +
-                        ": restart with the scene that wrote it (its scene_used.toml)");
-  }
-  // the box: a snapshot restarted by another problem's app, or with keys that change the box,
-  // would put particles outside the scene's box (or wrap them where the snapshot's box did not)
+  // the box first (a snapshot of another problem differs there before anything else): one
+  // restarted by another problem's app, or with keys that change the box, would put particles
+  // outside the scene's box (or wrap them where the snapshot's box did not). Restarts of the same
+  // scene give the same box to the bit; 1e-6 of the box's size lets a double snapshot restart in a
+  // float build, and the reverse, while any other scene's box differs by far more
   {
     const std::vector<double> lo = solver.box_lo(), hi = solver.box_hi();
     const std::vector<bool> per = solver.box_periodic();
@@ -178,8 +177,8 @@ void restore_snapshot(Solver& solver, const io::Snapshot& snap, const std::strin
         continue;  // a file without the box (not written by make_snapshot): nothing to compare
       const double slo = ilo->second, shi = ihi->second;
       const bool sper = iper->second != 0;
-      const double tol = 1e-12 * std::max({1.0, std::fabs(lo[d]), std::fabs(hi[d])});
-      if (std::fabs(slo - lo[d]) > tol || std::fabs(shi - hi[d]) > tol || sper != per[d]) {
+      const double tol = 1e-6 * std::max({std::fabs(hi[d] - lo[d]), std::fabs(lo[d]), std::fabs(hi[d])});
+      if (!(std::fabs(slo - lo[d]) <= tol) || !(std::fabs(shi - hi[d]) <= tol) || sper != per[d]) {
         std::ostringstream os;
         os.precision(10);
         os << path << ": the snapshot's box has " << x << " in [" << slo << ", " << shi << "]"
@@ -191,6 +190,45 @@ void restore_snapshot(Solver& solver, const io::Snapshot& snap, const std::strin
       }
     }
   }
+  // the dust and the field: a restart keeps the snapshot's particles, so it keeps their dust (dust
+  // particles for two_fluid; on the mixture for one_fluid, tva and heavy, which may replace each
+  // other, e.g. one_fluid by tva once t_s is below the time step, where they evolve the same
+  // variable) and their magnetic field; dropping or adding either is another run
+  const SnapshotDust was = snapshot_dust(snap);
+  const DustParams& dp = solver.dust();
+  const std::string now = dust_method_name(dp.method);
+  {
+    auto family = [](const std::string& m) { return m == "none" ? 0 : (m == "two_fluid" ? 2 : 1); };
+    if (family(was.method) != family(now)) {
+      const char* what[3] = {"no dust", "eps on the mixture's particles", "dust particles"};
+      throw io::IoError(path + ": the snapshot was written with dust.method = " + was.method + " (" +
+                        what[family(was.method)] + ") but the scene has dust.method = " + now + " (" +
+                        what[family(now)] +
+                        "): a restart continues the snapshot's particles, so it needs the same dust representation "
+                        "(one_fluid, tva and heavy may replace each other)");
+    }
+    // the one-fluid variable held in dustevol: eps, or s = sqrt(eps rho) (tva's default); a
+    // snapshot without the record (older Motes) evolved eps unless it was tva, which is not known
+    const std::string var_now = family(now) == 1 ? evolved_dust_variable(dp) : "";
+    if (family(now) == 1 && !was.variable.empty() && was.variable != var_now)
+      throw io::IoError(path + ": the snapshot's dust variable is " + was.variable + " (dust.method = " + was.method +
+                        ") but the scene's is " + var_now + " (dust.method = " + now +
+                        "): restart with the same variable (tva takes dust.variable = eps or sqrt_rho_eps; "
+                        "one_fluid and heavy evolve eps)");
+    const bool had_field = snap.find_real("Bxyz") != nullptr;
+    if (had_field != solver.mhd().enabled)
+      throw io::IoError(path + (had_field ? ": the snapshot carries a magnetic field (Bxyz) but the scene has "
+                                            "mhd.enabled = false"
+                                          : ": the snapshot has no magnetic field (Bxyz) but the scene has "
+                                            "mhd.enabled = true") +
+                        ": restart with the scene that wrote it (its scene_used.toml)");
+  }
+  // the arrays a one-fluid method carries and another may not (tva has no Delta v)
+  auto dust_array = [](const std::string& name) {
+    for (const char* d : {"dustevol", "ddustevol", "deltavxyz", "ddeltav", "dustfrac", "tstop"})
+      if (name == d) return true;
+    return false;
+  };
   ps.resize(n);
   const auto* itype = snap.find_int8("itype");
   const auto* iorig = snap.find_int64("iorig");
@@ -205,9 +243,10 @@ void restore_snapshot(Solver& solver, const io::Snapshot& snap, const std::strin
     if (!arr)
       throw io::IoError(path + ": snapshot lacks particle array '" + info.name + "' needed to restart" +
                         (!info.missing_hint.empty() ? " " + info.missing_hint
-                         : was != now ? " with dust.method = " + now + " (the snapshot was written with " + was +
-                                            ", which does not carry it: restart with dust.method = " + was + ")"
-                                      : std::string()));
+                         : was.method != now && dust_array(info.name)
+                             ? " with dust.method = " + now + " (the snapshot was written with " + was.method +
+                                   ", which does not carry it: restart with dust.method = " + was.method + ")"
+                             : std::string()));
     if (arr->ncomp < h.ncomp) throw io::IoError(path + ": array '" + info.name + "' has too few components");
     for (int c = 0; c < h.ncomp; ++c) {
       Real* a = ps.data(h, c);

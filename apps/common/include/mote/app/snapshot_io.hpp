@@ -11,7 +11,19 @@ namespace mote::app {
 
 io::Snapshot make_snapshot(const Solver& solver, const std::string& scene_toml);
 // Replaces the solver's particles and clock by the snapshot's; throws io::IoError naming the file
-// and the missing array when the snapshot lacks what a restart needs.
+// and what differs when the snapshot is not a state of this scene (dimension, box, dust
+// representation or variable, magnetic field) or lacks an array a restart needs.
 void restore_snapshot(Solver& solver, const io::Snapshot& snap, const std::string& path);
+
+// The dust a snapshot was written with (its header): method ("none" without dust), the one-fluid
+// variable in dustevol ("eps" or "sqrt_rho_eps"; "" when not recorded and not known) and the
+// two-fluid drag integration ("explicit", "implicit"; "" when not recorded).
+struct SnapshotDust {
+  std::string method, variable, drag_integration;
+};
+SnapshotDust snapshot_dust(const io::Snapshot& snap);
+// The variable a one-fluid method evolves in dustevol: "sqrt_rho_eps" for tva with
+// dust.variable = sqrt_rho_eps, else "eps".
+std::string evolved_dust_variable(const DustParams& dp);
 
 }  // namespace mote::app
