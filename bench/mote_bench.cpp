@@ -694,7 +694,10 @@ int main(int argc, char** argv) {
   // every configuration's scene loads before the first measurement: a wrong --set key or value
   // (or --mhd with another dimension) is bad input, refused at once, not a failure after minutes
   try {
-    for (const Config& c : configs) bench_scene(c, o.hfact > 0 ? o.hfact : default_hfact(c.kernel), o.overrides);
+    for (const Config& c : configs) {
+      const BenchScene b = bench_scene(c, o.hfact > 0 ? o.hfact : default_hfact(c.kernel), o.overrides);
+      b.spec.configure(b.scene);  // what the keys allow but the problem cannot run (alpha_min > alpha_max)
+    }
   } catch (const std::exception& e) {
     std::cerr << "mote-bench: " << e.what() << "\n";
     return 2;

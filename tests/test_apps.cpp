@@ -55,6 +55,12 @@ std::string read_text(const fs::path& p) {
   return os.str();
 }
 
+// The arguments of a run: a scene's, then more.
+std::vector<std::string> joined(std::vector<std::string> a, std::initializer_list<std::string> more) {
+  a.insert(a.end(), more.begin(), more.end());
+  return a;
+}
+
 bool contains(const std::string& hay, const std::string& needle) { return hay.find(needle) != std::string::npos; }
 
 #define EXPECT_HAS(haystack, needle) \
@@ -243,11 +249,7 @@ TEST_F(AppTest, RestartWithoutTheDragHeatingSlopeSaysHow) {
   const fs::path first = dir_ / "first", again = dir_ / "again";
   const std::vector<std::string> scene = {"setup.nx=6", "setup.dust_to_gas=1", "dust.method=two_fluid", "dust.ts=0.01",
                                           "run.dtout=0.01", "--backend", "serial"};
-  auto with = [&](std::initializer_list<std::string> more) {
-    std::vector<std::string> a = scene;
-    a.insert(a.end(), more.begin(), more.end());
-    return a;
-  };
+  auto with = [&](std::initializer_list<std::string> more) { return joined(scene, more); };
   Result r = run(box, with({"run.tmax=0.01", "dust.drag_heating=rate", "--out", first.string()}), "first");
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string snap = (first / "snap_00001.h5").string();
@@ -320,11 +322,7 @@ TEST_F(AppTest, RestartIntoAnotherBoxIsRefused) {
 TEST_F(AppTest, RestartKeepsTheDustRepresentationAndTheField) {
   const std::vector<std::string> scene = {"setup.nx=6", "setup.dust_to_gas=1", "dust.ts=0.01", "run.dtout=0.01",
                                           "--backend", "serial"};
-  auto with = [&](std::initializer_list<std::string> more) {
-    std::vector<std::string> a = scene;
-    a.insert(a.end(), more.begin(), more.end());
-    return a;
-  };
+  auto with = [&](std::initializer_list<std::string> more) { return joined(scene, more); };
   const fs::path first = dir_ / "first";
   Result r = run(box, with({"dust.method=one_fluid", "run.tmax=0.01", "--out", first.string()}), "first");
   ASSERT_EQ(r.status, 0) << r.output;
@@ -380,11 +378,7 @@ TEST_F(AppTest, RestartKeepsTheDustRepresentationAndTheField) {
 TEST_F(AppTest, RestartWithAutoContinuesTheSnapshotsMethod) {
   const std::vector<std::string> scene = {"setup.nx=6", "setup.dust_to_gas=1", "dust.ts=0.01", "dust.method=auto",
                                           "run.dtout=0.01", "--backend", "serial"};
-  auto with = [&](std::initializer_list<std::string> more) {
-    std::vector<std::string> a = scene;
-    a.insert(a.end(), more.begin(), more.end());
-    return a;
-  };
+  auto with = [&](std::initializer_list<std::string> more) { return joined(scene, more); };
   const fs::path first = dir_ / "first";
   Result r = run(box, with({"run.tmax=0.01", "--out", first.string()}), "first");
   ASSERT_EQ(r.status, 0) << r.output;
@@ -758,6 +752,10 @@ TEST_F(AppTest, DustywaveStudyRefusesBadInputBeforeItsFirstRun) {
   r = run(dustywave_study, {"dust.method=tva", "--out", out.string(), "--backend", "serial"});
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_HAS(r.output, "the study sets dust.method itself");
+  r = run(dustywave_study, {"visc.switch=morris_monaghan", "visc.alpha_min=2", "--out", out.string(), "--backend",
+                            "serial"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "key 'visc.alpha_min' must be <= visc.alpha_max");
   r = run(dustywave_study, {"--out", out.string(), "--backend", "gpu"});
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_HAS(r.output, "unknown backend 'gpu'");

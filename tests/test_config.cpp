@@ -354,6 +354,10 @@ TEST(DriverOptions, NumbersAreWholeTextAndInBounds) {
   for (const char* bad : {"", "2x", "two", "1.5", "0", "-1", " 3"})
     EXPECT_EQ(error([&] { option_whole_number("--rounds", bad); }),
               std::string("--rounds '") + bad + "': expected a whole number >= 1");
+  // above the bound (2^30 unless given), so that an int caller cannot wrap: 4294967297 is not 1
+  EXPECT_EQ(error([&] { option_whole_number("--threads", "4294967297"); }),
+            "--threads '4294967297': expected a whole number >= 1 and <= 1073741824");
+  EXPECT_EQ(error([&] { option_whole_number("--x", "11", 1, 10); }), "--x '11': expected a whole number >= 1 and <= 10");
   for (const char* bad : {"", "abc", "0", "-1e-3", "inf", "nan", "1e-3x"})
     EXPECT_EQ(error([&] { option_positive_real("--tol", bad); }),
               std::string("--tol '") + bad + "': expected a positive number");

@@ -156,6 +156,15 @@ TEST(Study, TyposInCandidatesAreRefusedBeforeAnyRun) {
   m = refusal({"tva", "M4", "double", 16}, {"dust.KK=1"});
   EXPECT_NE(m.find("unknown key 'dust.KK' (did you mean 'dust.K'?)"), std::string::npos) << m;
   EXPECT_EQ(refusal({"one_fluid", "M6", "float", 64}, {"dust.K=1"}), "(accepted)");
+  // what the keys allow but the problem refuses whatever the method, from its configure()
+  m = refusal({"tva", "M4", "double", 16}, {"visc.switch=morris_monaghan", "visc.alpha_min=2"});
+  EXPECT_NE(m.find("key 'visc.alpha_min' must be <= visc.alpha_max"), std::string::npos) << m;
+  // and what it refuses for one method only is that candidate's "unavailable", for run_config
+  EXPECT_EQ(refusal({"one_fluid", "M4", "double", 16}, {"dust.K=0"}), "(accepted)");
+  EXPECT_EQ(study::run_config(st, {"one_fluid", "M4", study::build_precision(), 16}, ExecutionSpace::serial(),
+                              {"dust.K=0"})
+                .status,
+            "unavailable");
 
   for (const study::Study& s : study::shipped_studies()) {
     std::vector<Config> grid;

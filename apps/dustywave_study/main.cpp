@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     // every scene is loaded before the first run and the first file: a typo in a key=value or the
     // scene file stops the study here, with nothing written
     for (const char* method : methods)
-      for (int nx : sizes) scene_of(method, nx);
+      for (int nx : sizes) spec.configure(scene_of(method, nx));
     std::error_code ec;
     std::filesystem::create_directories(out, ec);
     if (ec || !std::filesystem::is_directory(out))

@@ -437,16 +437,8 @@ int main(int argc, char** argv) {
       summary << "\n";
     }
     md << "\n```\n" << summary.str() << "```\n";
-    auto write = [&](const std::string& path, const std::string& text) {
-      {
-        std::ofstream os(path + ".tmp");
-        os << text;
-        if (!os) throw std::runtime_error("cannot write '" + path + "'");
-      }
-      std::filesystem::rename(path + ".tmp", path);
-    };
-    write(out + "/results.csv", csv.str());
-    write(out + "/results.md", md.str());
+    app::write_text(out + "/results.csv", csv.str());
+    app::write_text(out + "/results.md", md.str());
     std::cout << "\n" << summary.str() << "(" << cached << " of " << cands.size() << " from the cache)\nwrote " << out
               << "/results.csv, " << out << "/results.md\n";
     const std::string script = std::string(MOTE_SOURCE_DIR) + "/scripts/plot_study.py";

@@ -349,12 +349,19 @@ InMemoryRun run_in_memory(const AppSpec& spec, const std::vector<std::string>& o
 
 void write_text(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
+  bool ok = false;
   {
     std::ofstream os(tmp, std::ios::binary);
     os << text;
-    if (!os) throw std::runtime_error("cannot write '" + tmp + "'");
+    os.close();
+    ok = !os.fail();
   }
-  std::filesystem::rename(tmp, path);
+  std::error_code ec;
+  if (ok) std::filesystem::rename(tmp, path, ec);
+  if (!ok || ec) {
+    std::filesystem::remove(tmp, ec);
+    throw io::IoError("cannot write '" + path + "'" + (ok ? " (renaming " + tmp + " failed)" : ""));
+  }
 }
 
 void write_csv(const std::string& path, const std::vector<std::string>& comments,

@@ -241,11 +241,29 @@ void check_candidates(const Study& study, const std::vector<Config>& cs, const s
                                 "': expected heavy, tva, tva_eps, one_fluid, two_fluid or two_fluid_implicit");
     if (c.precision != "double" && c.precision != "float")
       throw config::ConfigError("--precision '" + c.precision + "': expected double or float");
+    const std::string where = "configuration " + c.label() + " (from --methods, --kernels, --sizes and key=value): ";
+    config::Scene scene;
     try {
-      config::Scene::load(schema, "", scene_overrides(study, c.overrides(), extra));
+      scene = config::Scene::load(schema, "", scene_overrides(study, c.overrides(), extra));
     } catch (const config::ConfigError& e) {
-      throw config::ConfigError("configuration " + c.label() + " (from --methods, --kernels, --sizes and key=value): " +
-                                e.what());
+      throw config::ConfigError(where + e.what());
+    }
+    // the problem's configure() refuses what the keys allow but it cannot run: a method it does not
+    // offer, or one the keys rule out (the one fluid with K = 0), is that candidate's "unavailable";
+    // a refusal whatever the method (visc.alpha_min above alpha_max) is the command line's
+    try {
+      study.spec.configure(scene);
+    } catch (const config::ConfigError& e) {
+      bool another = false;
+      for (const char* m : {"two_fluid", "one_fluid", "tva", "heavy"}) {
+        try {
+          study.spec.configure(scene.with({std::string("dust.method=") + m}));
+          another = true;
+          break;
+        } catch (const config::ConfigError&) {
+        }
+      }
+      if (!another) throw config::ConfigError(where + e.what());
     }
   }
 }

@@ -99,10 +99,11 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
   return cl;
 }
 
-long long option_whole_number(const std::string& option, const std::string& text, long long min) {
+long long option_whole_number(const std::string& option, const std::string& text, long long min, long long max) {
   const auto n = detail::parse_int(text);
-  if (!n || *n < min)
-    throw ConfigError(option + " '" + text + "': expected a whole number >= " + std::to_string(min));
+  if (!n || *n < min || *n > max)
+    throw ConfigError(option + " '" + text + "': expected a whole number >= " + std::to_string(min) +
+                      (n && *n > max ? " and <= " + std::to_string(max) : std::string()));
   return *n;
 }
 

@@ -86,7 +86,7 @@ void plot_profile(const std::string& csv, const std::string& png, const std::str
                   const std::string& xcol = "x");
 std::string source_dir();  // the Mote source tree (compiled in), for scripts
 // Writes a file whole or not at all: to PATH.tmp, renamed to PATH once complete. Throws
-// std::runtime_error naming the path when it cannot.
+// io::IoError naming the path when it cannot (and leaves no PATH.tmp).
 void write_text(const std::string& path, const std::string& text);
 // Writes a CSV: '#' comment lines, a header of column names, then rows (as write_text does).
 void write_csv(const std::string& path, const std::vector<std::string>& comments,

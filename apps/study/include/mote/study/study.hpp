@@ -69,11 +69,13 @@ struct Study {
 const std::vector<Study>& shipped_studies();
 const Study& find_study(const std::string& name);  // throws std::invalid_argument naming the choices
 
-// Checks the candidates' scenes before anything runs or is written: each method is one of the
-// labels Config::overrides knows, each precision is double or float, and the study's scene with each configuration's overrides (method, kernel, size) and
-// extra loads (known keys, values of the right type, in bounds, methods and kernels that exist).
-// Throws config::ConfigError naming the configuration and the key. A method the problem does not
-// offer loads and is reported by run_config as "unavailable", as before.
+// Checks the candidates before anything runs or is written: each method is one of the labels
+// Config::overrides knows, each precision is double or float, the study's scene with each
+// configuration's overrides (method, kernel, size) and extra loads (known keys, values of the
+// right type, in bounds, methods and kernels that exist), and the problem configures it
+// (spec.configure) with one dust method or another. Throws config::ConfigError naming the
+// configuration and the key. A method the problem does not offer, or that the keys rule out, is
+// left to run_config, which reports it as "unavailable".
 void check_candidates(const Study& study, const std::vector<Config>& cs, const std::vector<std::string>& extra);
 
 // Runs one configuration in this process (its precision must be this build's); never throws for

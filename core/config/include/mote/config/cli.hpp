@@ -30,7 +30,8 @@ CommandLine parse_command_line(int argc, const char* const* argv);
 
 // The value of a numeric option of a driver (mote-study, mote-bench, ...), all of its text a
 // number ("2x" and "" are refused). Throw ConfigError "OPTION 'TEXT': expected ...".
-long long option_whole_number(const std::string& option, const std::string& text, long long min = 1);
+long long option_whole_number(const std::string& option, const std::string& text, long long min = 1,
+                              long long max = 1 << 30);
 double option_positive_real(const std::string& option, const std::string& text);
 
 // Usage line, the flags, then schema.print_help().
