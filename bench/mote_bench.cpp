@@ -339,6 +339,9 @@ double bytes_per_particle_step(int D, double pairs_per_particle) {
   return reals * sizeof(Real) + list;
 }
 
+// --hfact, or the kernel's default
+double hfact_of(const Config& c, const Options& o) { return o.hfact > 0 ? o.hfact : default_hfact(c.kernel); }
+
 struct BenchScene {
   app::AppSpec spec;
   config::Scene scene;
@@ -399,7 +402,7 @@ Result run_config(const Config& c, const Options& o) {
   r.cfg = c;
   r.steps = o.steps;
   r.repeats = o.repeats;
-  r.hfact = o.hfact > 0 ? o.hfact : default_hfact(c.kernel);
+  r.hfact = hfact_of(c, o);
   reset_peak_rss();
   r.rss_before_bytes = proc_status_bytes("VmRSS");
   {
@@ -695,7 +698,7 @@ int main(int argc, char** argv) {
   // (or --mhd with another dimension) is bad input, refused at once, not a failure after minutes
   try {
     for (const Config& c : configs) {
-      const BenchScene b = bench_scene(c, o.hfact > 0 ? o.hfact : default_hfact(c.kernel), o.overrides);
+      const BenchScene b = bench_scene(c, hfact_of(c, o), o.overrides);
       b.spec.configure(b.scene);  // what the keys allow but the problem cannot run (alpha_min > alpha_max)
     }
   } catch (const std::exception& e) {

@@ -29,8 +29,8 @@ int main(int argc, char** argv) {
   if (cl.help) {
     std::cout << "mote-dustywave-study: Laibe & Price (2012a) resolution study of the dusty wave at K = 100\n"
                  "  --out DIR, --backend, --threads; key=value overrides of mote-dustywave's scene keys\n"
-                 "  (study.sizes is fixed at 32 64 128 256 512 1024 per wavelength)\n"
-                 "exit status: 0 done, 1 unforeseen error, 2 bad input, 3 a run went non-finite, 4 a method refused\n";
+                 "  (study.sizes is fixed at 32 64 128 256 512 1024 per wavelength)\n";
+    app::print_exit_statuses(std::cout);
     return app::kExitOk;
   }
   const std::string out = cl.out_dir == "out" ? "out/dustywave_study" : cl.out_dir;
@@ -47,20 +47,19 @@ int main(int argc, char** argv) {
       return config::Scene::load(schema, cl.scene_path, ov);
     };
     for (const std::string& ov : cl.overrides)
-      for (const char* own : {"setup.nx=", "dust.method="})
-        if (ov.rfind(own, 0) == 0)
-          throw config::ConfigError("command line: '" + ov + "': the study sets " +
-                                    std::string(own).substr(0, std::string(own).size() - 1) +
+      for (const std::string own : {"setup.nx", "dust.method"})
+        if (ov.rfind(own + "=", 0) == 0)
+          throw config::ConfigError("command line: '" + ov + "': the study sets " + own +
                                     " itself (N = 32 ... 1024 per wavelength; two_fluid, one_fluid, tva)");
-    // every scene is loaded before the first run and the first file: a typo in a key=value or the
-    // scene file stops the study here, with nothing written
+    // every scene is loaded and configured before the first run and the first file: a typo in a
+    // key=value or the scene file stops the study here, with nothing written
+    std::vector<config::Scene> scenes;  // in the order of the runs below
     for (const char* method : methods)
-      for (int nx : sizes) spec.configure(scene_of(method, nx));
-    std::error_code ec;
-    std::filesystem::create_directories(out, ec);
-    if (ec || !std::filesystem::is_directory(out))
-      throw io::IoError("--out '" + out + "': cannot make the output folder (" +
-                        (ec ? ec.message() : std::string("a file of that name exists")) + ")");
+      for (int nx : sizes) {
+        scenes.push_back(scene_of(method, nx));
+        spec.configure(scenes.back());
+      }
+    app::make_output_folder(out);
 
     std::ostringstream ke;
     ke << "# dusty wave, K = 100, dust-to-gas 1: perturbation kinetic energy per wavelength\n"
@@ -71,10 +70,11 @@ int main(int argc, char** argv) {
     std::ostringstream md;
     md << "| method | N / wavelength | L2(v_gas)/A | L2(v_dust)/A | E/E_exact at t_end | wall (s) | particle updates/s |\n"
           "|---|---|---|---|---|---|---|\n";
+    std::size_t next = 0;
     for (const char* method : methods) {
       for (int nx : sizes) {
         running = std::string(method) + " at N = " + std::to_string(nx);
-        const config::Scene sc = scene_of(method, nx);
+        const config::Scene& sc = scenes[next++];
         auto s = make_solver(spec.configure(sc), ex);
         spec.setup(*s, sc);
         s->initialise();

@@ -241,13 +241,7 @@ int main(int argc, char** argv) {
     // filling the table with "unavailable"
     check_candidates(st, cands, extra);
     const ExecutionSpace ex = ExecutionSpace::create(parse_backend(backend), threads);
-    {
-      std::error_code ec;
-      std::filesystem::create_directories(out, ec);
-      if (ec || !std::filesystem::is_directory(out))
-        throw std::invalid_argument("--out '" + out + "': cannot make the output folder (" +
-                                    (ec ? ec.message() : std::string("a file of that name exists")) + ")");
-    }
+    app::make_output_folder(out);
 
     std::string twin, twin_why;
     const bool need_float = std::find(precisions.begin(), precisions.end(), "float") != precisions.end() &&

@@ -364,21 +364,34 @@ void write_text(const std::string& path, const std::string& text) {
   }
 }
 
+void make_output_folder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw io::IoError("--out '" + dir + "': cannot make the output folder (" +
+                      (ec ? ec.message() : std::string("a file of that name exists")) + ")");
+}
+
 void write_csv(const std::string& path, const std::vector<std::string>& comments,
                const std::vector<std::string>& columns, const std::vector<std::vector<double>>& rows) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream os(tmp);
-    if (!os) throw std::runtime_error("cannot write '" + path + "'");
-    for (const auto& c : comments) os << "# " << c << "\n";
-    for (std::size_t k = 0; k < columns.size(); ++k) os << (k ? "," : "") << columns[k];
-    os << "\n" << std::setprecision(12);
-    for (const auto& r : rows) {
-      for (std::size_t k = 0; k < r.size(); ++k) os << (k ? "," : "") << r[k];
-      os << "\n";
-    }
+  std::ostringstream os;
+  for (const auto& c : comments) os << "# " << c << "\n";
+  for (std::size_t k = 0; k < columns.size(); ++k) os << (k ? "," : "") << columns[k];
+  os << "\n" << std::setprecision(12);
+  for (const auto& r : rows) {
+    for (std::size_t k = 0; k < r.size(); ++k) os << (k ? "," : "") << r[k];
+    os << "\n";
   }
-  std::filesystem::rename(tmp, path);
+  write_text(path, os.str());
+}
+
+void print_exit_statuses(std::ostream& os) {
+  os << "exit status:\n"
+     << "  " << kExitOk << "  done\n"
+     << "  " << kExitError << "  unforeseen error\n"
+     << "  " << kExitBadInput << "  bad input (scene file, key, value, command line, restart file, I/O)\n"
+     << "  " << kExitNonFinite << "  stopped: a field went non-finite (earlier snapshots are kept)\n"
+     << "  " << kExitRefused << "  refused: the dust method cannot run this scene (the message names the one to use)\n";
 }
 
 int run_app(const AppSpec& spec, int argc, const char* const* argv) {
@@ -390,12 +403,8 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
     if (cl.help) {
       std::cout << spec.name << ": " << spec.description << "\n\n";
       config::print_usage(std::cout, spec.name, schema);
-      std::cout << "\nexit status:\n"
-                << "  " << kExitOk << "  done\n"
-                << "  " << kExitError << "  unforeseen error\n"
-                << "  " << kExitBadInput << "  bad input (scene file, key, value, command line, restart file, I/O)\n"
-                << "  " << kExitNonFinite << "  stopped: a field went non-finite (earlier snapshots are kept)\n"
-                << "  " << kExitRefused << "  refused: the dust method cannot run this scene (the message names the one to use)\n";
+      std::cout << "\n";
+      print_exit_statuses(std::cout);
       return kExitOk;
     }
     scene = config::Scene::load(schema, cl.scene_path, cl.overrides);
@@ -448,13 +457,7 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
     }
     solver->check_finite();
 
-    {
-      std::error_code ec;
-      std::filesystem::create_directories(cl.out_dir, ec);
-      if (ec || !std::filesystem::is_directory(cl.out_dir))
-        throw io::IoError("--out '" + cl.out_dir + "': cannot make the output folder (" +
-                          (ec ? ec.message() : std::string("a file of that name exists")) + ")");
-    }
+    make_output_folder(cl.out_dir);
     {
       std::ofstream rec(cl.out_dir + "/scene_used.toml");
       rec << "# scene of " << spec.name << " (" << scene.source() << " + command line)\n" << scene_toml.str();

@@ -209,7 +209,7 @@ void restore_snapshot(Solver& solver, const io::Snapshot& snap, const std::strin
     }
     // the one-fluid variable held in dustevol: eps, or s = sqrt(eps rho) (tva's default); a
     // snapshot without the record (older Motes) evolved eps unless it was tva, which is not known
-    const std::string var_now = family(now) == 1 ? evolved_dust_variable(dp) : "";
+    const std::string var_now = evolved_dust_variable(dp);
     if (family(now) == 1 && !was.variable.empty() && was.variable != var_now)
       throw io::IoError(path + ": the snapshot's dust variable is " + was.variable + " (dust.method = " + was.method +
                         ") but the scene's is " + var_now + " (dust.method = " + now +

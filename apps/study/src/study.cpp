@@ -236,9 +236,12 @@ void check_candidates(const Study& study, const std::vector<Config>& cs, const s
   static const std::vector<std::string> methods = {"heavy",     "tva",       "tva_eps",
                                                    "one_fluid", "two_fluid", "two_fluid_implicit"};
   for (const Config& c : cs) {
-    if (std::find(methods.begin(), methods.end(), c.method) == methods.end())
-      throw config::ConfigError("--methods '" + c.method +
-                                "': expected heavy, tva, tva_eps, one_fluid, two_fluid or two_fluid_implicit");
+    if (std::find(methods.begin(), methods.end(), c.method) == methods.end()) {
+      std::string list;
+      for (std::size_t k = 0; k < methods.size(); ++k)
+        list += (k == 0 ? "" : k + 1 == methods.size() ? " or " : ", ") + methods[k];
+      throw config::ConfigError("--methods '" + c.method + "': expected " + list);
+    }
     if (c.precision != "double" && c.precision != "float")
       throw config::ConfigError("--precision '" + c.precision + "': expected double or float");
     const std::string where = "configuration " + c.label() + " (from --methods, --kernels, --sizes and key=value): ";

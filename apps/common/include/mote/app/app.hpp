@@ -4,6 +4,7 @@
 #pragma once
 #include <functional>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,9 @@ inline constexpr int kExitBadInput = 2;   // scene file, key, value, command lin
 inline constexpr int kExitNonFinite = 3;  // a field went NaN or infinite; earlier snapshots are kept
 inline constexpr int kExitRefused = 4;    // the dust method cannot run this scene (DustValidityError)
 
+// The statuses above as --help lists them, one a line.
+void print_exit_statuses(std::ostream& os);
+
 // The whole app: parse the command line, load and validate the scene, set up or restart, run to
 // run.tmax writing snapshots and the .ev log, then analyse. Returns the exit status (above).
 int run_app(const AppSpec& spec, int argc, const char* const* argv);
@@ -85,6 +89,9 @@ void add_dust_lattice(Solver& s, const std::vector<double>& lo, const std::vecto
 void plot_profile(const std::string& csv, const std::string& png, const std::string& title,
                   const std::string& xcol = "x");
 std::string source_dir();  // the Mote source tree (compiled in), for scripts
+// Makes the output folder DIR (and its parents); throws io::IoError naming --out where it
+// cannot (a file of that name, no permission).
+void make_output_folder(const std::string& dir);
 // Writes a file whole or not at all: to PATH.tmp, renamed to PATH once complete. Throws
 // io::IoError naming the path when it cannot (and leaves no PATH.tmp).
 void write_text(const std::string& path, const std::string& text);
