@@ -32,7 +32,7 @@ check "--n '0.5': expected a count >= 1" --n 0.5
 check "--steps '1.5': expected a whole number >= 1" --steps 1.5
 check "--hfact 'x': expected a positive number" --hfact x
 check "--mhd runs the 3D slab" --mhd --dim 2
-check "key 'visc.alpha_min' must be <= visc.alpha_max" --set visc.switch=morris_monaghan --set visc.alpha_min=2
+check "command line: key 'visc.alpha_min' = 2 must be <= visc.alpha_max = 1" --set visc.switch=morris_monaghan --set visc.alpha_min=2
 check "unknown option '--bogus'" --bogus
 ((fail == 0)) && echo "bench_bad_input: $n refusals, each with exit 2, its reason and no JSON"
 exit $fail

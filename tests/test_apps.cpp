@@ -222,6 +222,42 @@ TEST_F(AppTest, OutputFolderThatIsAFile) {
   EXPECT_EQ(read_text(file), "the user's\n");
 }
 
+// A value the problem cannot run (checked by its configure()) is named with where it came from: the
+// scene file and line, the command line, or the default. These said "<defaults>" (or the file) for
+// a key given on the command line.
+TEST_F(AppTest, ProblemChecksNameWhereTheValueCameFrom) {
+  const fs::path out = populated_out_dir();
+  const fs::path scene = dir_ / "sod.toml";
+  std::ofstream(scene) << "[visc]\nswitch = \"cullen_dehnen\"\n\nalpha_min = 2\n";
+  Result r = run(sod, {scene.string(), "--out", out.string(), "--backend", "serial"}, "file");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, scene.string() + ":4: key 'visc.alpha_min' = 2 must be <= visc.alpha_max = 1 (default, "
+                       "not set in " + scene.string() + " or on the command line)");
+  r = run(sod, {scene.string(), "visc.alpha_min=1.5", "--out", out.string(), "--backend", "serial"}, "command");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "command line: key 'visc.alpha_min' = 1.5 must be <= visc.alpha_max");
+  r = run(sod, {"setup.dim=3", "setup.rho_right=0.2", "--out", out.string(), "--backend", "serial"}, "ratio");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "in 3D the density ratio setup.rho_left / setup.rho_right = 5 must be the cube of an integer");
+  EXPECT_HAS(r.output, "(setup.rho_left: default, not set on the command line; setup.rho_right: command line)");
+  r = run(MOTE_SOUNDWAVE_BIN, {"mhd.enabled=true", "dust.method=tva", "--out", out.string(), "--backend", "serial"},
+          "tva_mhd");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "command line: key 'dust.method' = tva with mhd.enabled");
+  // a method that dust.method = auto took from a restart snapshot names both
+  const std::vector<std::string> dusty = {"setup.nx=6", "setup.dust_to_gas=1", "dust.ts=0.01", "run.dtout=0.01",
+                                          "--backend", "serial"};
+  r = run(box, joined(dusty, {"dust.method=tva", "run.tmax=0.01", "--out", (dir_ / "tva").string()}), "tva");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string snap = (dir_ / "tva" / "snap_00001.h5").string();
+  r = run(box, joined(dusty, {"dust.method=auto", "mhd.enabled=true", "run.tmax=0.02", "--out", out.string(),
+                              "--restart", snap}),
+          "auto_mhd");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "dust.method = auto (command line) continuing " + snap + ": key 'dust.method' = tva with mhd.enabled");
+  expect_untouched(out);
+}
+
 TEST_F(AppTest, WrongValueType) {
   const fs::path out = populated_out_dir();
   const Result r = run(sod, {"hydro.gamma=abc", "--out", out.string(), "--backend", "serial"});
@@ -755,7 +791,7 @@ TEST_F(AppTest, DustywaveStudyRefusesBadInputBeforeItsFirstRun) {
   r = run(dustywave_study, {"visc.switch=morris_monaghan", "visc.alpha_min=2", "--out", out.string(), "--backend",
                             "serial"});
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_HAS(r.output, "key 'visc.alpha_min' must be <= visc.alpha_max");
+  EXPECT_HAS(r.output, "command line: key 'visc.alpha_min' = 2 must be <= visc.alpha_max = 1");
   r = run(dustywave_study, {"--out", out.string(), "--backend", "gpu"});
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_HAS(r.output, "unknown backend 'gpu'");

@@ -98,6 +98,22 @@ TEST_F(ConfigTest, FileValuesAndNesting) {
   EXPECT_DOUBLE_EQ(sc2.get_real("dust.drag.K"), 0.0);
 }
 
+// A message about a key names where its value came from: the file and line, the command line
+// (which wins over the file), or the default, saying where it was not set.
+TEST_F(ConfigTest, WhereNamesTheOriginOfEachValue) {
+  const auto path = write("a.toml", "seed = 3\n\n[hydro]\ngamma = 1.6\neos = \"isothermal\"\n");
+  Scene sc = Scene::load(schema_, path, {"hydro.eos=adiabatic"});
+  EXPECT_EQ(sc.where("seed"), path + ":1");
+  EXPECT_EQ(sc.where("hydro.gamma"), path + ":4");
+  EXPECT_EQ(sc.where("hydro.eos"), "command line");
+  EXPECT_EQ(sc.where("setup.nx"), "default, not set in " + path + " or on the command line");
+  EXPECT_EQ(sc.with({"hydro.gamma=2"}).where("hydro.gamma"), "command line");
+  EXPECT_EQ(sc.with({"hydro.gamma=2"}).where("seed"), path + ":1");  // with() keeps the others
+  EXPECT_EQ(sc.with({"hydro.gamma=2"}, "a driver's choice").where("hydro.gamma"), "a driver's choice");
+  EXPECT_EQ(Scene::load(schema_, "", {}).where("setup.nx"), "default, not set on the command line");
+  EXPECT_THROW(sc.where("hydro.gama"), ConfigError);
+}
+
 TEST_F(ConfigTest, IntegersAcceptedForReals) {
   Scene sc = Scene::load(schema_, write("a.toml", "[hydro]\ngamma = 2\n[run]\ntmax = 1\n"), {});
   EXPECT_DOUBLE_EQ(sc.get_real("hydro.gamma"), 2.0);

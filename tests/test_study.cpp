@@ -158,7 +158,7 @@ TEST(Study, TyposInCandidatesAreRefusedBeforeAnyRun) {
   EXPECT_EQ(refusal({"one_fluid", "M6", "float", 64}, {"dust.K=1"}), "(accepted)");
   // what the keys allow but the problem refuses whatever the method, from its configure()
   m = refusal({"tva", "M4", "double", 16}, {"visc.switch=morris_monaghan", "visc.alpha_min=2"});
-  EXPECT_NE(m.find("key 'visc.alpha_min' must be <= visc.alpha_max"), std::string::npos) << m;
+  EXPECT_NE(m.find("key 'visc.alpha_min' = 2 must be <= visc.alpha_max = 1"), std::string::npos) << m;
   // and what it refuses for one method only is that candidate's "unavailable", for run_config
   EXPECT_EQ(refusal({"one_fluid", "M4", "double", 16}, {"dust.K=0"}), "(accepted)");
   EXPECT_EQ(study::run_config(st, {"one_fluid", "M4", study::build_precision(), 16}, ExecutionSpace::serial(),

@@ -125,10 +125,12 @@ SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
   p.skin = sc.get_real("neighbours.skin");
   p.cache_neighbours = sc.get_bool("neighbours.cache");
   if (p.visc_switch != ViscositySwitch::None && p.alpha_min > p.alpha_max)
-    throw config::ConfigError(sc.source() + ": key 'visc.alpha_min' must be <= visc.alpha_max");
+    throw config::ConfigError(sc.where("visc.alpha_min") + ": key 'visc.alpha_min' = " + number_text(p.alpha_min) +
+                              " must be <= visc.alpha_max = " + number_text(p.alpha_max) + " (" +
+                              sc.where("visc.alpha_max") + ")");
   const std::string dm = sc.get_string("dust.method");
   if (dm == "auto")
-    throw config::ConfigError(sc.source() + ": key 'dust.method' = auto must be resolved before the solver is "
+    throw config::ConfigError(sc.where("dust.method") + ": key 'dust.method' = auto must be resolved before the solver is "
                               "configured (app::resolve_dust_method)");
   c.dust.method = dm == "tva"         ? DustMethod::TerminalVelocity
                   : dm == "heavy"     ? DustMethod::HeavyFluid
@@ -151,14 +153,14 @@ SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
   c.dust.mean_free_path = sc.get_real("dust.mean_free_path");
   c.dust.power = sc.get_real("dust.power");
   if (c.dust.drag == DragLaw::PowerLaw && (c.dust.method == DustMethod::TerminalVelocity || c.dust.method == DustMethod::HeavyFluid))
-    throw config::ConfigError(sc.source() + ": key 'dust.drag' = power_law needs Delta v: use dust.method = one_fluid or two_fluid");
+    throw config::ConfigError(sc.where("dust.drag") + ": key 'dust.drag' = power_law needs Delta v: use dust.method = one_fluid or two_fluid");
   c.dust.K = sc.get_real("dust.K");
   c.dust.ts = sc.get_real("dust.ts");
   c.dust.grain_size = sc.get_real("dust.grain_size");
   c.dust.grain_density = sc.get_real("dust.grain_density");
   c.dust.c_diff = sc.get_real("dust.c_diff");
   if (c.dust.one_fluid() && c.dust.drag == DragLaw::ConstantK && c.dust.K == 0)
-    throw config::ConfigError(sc.source() + ": key 'dust.K' = 0 (no drag) needs dust.method = two_fluid; the one-fluid methods (" +
+    throw config::ConfigError(sc.where("dust.K") + ": key 'dust.K' = 0 (no drag) needs dust.method = two_fluid; the one-fluid methods (" +
                               dm + ") describe coupled dust");
   c.mhd.enabled = sc.get_bool("mhd.enabled");
   c.mhd.cleaning = sc.get_bool("mhd.cleaning");
@@ -177,7 +179,7 @@ SolverConfig solver_config_from_scene(const config::Scene& sc, int dim) {
   c.mhd.sts = sc.get_bool("mhd.sts");
   c.mhd.sts_nu = sc.get_real("mhd.sts_nu");
   if (c.mhd.enabled && c.dust.diffuses())
-    throw config::ConfigError(sc.source() + ": key 'dust.method' = tva with mhd.enabled: the terminal velocity would need the "
+    throw config::ConfigError(sc.where("dust.method") + ": key 'dust.method' = tva with mhd.enabled: the terminal velocity would need the "
                               "Lorentz force on the gas; use dust.method = one_fluid, heavy or two_fluid");
   const auto g = sc.get_real_list("external.gravity");
   for (int d = 0; d < 3; ++d) c.external.g[d] = static_cast<Real>(g[d]);
@@ -385,6 +387,12 @@ void write_csv(const std::string& path, const std::vector<std::string>& comments
   write_text(path, os.str());
 }
 
+std::string number_text(double x) {
+  std::ostringstream os;
+  os << std::setprecision(12) << x;
+  return os.str();
+}
+
 void print_exit_statuses(std::ostream& os) {
   os << "exit status:\n"
      << "  " << kExitOk << "  done\n"
@@ -426,7 +434,7 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
         std::vector<std::string> ov = {"dust.method=" + d.method};
         if (d.method == "tva" && !d.variable.empty()) ov.push_back("dust.variable=" + d.variable);
         if (!d.drag_integration.empty()) ov.push_back("dust.drag_integration=" + d.drag_integration);
-        scene = scene.with(ov);
+        scene = scene.with(ov, "dust.method = auto (" + scene.where("dust.method") + ") continuing " + cl.restart_from);
         std::cout << spec.name << ": dust.method = auto -> " << d.method << ", the method " << cl.restart_from
                   << " was written with (a restart continues it)\n";
       }

@@ -191,7 +191,7 @@ DustChoice choose_dust_method(const AppSpec& spec, const config::Scene& scene, c
   DustChoice chosen = decide_dust_method(
       c, dp.c_drag,
       [&](const std::string& m) { return !(m == "one_fluid" && !one_fluid_refusal.empty()) && accepts(spec, scene, m); },
-      scene.source() + ": key 'dust.method' = auto: " + spec.name);
+      scene.where("dust.method") + ": key 'dust.method' = auto: " + spec.name);
   if (!one_fluid_refusal.empty() && chosen.method == "two_fluid") {
     // the refusal's condition: its message up to the first bracket, after the method's name
     std::string why = one_fluid_refusal;
@@ -207,7 +207,7 @@ config::Scene resolve_dust_method(const AppSpec& spec, const config::Scene& scen
   if (scene.get_string("dust.method") != "auto") return scene;
   const DustChoice c = choose_dust_method(spec, scene, ex);
   if (print) std::cout << spec.name << ": " << c.report() << "\n";
-  return scene.with(c.overrides());
+  return scene.with(c.overrides(), "dust.method = auto (" + scene.where("dust.method") + ")");
 }
 
 }  // namespace mote::app

@@ -74,14 +74,14 @@ app::AppSpec dustydisc_spec() {
   spec.configure = [](const config::Scene& sc) {
     SolverConfig c = app::solver_config_from_scene(sc, 3);
     if (c.dust.method == DustMethod::None)
-      throw config::ConfigError(sc.source() + ": key 'dust.method' must name a dust method (or auto) for mote-dustydisc");
+      throw config::ConfigError(sc.where("dust.method") + ": key 'dust.method' must name a dust method (or auto) for mote-dustydisc");
     if (c.hydro.eos != Eos::LocallyIsothermal)
-      throw config::ConfigError(sc.source() + ": key 'hydro.eos' must be locally_isothermal for mote-dustydisc");
+      throw config::ConfigError(sc.where("hydro.eos") + ": key 'hydro.eos' must be locally_isothermal for mote-dustydisc");
     if (c.dust.drag != DragLaw::Epstein)
-      throw config::ConfigError(sc.source() + ": key 'dust.drag' must be epstein for mote-dustydisc");
+      throw config::ConfigError(sc.where("dust.drag") + ": key 'dust.drag' must be epstein for mote-dustydisc");
     const DiscModel d = disc_model(sc);
     if (!(d.r_in < d.r_out))
-      throw config::ConfigError(sc.source() + ": key 'setup.r_out' must be larger than setup.r_in");
+      throw config::ConfigError(sc.where("setup.r_out") + ": key 'setup.r_out' must be larger than setup.r_in");
     c.hydro.cs0 = static_cast<Real>(d.cs(d.r_ref));
     c.hydro.q_cs = Real(0.25);
     c.hydro.r0 = static_cast<Real>(d.r_ref);

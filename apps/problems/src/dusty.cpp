@@ -53,11 +53,11 @@ app::AppSpec dustywave_spec() {
   spec.configure = [](const config::Scene& sc) {
     SolverConfig c = app::solver_config_from_scene(sc, 1);
     if (c.dust.method == DustMethod::None)
-      throw config::ConfigError(sc.source() + ": key 'dust.method' must name a dust method (two_fluid, one_fluid, tva, heavy or auto) for mote-dustywave");
+      throw config::ConfigError(sc.where("dust.method") + ": key 'dust.method' must name a dust method (two_fluid, one_fluid, tva, heavy or auto) for mote-dustywave");
     if (c.hydro.eos != Eos::Isothermal)
-      throw config::ConfigError(sc.source() + ": key 'hydro.eos' must be isothermal for the dusty wave");
+      throw config::ConfigError(sc.where("hydro.eos") + ": key 'hydro.eos' must be isothermal for the dusty wave");
     if (c.dust.drag != DragLaw::ConstantK)
-      throw config::ConfigError(sc.source() + ": key 'dust.drag' must be constant_K for the dusty wave");
+      throw config::ConfigError(sc.where("dust.drag") + ": key 'dust.drag' must be constant_K for the dusty wave");
     c.box_lo = {0.0};
     c.box_hi = {1.0};
     c.periodic = {true};
@@ -207,9 +207,9 @@ app::AppSpec dustydiffuse_spec() {
   spec.configure = [](const config::Scene& sc) {
     SolverConfig c = app::solver_config_from_scene(sc, 3);
     if (c.dust.method != DustMethod::TerminalVelocity)
-      throw config::ConfigError(sc.source() + ": key 'dust.method' must be tva for mote-dustydiffuse");
+      throw config::ConfigError(sc.where("dust.method") + ": key 'dust.method' must be tva for mote-dustydiffuse");
     if (c.dust.drag != DragLaw::ConstantTs)
-      throw config::ConfigError(sc.source() + ": key 'dust.drag' must be constant_ts for mote-dustydiffuse");
+      throw config::ConfigError(sc.where("dust.drag") + ": key 'dust.drag' must be constant_ts for mote-dustydiffuse");
     c.box_lo = {-0.5, -0.5, -0.5};
     c.box_hi = {0.5, 0.5, 0.5};
     c.periodic = {true, true, true};
@@ -310,14 +310,14 @@ app::AppSpec dustybox_spec() {
     const int dim = static_cast<int>(sc.get_int("setup.dim"));
     SolverConfig c = app::solver_config_from_scene(sc, dim);
     if (!c.dust.two_fluid() && !c.dust.full_one_fluid())
-      throw config::ConfigError(sc.source() + ": key 'dust.method' must be two_fluid or one_fluid for mote-dustybox");
+      throw config::ConfigError(sc.where("dust.method") + ": key 'dust.method' must be two_fluid or one_fluid for mote-dustybox");
     c.box_lo = {0.0, 0.0, 0.0};
     c.box_hi = {1.0, 1.0, 1.0};
     c.periodic = {true, true, true};
     if (sc.get_int("setup.mode") > 0 && sc.get_string("hydro.eos") != "isothermal")
-      throw config::ConfigError(sc.source() + ": key 'setup.mode' needs hydro.eos = isothermal (its linear theory is isothermal)");
+      throw config::ConfigError(sc.where("setup.mode") + ": key 'setup.mode' needs hydro.eos = isothermal (its linear theory is isothermal)");
     if (sc.get_int("setup.mode") > 0 && 2 * sc.get_int("setup.mode") >= sc.get_int("setup.nx"))
-      throw config::ConfigError(sc.source() + ": key 'setup.mode' must be below setup.nx / 2 (" +
+      throw config::ConfigError(sc.where("setup.mode") + ": key 'setup.mode' must be below setup.nx / 2 (" +
                                 std::to_string(sc.get_int("setup.nx") / 2) + ")");
     return c;
   };
@@ -430,7 +430,7 @@ exact::DustyBox dustybox_exact(const config::Scene& sc) {
     b.K0 = b.rho_g * b.rho_d * std::sqrt(8 / 3.14159265358979323846) * b.cs /
            (sc.get_real("dust.grain_density") * sc.get_real("dust.grain_size"));
   } else {
-    throw config::ConfigError(sc.source() + ": key 'dust.drag' must be constant_K, constant_ts, power_law or epstein (with kwok) for the dusty box");
+    throw config::ConfigError(sc.where("dust.drag") + ": key 'dust.drag' must be constant_K, constant_ts, power_law or epstein (with kwok) for the dusty box");
   }
   return b;
 }
@@ -533,9 +533,9 @@ app::AppSpec dustyshock_spec() {
   spec.configure = [](const config::Scene& sc) {
     SolverConfig c = app::solver_config_from_scene(sc, 1);
     if (c.dust.method == DustMethod::None)
-      throw config::ConfigError(sc.source() + ": key 'dust.method' must name a dust method for mote-dustyshock");
+      throw config::ConfigError(sc.where("dust.method") + ": key 'dust.method' must name a dust method for mote-dustyshock");
     if (c.hydro.eos != Eos::Isothermal)
-      throw config::ConfigError(sc.source() + ": key 'hydro.eos' must be isothermal for mote-dustyshock");
+      throw config::ConfigError(sc.where("hydro.eos") + ": key 'hydro.eos' must be isothermal for mote-dustyshock");
     c.box_lo = {-1.0};
     c.box_hi = {1.0};
     c.periodic = {true};
@@ -670,7 +670,7 @@ app::AppSpec dustysettle_spec() {
   spec.configure = [](const config::Scene& sc) {
     SolverConfig c = app::solver_config_from_scene(sc, 1);
     if (c.dust.method == DustMethod::None)
-      throw config::ConfigError(sc.source() + ": key 'dust.method' must name a dust method for mote-dustysettle");
+      throw config::ConfigError(sc.where("dust.method") + ": key 'dust.method' must name a dust method for mote-dustysettle");
     c.external.vertical_omega = 1;  // Omega = 1, H = c_s / Omega = hydro.cs
     const double zmax = sc.get_real("setup.zmax") * sc.get_real("hydro.cs");
     c.box_lo = {-2 * zmax};

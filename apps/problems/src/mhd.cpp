@@ -58,7 +58,7 @@ SolverConfig periodic_box(const config::Scene& sc, int dim, std::vector<double> 
 }
 
 void require_mhd(const Solver& s, const config::Scene& sc, const std::string& app) {
-  if (!s.mhd().enabled) throw config::ConfigError(sc.source() + ": key 'mhd.enabled' must be true for " + app);
+  if (!s.mhd().enabled) throw config::ConfigError(sc.where("mhd.enabled") + ": key 'mhd.enabled' must be true for " + app);
 }
 
 int report_mhd(const char* name, Solver& s) {

@@ -37,7 +37,7 @@ app::AppSpec sedov_spec() {
     app::add_particles(s, app::cubic_lattice(3, s.box_lo(), s.box_hi(), dx), dx * dx * dx, h0);
     ParticleSet& ps = s.particles();
     const HydroFields& f = s.fields();
-    if (!f.u.valid()) throw config::ConfigError(sc.source() + ": key 'hydro.eos' must be adiabatic for the Sedov blast");
+    if (!f.u.valid()) throw config::ConfigError(sc.where("hydro.eos") + ": key 'hydro.eos' must be adiabatic for the Sedov blast");
     const double gam = s.params().gamma;
     const double u0 = sc.get_real("setup.P0") / (gam - 1);
     const double E = sc.get_real("setup.energy");

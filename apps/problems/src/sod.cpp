@@ -29,7 +29,7 @@ app::AppSpec sod_spec() {
   };
   spec.configure = [](const config::Scene& sc) {
     const int dim = static_cast<int>(sc.get_int("setup.dim"));
-    if (dim == 2) throw config::ConfigError(sc.source() + ": key 'setup.dim' must be 1 or 3, got 2");
+    if (dim == 2) throw config::ConfigError(sc.where("setup.dim") + ": key 'setup.dim' must be 1 or 3, got 2");
     SolverConfig c = app::solver_config_from_scene(sc, dim);
     const double dx = 1.0 / sc.get_int("setup.nx");
     const double ratio = std::pow(sc.get_real("setup.rho_left") / sc.get_real("setup.rho_right"), 1.0 / dim);
@@ -46,7 +46,9 @@ app::AppSpec sod_spec() {
     const double ratio = std::pow(rhoL / rhoR, 1.0 / dim);
     const double dxR = dxL * ratio;
     if (dim == 3 && std::fabs(ratio - std::round(ratio)) > 1e-9)
-      throw config::ConfigError(sc.source() + ": in 3D the density ratio must be a cube of an integer (lattice spacings must tile the tube)");
+      throw config::ConfigError("in 3D the density ratio setup.rho_left / setup.rho_right = " + app::number_text(rhoL / rhoR) +
+                                " must be the cube of an integer, so that the lattice spacings tile the tube (setup.rho_left: " +
+                                sc.where("setup.rho_left") + "; setup.rho_right: " + sc.where("setup.rho_right") + ")");
     const std::vector<double> lo = s.box_lo(), hi = s.box_hi();
     std::vector<double> loL = lo, hiL = hi, loR = lo, hiR = hi;
     hiL[0] = 0.0;

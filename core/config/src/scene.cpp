@@ -226,8 +226,8 @@ std::string read_file(const std::string& path) {
 
 class Loader {
  public:
-  Loader(const Schema& schema, std::map<std::string, Value>& values, std::set<std::string>& set_keys)
-      : schema_(schema), values_(values), set_keys_(set_keys) {}
+  Loader(const Schema& schema, std::map<std::string, Value>& values, std::map<std::string, std::string>& origins)
+      : schema_(schema), values_(values), origins_(origins) {}
 
   std::vector<Problem> problems;
 
@@ -243,7 +243,7 @@ class Loader {
         auto v = from_node(node, *s, err);
         if (v && (err = check(*s, *v)).empty()) {
           values_[name] = std::move(*v);
-          set_keys_.insert(name);
+          origins_[name] = where + ":" + std::to_string(src.line);
         } else {
           report(err);
         }
@@ -269,8 +269,7 @@ class Loader {
     throw ConfigError(msg);
   }
 
-  void apply_override(const std::string& text) {
-    const std::string where = "command line";
+  void apply_override(const std::string& text, const std::string& where = "command line") {
     auto report = [&](const std::string& msg) { problems.push_back({0, 0, where + ": " + msg}); };
     const auto eq = text.find('=');
     const std::string key(eq == std::string::npos ? std::string_view() : trim(std::string_view(text).substr(0, eq)));
@@ -281,7 +280,7 @@ class Loader {
     auto v = from_text(std::string_view(text).substr(eq + 1), *s, err);
     if (v && (err = check(*s, *v)).empty()) {
       values_[key] = std::move(*v);
-      set_keys_.insert(key);
+      origins_[key] = where;
     } else {
       report(err);
     }
@@ -290,7 +289,7 @@ class Loader {
  private:
   const Schema& schema_;
   std::map<std::string, Value>& values_;
-  std::set<std::string>& set_keys_;
+  std::map<std::string, std::string>& origins_;
 };
 
 }  // namespace
@@ -301,7 +300,7 @@ Scene Scene::load(const Schema& schema, const std::string& path,
   Scene scene;
   scene.schema_ = schema;
   for (const KeySpec& s : schema.keys()) scene.values_[s.key] = s.default_value;
-  detail::Loader loader(schema, scene.values_, scene.set_keys_);
+  detail::Loader loader(schema, scene.values_, scene.origins_);
 
   if (!path.empty()) {
     scene.source_ = path;
@@ -325,10 +324,10 @@ Scene Scene::load(const Schema& schema, const std::string& path,
   return scene;
 }
 
-Scene Scene::with(const std::vector<std::string>& overrides) const {
+Scene Scene::with(const std::vector<std::string>& overrides, const std::string& origin) const {
   Scene scene = *this;
-  detail::Loader loader(scene.schema_, scene.values_, scene.set_keys_);
-  for (const std::string& o : overrides) loader.apply_override(o);
+  detail::Loader loader(scene.schema_, scene.values_, scene.origins_);
+  for (const std::string& o : overrides) loader.apply_override(o, origin);
   loader.throw_if_problems();
   return scene;
 }
@@ -365,10 +364,17 @@ std::vector<double> Scene::get_real_list(const std::string& key) const {
 
 bool Scene::is_set(const std::string& key) const {
   if (!schema_.find(key)) throw ConfigError("scene: no key '" + key + "' in the schema");
-  return set_keys_.count(key) > 0;
+  return origins_.count(key) > 0;
 }
 
 std::string Scene::source() const { return source_; }
+
+std::string Scene::where(const std::string& key) const {
+  if (!schema_.find(key)) throw ConfigError("scene: no key '" + key + "' in the schema");
+  if (auto it = origins_.find(key); it != origins_.end()) return it->second;
+  return source_ == "<defaults>" ? "default, not set on the command line"
+                                 : "default, not set in " + source_ + " or on the command line";
+}
 
 void Scene::write_toml(std::ostream& os) const {
   auto section_of = [](const std::string& key) {

@@ -89,6 +89,7 @@ void add_dust_lattice(Solver& s, const std::vector<double>& lo, const std::vecto
 void plot_profile(const std::string& csv, const std::string& png, const std::string& title,
                   const std::string& xcol = "x");
 std::string source_dir();  // the Mote source tree (compiled in), for scripts
+std::string number_text(double x);  // a value for a message: shortest form, as a user would type it (12 digits)
 // Makes the output folder DIR (and its parents); throws io::IoError naming --out where it
 // cannot (a file of that name, no permission).
 void make_output_folder(const std::string& dir);

@@ -5,7 +5,6 @@
 
 #include <map>
 #include <ostream>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -32,10 +31,14 @@ class Scene {
   std::vector<double> get_real_list(const std::string& key) const;
 
   // A copy with further key=value overrides applied (checked as in load); the source is kept.
-  Scene with(const std::vector<std::string>& overrides) const;
+  // `origin` is what where() says for these keys (a driver's choice names its reason).
+  Scene with(const std::vector<std::string>& overrides, const std::string& origin = "command line") const;
 
   bool is_set(const std::string& key) const;  // given in the file or on the command line
   std::string source() const;                 // the scene file path or "<defaults>"
+  // Where a key's value came from, to begin a message about it: "scene.toml:12" (file and line),
+  // "command line", or "default, not set in scene.toml or on the command line".
+  std::string where(const std::string& key) const;
   const Schema& schema() const { return schema_; }
 
   // Every key with its effective value as a valid TOML document (a run's record);
@@ -47,7 +50,7 @@ class Scene {
   Schema schema_;
   std::string source_ = "<defaults>";
   std::map<std::string, Value> values_;
-  std::set<std::string> set_keys_;
+  std::map<std::string, std::string> origins_;  // key -> "file:line" or "command line"; absent: default
 };
 
 }  // namespace mote::config
