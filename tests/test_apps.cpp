@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -424,6 +425,98 @@ TEST_F(AppTest, RestartWithAutoContinuesTheSnapshotsMethod) {
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_HAS(r.output, "dust.method = auto -> heavy, the method " + snap + " was written with (a restart continues it)");
   EXPECT_HAS(read_text(dir_ / "again" / "scene_used.toml"), "method = \"heavy\"");
+}
+
+// The .ev log's times of one output folder [first column] (comment lines skipped).
+std::vector<double> ev_times(const fs::path& ev) {
+  std::vector<double> t;
+  std::istringstream is(read_text(ev));
+  for (std::string line; std::getline(is, line);)
+    if (!line.empty() && line[0] != '#') t.push_back(std::stod(line));
+  return t;
+}
+
+bool increasing(const std::vector<double>& t) {
+  for (std::size_t k = 1; k < t.size(); ++k)
+    if (!(t[k] > t[k - 1])) return false;
+  return true;
+}
+
+// A restart into the folder of the run it continues keeps one log whose times increase: rows after
+// the restart time used to stay, so the log ran 0 .. 0.04 and then again 0.02066 .. 0.04. Those
+// rows now move, unchanged, to snap_superseded_1.ev, and a restart from the last snapshot moves
+// nothing. A restart into a new folder starts its log at the restart time; a log with other
+// columns (another run's) moves whole. The serial rerun from 0.02 repeats the first run's rows.
+// scene_used.toml follows the same rule: a restart with other settings keeps the earlier record as
+// scene_used_superseded_1.toml; one with the same settings adds no file.
+TEST_F(AppTest, RestartKeepsOneLogWhoseTimesIncrease) {
+  const fs::path out = dir_ / "out";
+  const std::vector<std::string> scene = {"run.dtout=0.01", "--backend", "serial", "--out"};
+  // mote-sod into `dir` to run.tmax = tmax, restarted from out/snap_0000K.h5 when k >= 0
+  auto sod_run = [&](const fs::path& dir, const std::string& tmax, int k, const char* what) {
+    std::vector<std::string> args = joined(scene, {dir.string(), "run.tmax=" + tmax});
+    if (k >= 0) args = joined(args, {"--restart", (out / ("snap_0000" + std::to_string(k) + ".h5")).string()});
+    return run(sod, args, what);
+  };
+  Result r = sod_run(out, "0.04", -1, "first");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string first_log = read_text(out / "snap.ev");
+  const std::vector<double> t0 = ev_times(out / "snap.ev");
+  ASSERT_TRUE(increasing(t0));
+  ASSERT_NEAR(t0.back(), 0.04, 1e-12);
+  const std::string first_scene = read_text(out / "scene_used.toml");
+
+  r = sod_run(out, "0.04", 2, "again");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "keeps its rows up to t = 0.02; the rest is in " + (out / "snap_superseded_1.ev").string());
+  const std::vector<double> t1 = ev_times(out / "snap.ev");
+  EXPECT_TRUE(increasing(t1));
+  EXPECT_EQ(t1.size(), t0.size());
+  EXPECT_EQ(read_text(out / "snap.ev"), first_log);  // measured: the same rows, to every digit
+  const std::vector<double> moved = ev_times(out / "snap_superseded_1.ev");
+  const std::size_t after = std::count_if(t0.begin(), t0.end(), [](double t) { return t > 0.02 + 1e-12; });
+  ASSERT_EQ(moved.size(), after);
+  EXPECT_GT(moved.front(), 0.02);
+  EXPECT_HAS(read_text(out / "snap_superseded_1.ev"), "# superseded by the restart from " +
+                                                         (out / "snap_00002.h5").string() + " at t = 0.02");
+  // the same settings: one record, which says it is a restart
+  const std::string again_scene = read_text(out / "scene_used.toml");
+  EXPECT_HAS(again_scene, ", restarted from " + (out / "snap_00002.h5").string() + " at t = 0.02\n");
+  EXPECT_EQ(again_scene.substr(again_scene.find('\n')), first_scene.substr(first_scene.find('\n')));
+  EXPECT_FALSE(fs::exists(out / "scene_used_superseded_1.toml"));
+
+  // a diagnostic that is nan (written as "nan") is still a whole row: it stays
+  std::string log = read_text(out / "snap.ev");
+  const std::size_t row3 = log.find('\n', log.find('\n', log.find('\n', log.find('\n') + 1) + 1) + 1);
+  const std::size_t last_word = log.rfind(' ', row3) + 1;
+  log.replace(last_word, row3 - last_word, "nan");
+  std::ofstream(out / "snap.ev") << log;
+  r = sod_run(out, "0.05", 4, "last");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::vector<double> t2 = ev_times(out / "snap.ev");
+  EXPECT_TRUE(increasing(t2));
+  EXPECT_NEAR(t2.back(), 0.05, 1e-12);
+  EXPECT_FALSE(fs::exists(out / "snap_superseded_2.ev"));
+  EXPECT_HAS(read_text(out / "snap.ev"), " nan\n");
+  // a later run.tmax: the earlier record is kept whole, the new one holds the new value
+  EXPECT_HAS(r.output, "the earlier run's are in " + (out / "scene_used_superseded_1.toml").string());
+  EXPECT_EQ(read_text(out / "scene_used_superseded_1.toml"), again_scene);
+  EXPECT_HAS(read_text(out / "scene_used.toml"), "tmax = 0.05");
+
+  const fs::path fresh = dir_ / "fresh";
+  r = sod_run(fresh, "0.03", 2, "fresh");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::vector<double> t3 = ev_times(fresh / "snap.ev");
+  EXPECT_TRUE(increasing(t3));
+  EXPECT_NEAR(t3.front(), 0.02, 1e-12);
+
+  const fs::path other = populated_out_dir("other");  // its snap.ev is "# the previous run's log"
+  r = sod_run(other, "0.03", 2, "other");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(read_text(other / "snap_superseded_1.ev"), "(the log's columns are not this run's: all of it)\n"
+                                                       "# the previous run's log\n");
+  EXPECT_NEAR(ev_times(other / "snap.ev").front(), 0.02, 1e-12);
+  EXPECT_EQ(read_text(other / "scene_used_superseded_1.toml"), "# the previous run's scene\n");
 }
 
 TEST_F(AppTest, MissingRestartFileLeavesOutputDirUntouched) {

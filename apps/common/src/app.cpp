@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <utility>
 
@@ -262,26 +263,87 @@ void plot_profile(const std::string& csv, const std::string& png, const std::str
 
 namespace {
 
+// The first of STEM_superseded_1EXT, STEM_superseded_2EXT, ... that does not exist.
+std::string first_free_superseded(const std::string& stem, const std::string& ext) {
+  std::error_code ec;
+  for (int k = 1;; ++k) {
+    std::string name = stem + "_superseded_" + std::to_string(k) + ext;
+    if (!std::filesystem::exists(name, ec)) return name;
+  }
+}
+
 // Phantom-style .ev log: a header of numbered labelled columns, then one line per step.
+//
+// A restart at time t_r keeps one log whose times increase: the existing log's rows up to t_r stay,
+// and what the restart replaces (rows after t_r, a last row cut short, or the whole file if its
+// columns are not this run's) moves unchanged to PREFIX_superseded_K.ev (the first K not taken), so
+// nothing written is lost. The new log is written whole and renamed into place before it grows. If
+// it has no row at t_r (a new folder), the restart's state is its first row.
 class EvLog {
  public:
-  EvLog(const std::string& path, bool append, bool dust, bool mhd) : dust_(dust), mhd_(mhd) {
-    const bool exists = std::filesystem::exists(path);
-    os_.open(path, append ? std::ios::app : std::ios::trunc);
-    if (!os_) throw std::runtime_error("cannot write log file '" + path + "'");
-    if (!append || !exists) {
-      std::vector<const char*> cols = {"time", "ekin", "etherm", "epot", "etot", "totmom", "angmom",
-                                       "rhomax", "rhomean", "dt", "alphamax", "mass"};
-      if (dust_) cols.insert(cols.end(), {"dustmass", "epsmin", "epsmax", "ekin_gas", "ekin_dust"});
-      if (mhd_) cols.insert(cols.end(), {"emag", "epsi", "hdivB/B", "hdivB/Bmax"});
-      os_ << "#";
-      int k = 1;
-      for (const char* c : cols)
-        os_ << " [" << std::setw(2) << std::setfill('0') << k++ << std::setfill(' ') << " " << std::setw(11) << c << "]";
-      os_ << "\n";
-    }
-    os_ << std::scientific << std::setprecision(10);
+  EvLog(const std::string& path, bool dust, bool mhd) : path_(path), dust_(dust), mhd_(mhd) {
+    std::vector<const char*> cols = {"time", "ekin", "etherm", "epot", "etot", "totmom", "angmom",
+                                     "rhomax", "rhomean", "dt", "alphamax", "mass"};
+    if (dust_) cols.insert(cols.end(), {"dustmass", "epsmin", "epsmax", "ekin_gas", "ekin_dust"});
+    if (mhd_) cols.insert(cols.end(), {"emag", "epsi", "hdivB/B", "hdivB/Bmax"});
+    ncols_ = cols.size();
+    std::ostringstream h;
+    h << "#";
+    int k = 1;
+    for (const char* c : cols)
+      h << " [" << std::setw(2) << std::setfill('0') << k++ << std::setfill(' ') << " " << std::setw(11) << c << "]";
+    header_ = h.str();
   }
+
+  // A new run: a fresh log (an older one in the folder is replaced).
+  void start() { open_with(header_ + "\n"); }
+
+  // A restart from `snapshot` at time t_r (see above); returns whether the log has a row at t_r.
+  bool restart(double t_r, const std::string& snapshot) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path_, ec)) {
+      open_with(header_ + "\n");
+      return false;
+    }
+    std::ifstream is(path_);
+    if (!is) throw io::IoError("cannot read the log '" + path_ + "' to continue it");
+    std::string line, kept = header_ + "\n", dropped;
+    bool same_columns = std::getline(is, line) && line == header_;
+    if (!same_columns && !line.empty()) dropped = line + "\n";
+    const double tol = 1e-9 * std::fabs(t_r);  // rows carry 11 significant digits
+    double last_kept = -std::numeric_limits<double>::infinity();
+    while (std::getline(is, line)) {
+      // a whole row: ncols_ numbers (strtod reads the nan and inf a diagnostic may hold)
+      std::istringstream row(line);
+      std::size_t count = 0;
+      bool numbers = true;
+      double t = std::numeric_limits<double>::quiet_NaN();
+      for (std::string word; row >> word; ++count) {
+        char* end = nullptr;
+        const double x = std::strtod(word.c_str(), &end);
+        numbers = numbers && *end == '\0';
+        if (count == 0) t = x;
+      }
+      if (same_columns && dropped.empty() && numbers && count == ncols_ && t <= t_r + tol) {
+        kept += line + "\n";
+        last_kept = t;
+      } else {
+        dropped += line + "\n";
+      }
+    }
+    if (!dropped.empty()) {
+      const std::string moved = first_free_superseded(path_.substr(0, path_.size() - 3), ".ev");
+      std::ostringstream os;
+      os << "# superseded by the restart from " << snapshot << " at t = " << number_text(t_r)
+         << (same_columns ? " (the rows after it)" : " (the log's columns are not this run's: all of it)") << "\n";
+      if (same_columns) os << header_ << "\n";
+      write_text(moved, os.str() + dropped);
+      std::cout << "restart: " << path_ << " keeps its rows up to t = " << t_r << "; the rest is in " << moved << "\n";
+    }
+    open_with(kept);
+    return last_kept >= t_r - tol;
+  }
+
   void write(const Diagnostics& d) {
     const double v[] = {d.time, d.ekin, d.etherm, d.epot, d.etot, d.totmom, d.angmom, d.rhomax, d.rhomean, d.dt, d.alphamax, d.mass};
     for (double x : v) os_ << " " << std::setw(17) << x;
@@ -294,7 +356,17 @@ class EvLog {
   void flush() { os_.flush(); }
 
  private:
+  // The log becomes `text` (written whole, then renamed into place) and is open to append rows.
+  void open_with(const std::string& text) {
+    write_text(path_, text);
+    os_.open(path_, std::ios::app);
+    if (!os_) throw io::IoError("cannot write the log '" + path_ + "'");
+    os_ << std::scientific << std::setprecision(10);
+  }
+
+  std::string path_, header_;
   bool dust_, mhd_;
+  std::size_t ncols_ = 0;
   std::ofstream os_;
 };
 
@@ -312,6 +384,34 @@ void warn_dust_validity(const Solver& s, bool& warned_ts, bool& warned_diff) {
     std::cout << "warning: the dust diffusion limit sets the time step at t = " << s.time()
               << " (t_s too large for the terminal-velocity approximation to be efficient)\n";
   }
+}
+
+// OUT/scene_used.toml: the settings this run used, written whole and renamed into place. A restart
+// into a folder whose record holds other settings (a later run.tmax, say) keeps that record, the
+// scene of the snapshots before the restart, as scene_used_superseded_K.toml.
+void write_scene_record(const std::string& dir, const std::string& app, const config::Scene& scene,
+                        const std::string& scene_toml, const std::string& restart_from, double t_r) {
+  const std::string path = dir + "/scene_used.toml", tag = "# scene of ";  // the record's first line begins with tag
+  std::ostringstream head;
+  head << tag << app << " (" << scene.source() << " + command line)";
+  if (!restart_from.empty()) head << ", restarted from " << restart_from << " at t = " << number_text(t_r);
+  head << "\n";
+  std::error_code ec;
+  if (!restart_from.empty() && std::filesystem::exists(path, ec)) {
+    std::ifstream is(path, std::ios::binary);
+    if (!is) throw io::IoError("cannot read '" + path + "' to keep it");
+    std::ostringstream old;
+    old << is.rdbuf();
+    const std::string text = old.str();
+    const std::size_t line1 = text.rfind(tag, 0) == 0 ? text.find('\n') : std::string::npos;
+    const std::size_t body = line1 == std::string::npos ? 0 : line1 + 1;
+    if (text.compare(body, std::string::npos, scene_toml) != 0) {
+      const std::string moved = first_free_superseded(dir + "/scene_used", ".toml");
+      write_text(moved, text);
+      std::cout << "restart: " << path << " records this run's settings; the earlier run's are in " << moved << "\n";
+    }
+  }
+  write_text(path, head.str() + scene_toml);
 }
 
 std::string snapshot_name(const std::string& dir, const std::string& prefix, int k, const char* ext) {
@@ -466,10 +566,7 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
     solver->check_finite();
 
     make_output_folder(cl.out_dir);
-    {
-      std::ofstream rec(cl.out_dir + "/scene_used.toml");
-      rec << "# scene of " << spec.name << " (" << scene.source() << " + command line)\n" << scene_toml.str();
-    }
+    write_scene_record(cl.out_dir, spec.name, scene, scene_toml.str(), cl.restart_from, solver->time());
     const std::size_t n = std::as_const(*solver).particles().size();
     std::cout << spec.name << ": " << n << " particles, " << solver->dim() << "D, kernel "
               << kernel_name(solver->params().kernel) << ", eos " << eos_name(solver->params().eos)
@@ -483,10 +580,12 @@ int run_app(const AppSpec& spec, int argc, const char* const* argv) {
       if (format == "phantom" || format == "both") io::write_phantom_native(snapshot_name(cl.out_dir, prefix, k, ""), snap);
       solver->force_rebuild();
     };
-    EvLog ev(cl.out_dir + "/" + prefix + ".ev", !cl.restart_from.empty(), solver->dust().method != DustMethod::None,
-             solver->mhd().enabled);
+    EvLog ev(cl.out_dir + "/" + prefix + ".ev", solver->dust().method != DustMethod::None, solver->mhd().enabled);
     if (cl.restart_from.empty()) {
+      ev.start();
       write_snap(isnap++);
+      ev.write(solver->diagnostics());
+    } else if (!ev.restart(solver->time(), cl.restart_from)) {
       ev.write(solver->diagnostics());
     }
 
